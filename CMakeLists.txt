@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.25)
+project(safedock VERSION 0.1.0 LANGUAGES CXX)
+
+# ---------------------------------------------------------------------------
+# Options
+option(SAFEDOCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SAFEDOCK_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(SAFEDOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SAFEDOCK_BUILD_APPS "Build the safedock command" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string`
+  # (GCC bug 105329, fixed in GCC 13).
+  add_compile_options(-Wno-restrict)
+endif()
+if(SAFEDOCK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(SafedockDependencies)
+
+# Sources include each other as "safedock/<folder>/<file>.h", exactly as an
+# installed user sees them. The build tree provides that prefix with a link.
+set(SAFEDOCK_BUILD_INCLUDE_DIR "${CMAKE_CURRENT_BINARY_DIR}/include")
+file(MAKE_DIRECTORY "${SAFEDOCK_BUILD_INCLUDE_DIR}")
+file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${SAFEDOCK_BUILD_INCLUDE_DIR}/safedock" SYMBOLIC)
+
+add_subdirectory(common)
+add_subdirectory(systems)
+add_subdirectory(diagrams)
+
+# The public library: one shared object so that users link only Eigen besides it;
+# SUNDIALS, Boost.Graph, Ipopt and OMPL stay private.
+add_library(safedock SHARED
+  $<TARGET_OBJECTS:safedock_common>
+  $<TARGET_OBJECTS:safedock_systems>
+  $<TARGET_OBJECTS:safedock_diagrams>)
+add_library(safedock::safedock ALIAS safedock)
+target_include_directories(safedock PUBLIC
+  $<BUILD_INTERFACE:${SAFEDOCK_BUILD_INCLUDE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(safedock PUBLIC Eigen3::Eigen PRIVATE safedock_private_deps)
+set_target_properties(safedock PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+if(SAFEDOCK_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(SAFEDOCK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SAFEDOCK_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(SafedockInstall)

@@ -1,0 +1,3 @@
+safedock_object_library(safedock_common
+  atomic_file.cc
+  csv.cc)

@@ -1,0 +1,15 @@
+#pragma once
+/// @file
+/// WriteFileAtomically: results appear whole or not at all.
+
+#include <string>
+
+namespace safedock {
+
+/// Writes `contents` to `path` through a temporary file in the same folder, fsync and
+/// rename, so that a reader never sees a half-written file. Throws
+/// std::runtime_error with the path and the system's reason on failure (and removes
+/// the temporary file).
+void WriteFileAtomically(const std::string& path, const std::string& contents);
+
+}  // namespace safedock

@@ -1,0 +1,92 @@
+#include "safedock/common/csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace safedock {
+
+namespace {
+
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ",") + s;
+  return out;
+}
+
+}  // namespace
+
+NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the file");
+  NumericCsv table;
+  table.path = path;
+  std::string line;
+  int line_number = 0;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (Trim(line).empty()) continue;
+    std::vector<std::string> cells = SplitCells(line);
+    for (auto& c : cells) c = Trim(c);
+    const std::string where = path + ":" + std::to_string(line_number) + ": ";
+    if (!have_header) {
+      table.header = cells;
+      have_header = true;
+      if (!expected_header.empty() && table.header != expected_header) {
+        throw std::runtime_error(where + "header is '" + Join(table.header) + "', expected '" +
+                                 Join(expected_header) + "'");
+      }
+      continue;
+    }
+    if (cells.size() != table.header.size()) {
+      throw std::runtime_error(where + "has " + std::to_string(cells.size()) + " columns, expected " +
+                               std::to_string(table.header.size()) + " (" + Join(table.header) + ")");
+    }
+    std::vector<double> row(cells.size());
+    for (size_t j = 0; j < cells.size(); ++j) {
+      const std::string& c = cells[j];
+      double v = 0.0;
+      const char* end = c.data() + c.size();
+      auto [ptr, ec] = std::from_chars(c.data(), end, v);
+      if (c.empty() || ec != std::errc() || ptr != end) {
+        throw std::runtime_error(where + "column '" + table.header[j] + "' is '" + c + "', expected a number");
+      }
+      if (!std::isfinite(v)) {
+        throw std::runtime_error(where + "column '" + table.header[j] + "' is '" + c + "', expected a finite number");
+      }
+      row[j] = v;
+    }
+    table.rows.push_back(std::move(row));
+    table.line_numbers.push_back(line_number);
+  }
+  if (!have_header) throw std::runtime_error(path + ":1: the file is empty, expected a header line");
+  return table;
+}
+
+std::string FormatDouble(double value) {
+  char buf[32];
+  const int n = std::snprintf(buf, sizeof(buf), "%.17g", value);
+  return std::string(buf, n);
+}
+
+}  // namespace safedock

@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// ReadNumericCsv: a numeric CSV table with a header, checked cell by cell.
+
+#include <string>
+#include <vector>
+
+namespace safedock {
+
+/// A numeric table read from a CSV file.
+struct NumericCsv {
+  std::string path;                        ///< where it was read from
+  std::vector<std::string> header;         ///< column names
+  std::vector<std::vector<double>> rows;   ///< values, one vector per data row
+  std::vector<int> line_numbers;           ///< 1-based file line of each row
+};
+
+/// Reads `path`: a header line, then rows of finite numbers, one per header column.
+/// Blank lines are skipped. Throws std::runtime_error "path:line: what was wrong"
+/// for a missing file, a wrong number of columns, a cell that is not a number, NaN
+/// or infinity. If `expected_header` is not empty, the header must equal it.
+NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header = {});
+
+/// Formats `value` with 17 significant digits (exact round trip through text).
+std::string FormatDouble(double value);
+
+}  // namespace safedock

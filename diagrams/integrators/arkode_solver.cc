@@ -1,0 +1,133 @@
+// ARKODE's explicit Runge-Kutta stepper (SUNDIALS 6.4.1, ARKODE 5.4.1) behind the
+// OdeSolver interface: Dormand-Prince 5(4) with adaptive steps and ARKODE's own root
+// finding. The same stop-time and statistics quirks as CVODE are handled as there.
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <arkode/arkode_erkstep.h>
+
+#include "safedock/diagrams/integrators/ode_solver.h"
+#include "safedock/diagrams/integrators/sundials_support.h"
+
+namespace safedock::internal {
+namespace {
+
+class ArkodeErkSolver final : public OdeSolver {
+ public:
+  ArkodeErkSolver(OdeProblem* problem, const OdeSolverSettings& settings)
+      : problem_(problem), settings_(settings), n_(problem->size()), sun_(n_),
+        crossings_(problem->num_guards(), 0), raw_roots_(problem->num_guards(), 0) {}
+
+  ~ArkodeErkSolver() override {
+    if (mem_ != nullptr) ERKStepFree(&mem_);
+  }
+
+  std::string name() const override { return "ARKODE ERK (Dormand-Prince 5(4))"; }
+
+  void Reset(double t0, const double* x0) override {
+    std::copy(x0, x0 + n_, sun_.y_data());
+    t_ = t0;
+    if (mem_ == nullptr) {
+      mem_ = ERKStepCreate(&ArkodeErkSolver::Rhs, t0, sun_.y(), sun_.context());
+      if (mem_ == nullptr) throw std::runtime_error("ERKStepCreate failed");
+      CheckFlag(ERKStepSetUserData(mem_, this), "ERKStepSetUserData");
+      CheckFlag(ERKStepSetErrHandlerFn(mem_, &SundialsResources::ErrorHandler, &sun_), "ERKStepSetErrHandlerFn");
+      CheckFlag(ERKStepSStolerances(mem_, settings_.rtol, settings_.atol), "ERKStepSStolerances");
+      CheckFlag(ERKStepSetTableNum(mem_, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
+      CheckFlag(ERKStepSetMaxNumSteps(mem_, 100000), "ERKStepSetMaxNumSteps");
+      if (settings_.max_step > 0) CheckFlag(ERKStepSetMaxStep(mem_, settings_.max_step), "ERKStepSetMaxStep");
+      const int ng = problem_->num_guards();
+      if (ng > 0) {
+        CheckFlag(ERKStepRootInit(mem_, ng, &ArkodeErkSolver::Roots), "ERKStepRootInit");
+        std::vector<int> dirs = problem_->guard_directions();
+        CheckFlag(ERKStepSetRootDirection(mem_, dirs.data()), "ERKStepSetRootDirection");
+        CheckFlag(ERKStepSetNoInactiveRootWarn(mem_), "ERKStepSetNoInactiveRootWarn");
+      }
+    } else {
+      accumulated_ = counters();  // ERKStepReInit zeroes ARKODE's own counters
+      ++accumulated_.restarts;
+      CheckFlag(ERKStepReInit(mem_, &ArkodeErkSolver::Rhs, t0, sun_.y()), "ERKStepReInit");
+    }
+  }
+
+  OdeStepResult Step(double t_stop, double* x) override {
+    CheckFlag(ERKStepSetStopTime(mem_, t_stop), "ERKStepSetStopTime");
+    double t_reached = t_;
+    const int flag = ERKStepEvolve(mem_, t_stop, sun_.y(), &t_reached, ARK_ONE_STEP);
+    sun_.RethrowPending();
+    if (flag < 0) {
+      std::ostringstream msg;
+      msg << name() << " failed at t = " << t_reached << " with " << ERKStepGetReturnFlagName(flag) << " (flag "
+          << flag << ")";
+      const std::string detail = sun_.TakeMessage();
+      if (!detail.empty()) msg << ": " << detail;
+      throw std::runtime_error(msg.str());
+    }
+    OdeStepResult result;
+    std::fill(crossings_.begin(), crossings_.end(), 0);
+    if (flag == ARK_TSTOP_RETURN) {
+      if (std::abs(t_reached - t_stop) > 1e-12 * std::max(1.0, std::abs(t_stop))) {
+        std::ostringstream msg;
+        msg << name() << " reported reaching the stop time " << t_stop << " at t = " << t_reached;
+        throw std::runtime_error(msg.str());
+      }
+      t_reached = t_stop;
+      result.reached_stop = true;
+    } else if (flag == ARK_ROOT_RETURN) {
+      CheckFlag(ERKStepGetRootInfo(mem_, raw_roots_.data()), "ERKStepGetRootInfo");
+      crossings_ = raw_roots_;
+      result.root_found = true;
+    } else if (t_reached >= t_stop) {
+      t_reached = t_stop;
+      result.reached_stop = true;
+    }
+    t_ = t_reached;
+    std::copy(sun_.y_data(), sun_.y_data() + n_, x);
+    result.t = t_reached;
+    result.crossings = &crossings_;
+    return result;
+  }
+
+  OdeSolverCounters counters() const override {
+    OdeSolverCounters c = accumulated_;
+    if (mem_ == nullptr) return c;
+    long nst = 0, nfe = 0, netf = 0;
+    ERKStepGetNumSteps(mem_, &nst);
+    ERKStepGetNumRhsEvals(mem_, &nfe);
+    ERKStepGetNumErrTestFails(mem_, &netf);
+    c.steps += nst;
+    c.rhs_evaluations += nfe;
+    c.rejected_steps += netf;
+    return c;
+  }
+
+ private:
+  static int Rhs(double t, N_Vector y, N_Vector ydot, void* data) {
+    auto* self = static_cast<ArkodeErkSolver*>(data);
+    return self->sun_.Guarded(
+        [&] { self->problem_->Derivatives(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  }
+  static int Roots(double t, N_Vector y, double* g, void* data) {
+    auto* self = static_cast<ArkodeErkSolver*>(data);
+    return self->sun_.Guarded([&] { self->problem_->Guards(t, N_VGetArrayPointer(y), g); });
+  }
+
+  OdeProblem* problem_;
+  OdeSolverSettings settings_;
+  int n_;
+  SundialsResources sun_;
+  void* mem_ = nullptr;
+  double t_ = 0.0;
+  OdeSolverCounters accumulated_;
+  std::vector<int> crossings_;
+  std::vector<int> raw_roots_;
+};
+
+}  // namespace
+
+std::unique_ptr<OdeSolver> MakeArkodeErkSolver(OdeProblem* problem, const OdeSolverSettings& settings) {
+  return std::make_unique<ArkodeErkSolver>(problem, settings);
+}
+
+}  // namespace safedock::internal

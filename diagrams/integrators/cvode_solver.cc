@@ -1,0 +1,168 @@
+// CVODE (SUNDIALS 6.4.1) behind the OdeSolver interface.
+//
+// 6.4.1 quirks handled here (fixed upstream only in 6.6-6.7):
+// - a stop time is forgotten once reached, so it is set before every CVode() call,
+//   and on CV_TSTOP_RETURN the returned time is checked against it;
+// - CVodeReInit() resets the statistics counters, so they are accumulated here;
+// - after a restart at a handled root the same root can be reported again; the
+//   Simulator filters it (see simulator.cc).
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "safedock/diagrams/integrators/ode_solver.h"
+#include "safedock/diagrams/integrators/sundials_support.h"
+
+namespace safedock::internal {
+namespace {
+
+class CvodeSolver final : public OdeSolver {
+ public:
+  CvodeSolver(OdeProblem* problem, const OdeSolverSettings& settings, bool bdf)
+      : problem_(problem), settings_(settings), bdf_(bdf), n_(problem->size()), sun_(n_),
+        crossings_(problem->num_guards(), 0), raw_roots_(problem->num_guards(), 0) {
+    mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sun_.context());
+    if (mem_ == nullptr) throw std::runtime_error("CVodeCreate failed");
+  }
+
+  ~CvodeSolver() override {
+    CVodeFree(&mem_);
+    if (nls_ != nullptr) SUNNonlinSolFree(nls_);
+    if (ls_ != nullptr) SUNLinSolFree(ls_);
+    if (A_ != nullptr) SUNMatDestroy(A_);
+  }
+
+  std::string name() const override { return bdf_ ? "CVODE BDF" : "CVODE Adams"; }
+
+  void Reset(double t0, const double* x0) override {
+    std::copy(x0, x0 + n_, sun_.y_data());
+    t_ = t0;
+    if (!initialised_) {
+      CheckFlag(CVodeInit(mem_, &CvodeSolver::Rhs, t0, sun_.y()), "CVodeInit");
+      CheckFlag(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+      CheckFlag(CVodeSetErrHandlerFn(mem_, &SundialsResources::ErrorHandler, &sun_), "CVodeSetErrHandlerFn");
+      CheckFlag(CVodeSStolerances(mem_, settings_.rtol, settings_.atol), "CVodeSStolerances");
+      CheckFlag(CVodeSetMaxNumSteps(mem_, 100000), "CVodeSetMaxNumSteps");
+      if (settings_.max_step > 0) CheckFlag(CVodeSetMaxStep(mem_, settings_.max_step), "CVodeSetMaxStep");
+      if (bdf_) {
+        A_ = SUNDenseMatrix(n_, n_, sun_.context());
+        ls_ = SUNLinSol_Dense(sun_.y(), A_, sun_.context());
+        if (A_ == nullptr || ls_ == nullptr) throw std::runtime_error("CVODE dense linear solver allocation failed");
+        CheckFlag(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
+      } else {
+        nls_ = SUNNonlinSol_FixedPoint(sun_.y(), 0, sun_.context());
+        if (nls_ == nullptr) throw std::runtime_error("SUNNonlinSol_FixedPoint failed");
+        CheckFlag(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
+      }
+      const int ng = problem_->num_guards();
+      if (ng > 0) {
+        CheckFlag(CVodeRootInit(mem_, ng, &CvodeSolver::Roots), "CVodeRootInit");
+        std::vector<int> dirs = problem_->guard_directions();
+        CheckFlag(CVodeSetRootDirection(mem_, dirs.data()), "CVodeSetRootDirection");
+        CheckFlag(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
+      }
+      initialised_ = true;
+    } else {
+      accumulated_ = counters();  // CVodeReInit zeroes CVODE's own counters
+      ++accumulated_.restarts;
+      CheckFlag(CVodeReInit(mem_, t0, sun_.y()), "CVodeReInit");
+    }
+  }
+
+  OdeStepResult Step(double t_stop, double* x) override {
+    CheckFlag(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");
+    double t_reached = t_;
+    const int flag = CVode(mem_, t_stop, sun_.y(), &t_reached, CV_ONE_STEP);
+    sun_.RethrowPending();
+    if (flag < 0) {
+      std::ostringstream msg;
+      msg << name() << " failed at t = " << t_reached << " with " << CVodeGetReturnFlagName(flag) << " (flag "
+          << flag << ")";
+      const std::string detail = sun_.TakeMessage();
+      if (!detail.empty()) msg << ": " << detail;
+      throw std::runtime_error(msg.str());
+    }
+    OdeStepResult result;
+    std::fill(crossings_.begin(), crossings_.end(), 0);
+    if (flag == CV_TSTOP_RETURN) {
+      if (std::abs(t_reached - t_stop) > 1e-12 * std::max(1.0, std::abs(t_stop))) {
+        std::ostringstream msg;
+        msg << name() << " reported reaching the stop time " << t_stop << " at t = " << t_reached;
+        throw std::runtime_error(msg.str());
+      }
+      t_reached = t_stop;
+      result.reached_stop = true;
+    } else if (flag == CV_ROOT_RETURN) {
+      CheckFlag(CVodeGetRootInfo(mem_, raw_roots_.data()), "CVodeGetRootInfo");
+      crossings_ = raw_roots_;
+      result.root_found = true;
+    } else if (t_reached >= t_stop) {
+      t_reached = t_stop;
+      result.reached_stop = true;
+    }
+    t_ = t_reached;
+    std::copy(sun_.y_data(), sun_.y_data() + n_, x);
+    result.t = t_reached;
+    result.crossings = &crossings_;
+    return result;
+  }
+
+  OdeSolverCounters counters() const override {
+    OdeSolverCounters c = accumulated_;
+    if (!initialised_) return c;
+    long nst = 0, nfe = 0, netf = 0, ncfn = 0, nfels = 0, nje = 0;
+    CVodeGetNumSteps(mem_, &nst);
+    CVodeGetNumRhsEvals(mem_, &nfe);
+    CVodeGetNumErrTestFails(mem_, &netf);
+    CVodeGetNumNonlinSolvConvFails(mem_, &ncfn);
+    if (bdf_) {
+      CVodeGetNumLinRhsEvals(mem_, &nfels);
+      CVodeGetNumJacEvals(mem_, &nje);
+    }
+    c.steps += nst;
+    c.rhs_evaluations += nfe + nfels;
+    c.rejected_steps += netf + ncfn;
+    c.jacobian_evaluations += nje;
+    return c;
+  }
+
+ private:
+  static int Rhs(double t, N_Vector y, N_Vector ydot, void* data) {
+    auto* self = static_cast<CvodeSolver*>(data);
+    return self->sun_.Guarded(
+        [&] { self->problem_->Derivatives(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  }
+  static int Roots(double t, N_Vector y, double* g, void* data) {
+    auto* self = static_cast<CvodeSolver*>(data);
+    return self->sun_.Guarded([&] { self->problem_->Guards(t, N_VGetArrayPointer(y), g); });
+  }
+
+  OdeProblem* problem_;
+  OdeSolverSettings settings_;
+  bool bdf_;
+  int n_;
+  SundialsResources sun_;
+  void* mem_ = nullptr;
+  SUNMatrix A_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  SUNNonlinearSolver nls_ = nullptr;
+  bool initialised_ = false;
+  double t_ = 0.0;
+  OdeSolverCounters accumulated_;
+  std::vector<int> crossings_;
+  std::vector<int> raw_roots_;
+};
+
+}  // namespace
+
+std::unique_ptr<OdeSolver> MakeCvodeSolver(OdeProblem* problem, const OdeSolverSettings& settings, bool bdf) {
+  return std::make_unique<CvodeSolver>(problem, settings, bdf);
+}
+
+}  // namespace safedock::internal

@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// Simulator: advances a System's Context in time, with events and witnesses.
+
+#include <functional>
+#include <memory>
+
+#include "safedock/diagrams/simulator_config.h"
+#include "safedock/systems/framework/context.h"
+#include "safedock/systems/framework/system.h"
+
+namespace safedock {
+
+/// Counts of what the Simulator did, accumulated since Initialize().
+struct SimulatorStatistics {
+  long steps = 0;                   ///< accepted integration steps
+  long rejected_steps = 0;          ///< steps the method rejected (error test or convergence)
+  long derivative_evaluations = 0;  ///< calls of the system's CalcTimeDerivatives
+  long jacobian_evaluations = 0;    ///< Jacobian estimates (CVODE BDF)
+  long discrete_updates = 0;        ///< periodic discrete update events handled
+  long unrestricted_updates = 0;    ///< periodic unrestricted update events handled
+  long publishes = 0;               ///< publish events handled (periodic and per step)
+  long witness_triggers = 0;        ///< witness functions whose handler ran
+  long integrator_restarts = 0;     ///< restarts after events
+  /// All events that changed state: updates plus witness triggers.
+  long events() const { return discrete_updates + unrestricted_updates + witness_triggers; }
+};
+
+/// Advances a System through time. Periodic events fire exactly at their times (the
+/// integrator stops there and restarts); witness crossings are located by the
+/// method's root finding and handled there. Failures throw std::runtime_error
+/// naming the system, the time and, for SUNDIALS, the flag. One Simulator per
+/// thread; many may share one System, each with its own Context.
+class Simulator {
+ public:
+  /// Simulates `system` (which must outlive the Simulator) in `context` (a default
+  /// context if null) with `config`.
+  explicit Simulator(const System& system, std::unique_ptr<Context> context = nullptr,
+                     SimulatorConfig config = {});
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+  ~Simulator();
+
+  /// Prepares the integrator at the context's time and publishes the initial state.
+  /// Call again after replacing the context's state to start over.
+  void Initialize();
+  /// Advances to time `t_final` (seconds, not before the current time). Events due at
+  /// the start are handled first; events due exactly at `t_final` wait for the next call.
+  void AdvanceTo(double t_final);
+
+  /// The context being simulated.
+  const Context& get_context() const;
+  /// The context, writable (changes are picked up by the next AdvanceTo()).
+  Context& get_mutable_context();
+  /// Calls `monitor` after Initialize() and after every accepted step.
+  void set_monitor(std::function<void(const Context&)> monitor);
+  /// What happened since Initialize().
+  SimulatorStatistics get_statistics() const;
+  /// The configuration in use.
+  const SimulatorConfig& get_config() const;
+  /// The integration method's name, e.g. "CVODE BDF".
+  std::string get_integrator_name() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace safedock

@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// The umbrella header: the whole public API of safedock.
+
+#include "safedock/common/atomic_file.h"
+#include "safedock/common/csv.h"
+#include "safedock/diagrams/diagram.h"
+#include "safedock/diagrams/diagram_builder.h"
+#include "safedock/diagrams/simulator.h"
+#include "safedock/diagrams/simulator_config.h"
+#include "safedock/systems/framework/abstract_value.h"
+#include "safedock/systems/framework/context.h"
+#include "safedock/systems/framework/event.h"
+#include "safedock/systems/framework/input_port.h"
+#include "safedock/systems/framework/leaf_system.h"
+#include "safedock/systems/framework/output_port.h"
+#include "safedock/systems/framework/system.h"
+#include "safedock/systems/primitives/adder.h"
+#include "safedock/systems/primitives/constant_vector_source.h"
+#include "safedock/systems/primitives/demultiplexer.h"
+#include "safedock/systems/primitives/gain.h"
+#include "safedock/systems/primitives/integrator.h"
+#include "safedock/systems/primitives/multiplexer.h"
+#include "safedock/systems/primitives/multiplier.h"
+#include "safedock/systems/primitives/saturation.h"
+#include "safedock/systems/primitives/vector_log_sink.h"
+#include "safedock/systems/primitives/zero_order_hold.h"

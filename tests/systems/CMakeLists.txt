@@ -1,0 +1,3 @@
+add_subdirectory(framework)
+add_subdirectory(primitives)
+add_subdirectory(satellite)

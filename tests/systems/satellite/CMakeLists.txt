@@ -1,0 +1,1 @@
+# Tests of the satellite plant (issue 3).
