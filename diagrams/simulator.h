@@ -44,8 +44,9 @@ class Simulator {
   /// Prepares the integrator at the context's time and publishes the initial state.
   /// Call again after replacing the context's state to start over.
   void Initialize();
-  /// Advances to time `t_final` (seconds, not before the current time). Events due at
-  /// the start are handled first; events due exactly at `t_final` wait for the next call.
+  /// Advances to time `t_final` (seconds, not before the current time), handling every
+  /// event due in [now, t_final], those at t_final included: afterwards the context
+  /// holds the state just after t_final's events.
   void AdvanceTo(double t_final);
 
   /// The context being simulated.

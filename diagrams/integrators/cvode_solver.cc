@@ -6,7 +6,11 @@
 // - CVodeReInit() resets the statistics counters, so they are accumulated here;
 // - after a restart at a handled root the same root can be reported again; the
 //   Simulator filters it (see simulator.cc).
+// CVODE's own difference-quotient Jacobian allocates an N_Vector header per call;
+// ours (same formula, see Jacobian()) uses CVODE's work vectors and allocates nothing.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -55,6 +59,7 @@ class CvodeSolver final : public OdeSolver {
         ls_ = SUNLinSol_Dense(sun_.y(), A_, sun_.context());
         if (A_ == nullptr || ls_ == nullptr) throw std::runtime_error("CVODE dense linear solver allocation failed");
         CheckFlag(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
+        CheckFlag(CVodeSetJacFn(mem_, &CvodeSolver::Jacobian), "CVodeSetJacFn");
       } else {
         nls_ = SUNNonlinSol_FixedPoint(sun_.y(), 0, sun_.context());
         if (nls_ == nullptr) throw std::runtime_error("SUNNonlinSol_FixedPoint failed");
@@ -137,6 +142,38 @@ class CvodeSolver final : public OdeSolver {
     auto* self = static_cast<CvodeSolver*>(data);
     return self->sun_.Guarded(
         [&] { self->problem_->Derivatives(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  }
+  // Dense difference-quotient Jacobian, column by column, with CVODE's increments:
+  // inc_j = max(sqrt(uround) |y_j|, min_inc / w_j), min_inc = 1000 |h| uround n ||f||_w.
+  static int Jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, void* data, N_Vector tmp1, N_Vector tmp2,
+                      N_Vector tmp3) {
+    auto* self = static_cast<CvodeSolver*>(data);
+    return self->sun_.Guarded([&] {
+      const int n = self->n_;
+      double h = 0.0;
+      CheckFlag(CVodeGetCurrentStep(self->mem_, &h), "CVodeGetCurrentStep");
+      CheckFlag(CVodeGetErrWeights(self->mem_, tmp3), "CVodeGetErrWeights");
+      const double* w = N_VGetArrayPointer(tmp3);
+      const double* f = N_VGetArrayPointer(fy);
+      double* yp = N_VGetArrayPointer(tmp1);
+      double* fp = N_VGetArrayPointer(tmp2);
+      const double* y0 = N_VGetArrayPointer(y);
+      constexpr double uround = std::numeric_limits<double>::epsilon();
+      const double srur = std::sqrt(uround);
+      double fnorm = 0.0;
+      for (int i = 0; i < n; ++i) fnorm += (f[i] * w[i]) * (f[i] * w[i]);
+      fnorm = std::sqrt(fnorm / n);
+      const double min_inc = fnorm != 0.0 ? 1000.0 * std::abs(h) * uround * n * fnorm : 1.0;
+      std::copy(y0, y0 + n, yp);
+      for (int j = 0; j < n; ++j) {
+        const double inc = std::max(srur * std::abs(y0[j]), min_inc / w[j]);
+        yp[j] = y0[j] + inc;
+        self->problem_->Derivatives(t, yp, fp);
+        yp[j] = y0[j];
+        double* column = SUNDenseMatrix_Column(J, j);
+        for (int i = 0; i < n; ++i) column[i] = (fp[i] - f[i]) / inc;
+      }
+    });
   }
   static int Roots(double t, N_Vector y, double* g, void* data) {
     auto* self = static_cast<CvodeSolver*>(data);

@@ -1,1 +1,2 @@
-
+safedock_add_test(leaf_system_test leaf_system_test.cc)
+safedock_add_test(context_test context_test.cc)
