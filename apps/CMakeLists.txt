@@ -1,1 +1,13 @@
-# apps come later
+find_package(CLI11 REQUIRED)
+
+# The command-line program `safedock`. Only main.cc sees CLI11 (slow to compile);
+# each command is a plain function in its own file.
+add_executable(safedock_cli
+  main.cc
+  gnuplot.cc
+  open_loop.cc
+  demo_command.cc
+  high_gain_command.cc)
+set_target_properties(safedock_cli PROPERTIES OUTPUT_NAME safedock RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(safedock_cli PRIVATE safedock::safedock CLI11::CLI11)
+install(TARGETS safedock_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

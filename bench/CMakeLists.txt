@@ -1,1 +1,10 @@
+find_package(benchmark REQUIRED)
 
+# safedock_add_benchmark(<name> <sources>...): a Google Benchmark program.
+function(safedock_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE safedock::safedock benchmark::benchmark_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
+endfunction()
+
+safedock_add_benchmark(simulator_bench simulator_bench.cc)

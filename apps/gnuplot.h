@@ -1,0 +1,17 @@
+#pragma once
+/// @file
+/// RunGnuplot: draws figures by running the gnuplot program.
+
+#include <string>
+
+namespace safedock::apps {
+
+/// Runs gnuplot on `script` (which sets its own terminal and output). Throws
+/// std::runtime_error with gnuplot's messages if it is missing or fails; `what`
+/// names the figure in the message.
+void RunGnuplot(const std::string& script, const std::string& what);
+
+/// Quotes `text` for a gnuplot string literal.
+std::string GnuplotQuote(const std::string& text);
+
+}  // namespace safedock::apps
