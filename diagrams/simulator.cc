@@ -134,6 +134,7 @@ class Simulator::Impl final : public internal::OdeProblem {
     s.rtol = config_.rtol;
     s.atol = config_.atol;
     s.max_step = config_.max_step;
+    s.min_step = config_.min_step;
     s.fixed_step = config_.fixed_step;
     s.witness_tolerance = config_.witness_tolerance;
     if (size() == 0) {
@@ -174,6 +175,14 @@ class Simulator::Impl final : public internal::OdeProblem {
         if (t >= t_final) break;
         double t_stop = t_final;
         for (const TimedEvent& e : timed_) t_stop = std::min(t_stop, e.next_time);
+        if (t_stop - t <= std::max(config_.min_step, 4.0 * std::numeric_limits<double>::epsilon() * std::abs(t))) {
+          // A sliver too short for any method (e.g. a witness just before an event):
+          // step over it with the state held; the error is below |xdot| * min_step.
+          storage().time = t_stop;
+          context_->Invalidate();
+          RestartSolver();
+          continue;
+        }
         const internal::OdeStepResult r = solver_->Step(t_stop, ScratchState());
         storage().time = r.t;
         storage().continuous_state = scratch_state_;
@@ -225,14 +234,17 @@ class Simulator::Impl final : public internal::OdeProblem {
       throw std::invalid_argument("SimulatorConfig: fixed_step and witness_tolerance must be positive and finite");
     }
     if (!(config_.max_step >= 0.0)) throw std::invalid_argument("SimulatorConfig: max_step must be >= 0");
+    if (!(config_.min_step >= 0.0)) throw std::invalid_argument("SimulatorConfig: min_step must be >= 0");
   }
 
-  // Runs `f`, prefixing failures with the simulated system's name.
+  // Runs `f`, adding the simulated system's name to failures of the method itself.
+  // Errors thrown by blocks already name their block and pass unchanged (keeping
+  // their type, e.g. a funnel violation).
   template <class F>
   void Wrap(F&& f) {
     try {
       f();
-    } catch (const std::exception& e) {
+    } catch (const internal::OdeSolverError& e) {
       throw std::runtime_error("simulating '" + system_.GetSystemPathname() + "' with " + solver_->name() + ": " +
                                e.what());
     }

@@ -26,6 +26,9 @@ struct SimulatorConfig {
   double rtol = 1e-6;                ///< relative tolerance (adaptive methods)
   double atol = 1e-8;                ///< absolute tolerance (adaptive methods)
   double max_step = 0.0;             ///< largest step, seconds; 0 = no limit (adaptive methods)
+  /// Smallest step of the adaptive methods, seconds. A method that would need a
+  /// smaller one fails instead (e.g. creeping up to where a block cannot be evaluated).
+  double min_step = 1e-12;
   double fixed_step = 1e-3;          ///< step of RK4, seconds
   double witness_tolerance = 1e-10;  ///< width of RK4's bracket of a witness crossing, seconds
 };

@@ -15,3 +15,4 @@ safedock_object_library(safedock_systems
   primitives/vector_log_sink.cc)
 # Each domain folder adds its own sources.
 add_subdirectory(satellite)
+add_subdirectory(control)

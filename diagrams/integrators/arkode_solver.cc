@@ -3,6 +3,7 @@
 // finding. The same stop-time and statistics quirks as CVODE are handled as there.
 #include <cmath>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include <arkode/arkode_erkstep.h>
@@ -23,20 +24,21 @@ class ArkodeErkSolver final : public OdeSolver {
     if (mem_ != nullptr) ERKStepFree(&mem_);
   }
 
-  std::string name() const override { return "ARKODE ERK (Dormand-Prince 5(4))"; }
+  std::string name() const override { return name_; }
 
   void Reset(double t0, const double* x0) override {
     std::copy(x0, x0 + n_, sun_.y_data());
     t_ = t0;
     if (mem_ == nullptr) {
       mem_ = ERKStepCreate(&ArkodeErkSolver::Rhs, t0, sun_.y(), sun_.context());
-      if (mem_ == nullptr) throw std::runtime_error("ERKStepCreate failed");
+      if (mem_ == nullptr) throw OdeSolverError("ERKStepCreate failed");
       CheckFlag(ERKStepSetUserData(mem_, this), "ERKStepSetUserData");
       CheckFlag(ERKStepSetErrHandlerFn(mem_, &SundialsResources::ErrorHandler, &sun_), "ERKStepSetErrHandlerFn");
       CheckFlag(ERKStepSStolerances(mem_, settings_.rtol, settings_.atol), "ERKStepSStolerances");
       CheckFlag(ERKStepSetTableNum(mem_, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
       CheckFlag(ERKStepSetMaxNumSteps(mem_, 100000), "ERKStepSetMaxNumSteps");
       if (settings_.max_step > 0) CheckFlag(ERKStepSetMaxStep(mem_, settings_.max_step), "ERKStepSetMaxStep");
+      if (settings_.min_step > 0) CheckFlag(ERKStepSetMinStep(mem_, settings_.min_step), "ERKStepSetMinStep");
       const int ng = problem_->num_guards();
       if (ng > 0) {
         CheckFlag(ERKStepRootInit(mem_, ng, &ArkodeErkSolver::Roots), "ERKStepRootInit");
@@ -55,22 +57,14 @@ class ArkodeErkSolver final : public OdeSolver {
     CheckFlag(ERKStepSetStopTime(mem_, t_stop), "ERKStepSetStopTime");
     double t_reached = t_;
     const int flag = ERKStepEvolve(mem_, t_stop, sun_.y(), &t_reached, ARK_ONE_STEP);
-    sun_.RethrowPending();
-    if (flag < 0) {
-      std::ostringstream msg;
-      msg << name() << " failed at t = " << t_reached << " with " << ERKStepGetReturnFlagName(flag) << " (flag "
-          << flag << ")";
-      const std::string detail = sun_.TakeMessage();
-      if (!detail.empty()) msg << ": " << detail;
-      throw std::runtime_error(msg.str());
-    }
+    sun_.AfterCall(flag, &ERKStepGetReturnFlagName, name_, t_reached);
     OdeStepResult result;
     std::fill(crossings_.begin(), crossings_.end(), 0);
     if (flag == ARK_TSTOP_RETURN) {
       if (std::abs(t_reached - t_stop) > 1e-12 * std::max(1.0, std::abs(t_stop))) {
         std::ostringstream msg;
         msg << name() << " reported reaching the stop time " << t_stop << " at t = " << t_reached;
-        throw std::runtime_error(msg.str());
+        throw OdeSolverError(msg.str());
       }
       t_reached = t_stop;
       result.reached_stop = true;
@@ -113,6 +107,7 @@ class ArkodeErkSolver final : public OdeSolver {
     return self->sun_.Guarded([&] { self->problem_->Guards(t, N_VGetArrayPointer(y), g); });
   }
 
+  const std::string name_ = "ARKODE ERK (Dormand-Prince 5(4))";  // built once: no allocation per step
   OdeProblem* problem_;
   OdeSolverSettings settings_;
   int n_;

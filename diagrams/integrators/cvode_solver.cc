@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include <cvode/cvode.h>
@@ -29,10 +30,10 @@ namespace {
 class CvodeSolver final : public OdeSolver {
  public:
   CvodeSolver(OdeProblem* problem, const OdeSolverSettings& settings, bool bdf)
-      : problem_(problem), settings_(settings), bdf_(bdf), n_(problem->size()), sun_(n_),
+      : problem_(problem), name_(bdf ? "CVODE BDF" : "CVODE Adams"), settings_(settings), bdf_(bdf), n_(problem->size()), sun_(n_),
         crossings_(problem->num_guards(), 0), raw_roots_(problem->num_guards(), 0) {
     mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sun_.context());
-    if (mem_ == nullptr) throw std::runtime_error("CVodeCreate failed");
+    if (mem_ == nullptr) throw OdeSolverError("CVodeCreate failed");
   }
 
   ~CvodeSolver() override {
@@ -42,7 +43,7 @@ class CvodeSolver final : public OdeSolver {
     if (A_ != nullptr) SUNMatDestroy(A_);
   }
 
-  std::string name() const override { return bdf_ ? "CVODE BDF" : "CVODE Adams"; }
+  std::string name() const override { return name_; }
 
   void Reset(double t0, const double* x0) override {
     std::copy(x0, x0 + n_, sun_.y_data());
@@ -54,15 +55,16 @@ class CvodeSolver final : public OdeSolver {
       CheckFlag(CVodeSStolerances(mem_, settings_.rtol, settings_.atol), "CVodeSStolerances");
       CheckFlag(CVodeSetMaxNumSteps(mem_, 100000), "CVodeSetMaxNumSteps");
       if (settings_.max_step > 0) CheckFlag(CVodeSetMaxStep(mem_, settings_.max_step), "CVodeSetMaxStep");
+      if (settings_.min_step > 0) CheckFlag(CVodeSetMinStep(mem_, settings_.min_step), "CVodeSetMinStep");
       if (bdf_) {
         A_ = SUNDenseMatrix(n_, n_, sun_.context());
         ls_ = SUNLinSol_Dense(sun_.y(), A_, sun_.context());
-        if (A_ == nullptr || ls_ == nullptr) throw std::runtime_error("CVODE dense linear solver allocation failed");
+        if (A_ == nullptr || ls_ == nullptr) throw OdeSolverError("CVODE dense linear solver allocation failed");
         CheckFlag(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
         CheckFlag(CVodeSetJacFn(mem_, &CvodeSolver::Jacobian), "CVodeSetJacFn");
       } else {
         nls_ = SUNNonlinSol_FixedPoint(sun_.y(), 0, sun_.context());
-        if (nls_ == nullptr) throw std::runtime_error("SUNNonlinSol_FixedPoint failed");
+        if (nls_ == nullptr) throw OdeSolverError("SUNNonlinSol_FixedPoint failed");
         CheckFlag(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
       }
       const int ng = problem_->num_guards();
@@ -84,22 +86,14 @@ class CvodeSolver final : public OdeSolver {
     CheckFlag(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");
     double t_reached = t_;
     const int flag = CVode(mem_, t_stop, sun_.y(), &t_reached, CV_ONE_STEP);
-    sun_.RethrowPending();
-    if (flag < 0) {
-      std::ostringstream msg;
-      msg << name() << " failed at t = " << t_reached << " with " << CVodeGetReturnFlagName(flag) << " (flag "
-          << flag << ")";
-      const std::string detail = sun_.TakeMessage();
-      if (!detail.empty()) msg << ": " << detail;
-      throw std::runtime_error(msg.str());
-    }
+    sun_.AfterCall(flag, &CVodeGetReturnFlagName, name_, t_reached);
     OdeStepResult result;
     std::fill(crossings_.begin(), crossings_.end(), 0);
     if (flag == CV_TSTOP_RETURN) {
       if (std::abs(t_reached - t_stop) > 1e-12 * std::max(1.0, std::abs(t_stop))) {
         std::ostringstream msg;
         msg << name() << " reported reaching the stop time " << t_stop << " at t = " << t_reached;
-        throw std::runtime_error(msg.str());
+        throw OdeSolverError(msg.str());
       }
       t_reached = t_stop;
       result.reached_stop = true;
@@ -181,6 +175,7 @@ class CvodeSolver final : public OdeSolver {
   }
 
   OdeProblem* problem_;
+  const std::string name_;  // built once: no allocation per step
   OdeSolverSettings settings_;
   bool bdf_;
   int n_;

@@ -4,10 +4,18 @@
 /// (SUNDIALS CVODE, SUNDIALS ARKODE, fixed-step RK4). No SUNDIALS type appears here.
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace safedock::internal {
+
+/// A failure of the integration method itself (a SUNDIALS flag, a bad setting). The
+/// Simulator adds the simulated system's name.
+class OdeSolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// The ODE x' = f(t, x) with guard functions g(t, x) whose zero crossings stop the
 /// integration. Implemented by the Simulator over a System and its Context.
@@ -65,6 +73,7 @@ struct OdeSolverSettings {
   double rtol = 1e-6;
   double atol = 1e-8;
   double max_step = 0.0;           ///< seconds; 0 means no limit
+  double min_step = 1e-12;         ///< seconds; adaptive methods fail rather than go below
   double fixed_step = 1e-3;        ///< RK4 step, seconds
   double witness_tolerance = 1e-10;  ///< RK4 root bracket width, seconds
 };

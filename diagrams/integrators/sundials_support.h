@@ -2,11 +2,15 @@
 /// @file
 /// Private helpers shared by the SUNDIALS-based solvers (not installed).
 
+#include <cstdlib>
 #include <exception>
 #include <stdexcept>
 #include <string>
 
 #include <nvector/nvector_serial.h>
+
+#include "safedock/diagrams/integrators/ode_solver.h"
+#include "safedock/systems/framework/recoverable_evaluation_error.h"
 #include <sundials/sundials_context.h>
 
 namespace safedock::internal {
@@ -16,11 +20,11 @@ namespace safedock::internal {
 class SundialsResources {
  public:
   explicit SundialsResources(int n) {
-    if (SUNContext_Create(nullptr, &context_) != 0) throw std::runtime_error("SUNContext_Create failed");
+    if (SUNContext_Create(nullptr, &context_) != 0) throw OdeSolverError("SUNContext_Create failed");
     y_ = N_VNew_Serial(n > 0 ? n : 1, context_);
     if (y_ == nullptr) {
       SUNContext_Free(&context_);
-      throw std::runtime_error("N_VNew_Serial failed");
+      throw OdeSolverError("N_VNew_Serial failed");
     }
   }
   SundialsResources(const SundialsResources&) = delete;
@@ -34,24 +38,54 @@ class SundialsResources {
   N_Vector y() const { return y_; }
   double* y_data() const { return N_VGetArrayPointer(y_); }
 
-  /// Runs `f` and turns an exception into the return code -1 (kept for Rethrow()).
+  /// Runs `f`; a RecoverableEvaluationError becomes SUNDIALS' "recoverable" return
+  /// code 1 (the method retries with a smaller step), any other exception the
+  /// unrecoverable -1. The latest exception is kept for AfterCall().
   template <class F>
   int Guarded(F&& f) noexcept {
     try {
       f();
       return 0;
+    } catch (const RecoverableEvaluationError&) {
+      pending_ = std::current_exception();
+      return 1;
     } catch (...) {
-      if (!pending_) pending_ = std::current_exception();
+      pending_ = std::current_exception();
       return -1;
     }
   }
-  /// Rethrows an exception caught in a callback, if any.
-  void RethrowPending() {
+  /// After a SUNDIALS call that returned `flag`: on success,
+  /// forgets errors the method recovered from; on failure, rethrows the block's
+  /// exception (same type, the method's verdict appended if it was recoverable) or,
+  /// without one, throws OdeSolverError with `method`, `t`, the flag and SUNDIALS'
+  /// message.
+  /// `flag_name(flag)` is SUNDIALS' *GetReturnFlagName, called only on failure (it
+  /// returns a string allocated with malloc, freed here).
+  template <class NameFn>
+  void AfterCall(int flag, NameFn flag_name_of, const std::string& method, double t) {
+    if (flag >= 0) {
+      if (pending_) pending_ = nullptr;
+      if (!last_message_.empty()) last_message_.clear();
+      return;
+    }
+    char* raw_name = flag_name_of(flag);
+    const std::string flag_name = raw_name != nullptr ? raw_name : "unknown flag";
+    std::free(raw_name);
+    const std::string verdict = " (" + method + " gave up with " + flag_name + ", flag " + std::to_string(flag) + ")";
     if (pending_) {
       std::exception_ptr e = pending_;
       pending_ = nullptr;
-      std::rethrow_exception(e);
+      try {
+        std::rethrow_exception(e);
+      } catch (RecoverableEvaluationError& recoverable) {
+        recoverable.AppendContext(verdict);
+        throw;
+      }
     }
+    std::string msg = method + " failed at t = " + std::to_string(t) + " with " + flag_name + " (flag " +
+                      std::to_string(flag) + ")";
+    if (!last_message_.empty()) msg += ": " + TakeMessage();
+    throw OdeSolverError(msg);
   }
   /// SUNDIALS' error handler: keeps the last message for our exception text.
   static void ErrorHandler(int, const char* module, const char* function, char* msg, void* data) {
@@ -73,7 +107,7 @@ class SundialsResources {
 
 /// Throws std::runtime_error if a SUNDIALS set-up call returned a failure flag.
 inline void CheckFlag(int flag, const char* call) {
-  if (flag < 0) throw std::runtime_error(std::string(call) + " failed with flag " + std::to_string(flag));
+  if (flag < 0) throw OdeSolverError(std::string(call) + " failed with flag " + std::to_string(flag));
 }
 
 }  // namespace safedock::internal

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "safedock/systems/framework/recoverable_evaluation_error.h"
+
 namespace safedock {
 
 namespace {
@@ -169,7 +171,7 @@ const Eigen::VectorXd& LeafSystem::EvalCacheSlot(const Context& context, int slo
     std::ostringstream msg;
     msg << "system '" << GetSystemPathname() << "' computed a non-finite value for '" << cache_slots_[slot].name
         << "' (element " << i << " = " << entry.value[i] << ") at t = " << context.get_time();
-    throw std::runtime_error(msg.str());
+    throw RecoverableEvaluationError(msg.str());
   }
   entry.epoch = st.epoch;
   return entry.value;

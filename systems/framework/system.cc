@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "safedock/systems/framework/leaf_system.h"
+#include "safedock/systems/framework/recoverable_evaluation_error.h"
 
 namespace safedock {
 
@@ -134,7 +135,7 @@ void System::CalcTimeDerivatives(const Context& context, Eigen::Ref<Eigen::Vecto
     std::ostringstream msg;
     msg << "system '" << GetSystemPathname() << "' produced a non-finite time derivative (element " << i
         << " = " << derivatives[i] << ") at t = " << context.get_time();
-    throw std::runtime_error(msg.str());
+    throw RecoverableEvaluationError(msg.str());
   }
 }
 

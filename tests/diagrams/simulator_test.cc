@@ -110,7 +110,7 @@ TEST_CASE("An integrator failure names the system, the time and the SUNDIALS fla
     } catch (const std::runtime_error& e) {
       const std::string m = e.what();
       INFO(m);
-      CHECK_THAT(m, Catch::Contains("simulating 'blow_up'"));
+      CHECK_THAT(m, Catch::Contains("blow_up"));
       CHECK_THAT(m, Catch::Contains("t = "));
       // Either the method gives up (a flag) or a derivative overflows first.
       CHECK((m.find("flag") != std::string::npos || m.find("non-finite") != std::string::npos));

@@ -1,0 +1,12 @@
+# Sources of the guarded control loop's blocks (issue 4).
+target_sources(safedock_systems PRIVATE
+  paper_reference.cc
+  trajectory_source.cc
+  funnel_function.cc
+  funnel_violation.cc
+  funnel_controller.cc
+  safety_filter.cc
+  policy.cc
+  zero_policy.cc
+  uniform_random_policy.cc
+  sampled_policy.cc)

@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// FunnelFunction: the funnel's inverse radius phi(t) > 0 and its derivative.
+
+#include <functional>
+
+namespace safedock {
+
+/// A funnel boundary, given by phi(t) > 0 (1/units of the error) with derivative
+/// phi_dot(t): the funnel is {(t, e) : phi(t) |e| < 1}, of radius 1/phi(t) (units of
+/// the error). A copyable value; its member functions are const, thread-safe (a
+/// Custom one if its callables are) and allocate nothing.
+class FunnelFunction {
+ public:
+  /// phi(t) = `phi` for all t: a tube of radius 1/phi. Throws std::invalid_argument
+  /// unless 0 < phi < inf. The seed paper uses phi = 8/pi.
+  static FunnelFunction Constant(double phi);
+  /// A funnel of radius r(t) = (r0 - r_inf) e^{-c t} + r_inf (units of the error,
+  /// t in seconds, c in 1/s), i.e. phi = 1/r: radius r0 at t = 0, shrinking to r_inf.
+  /// Throws std::invalid_argument, naming the parameter and its value, unless
+  /// r0 >= r_inf > 0 and c >= 0 (all finite).
+  static FunnelFunction ExponentiallyShrinking(double r0, double r_inf, double c);
+  /// phi and phi_dot given by callables of t (seconds). Both must be set; phi must
+  /// be positive wherever it is used (FunnelController checks) and phi_dot its
+  /// derivative (not checked). They must be thread-safe to call concurrently.
+  static FunnelFunction Custom(std::function<double(double)> phi, std::function<double(double)> phi_dot);
+
+  /// phi(t), 1/units of the error.
+  double phi(double t) const;
+  /// d phi/dt (t), 1/(units of the error * s).
+  double phi_dot(double t) const;
+  /// The funnel radius 1/phi(t), units of the error.
+  double radius(double t) const { return 1.0 / phi(t); }
+
+ private:
+  enum class Kind { kConstant, kExponential, kCustom };
+  FunnelFunction() = default;
+
+  Kind kind_ = Kind::kConstant;
+  double phi0_ = 1.0;                           // kConstant
+  double r0_ = 1.0, r_inf_ = 1.0, c_ = 0.0;     // kExponential
+  std::function<double(double)> phi_fn_, phi_dot_fn_;  // kCustom
+};
+
+}  // namespace safedock

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// FunnelViolation: the exception thrown when a funnel controller's error leaves
+/// its funnel.
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "safedock/systems/framework/recoverable_evaluation_error.h"
+
+namespace safedock {
+
+/// Thrown by FunnelController when |e1| >= 1 or |e2| >= 1, i.e. the tracking error
+/// left the funnel. what() reads e.g. "funnel controller 'loop/funnel_controller'
+/// left the funnel at t = 12.3: |e2| = 1.0000 >= 1". Copying never throws. Thrown
+/// from an integrator's trial step it is recoverable (the step is retried shorter,
+/// so the witness can locate the exact exit); thrown by the witness it ends the run.
+class FunnelViolation : public RecoverableEvaluationError {
+ public:
+  /// A violation by the controller at `system_path` at `time` (seconds) of the
+  /// transformed error `which` ("e1" or "e2"; anything else throws
+  /// std::invalid_argument) whose norm is `value` (dimensionless).
+  FunnelViolation(const std::string& system_path, double time, std::string_view which, double value);
+
+  /// Simulation time of the violation, seconds.
+  double time() const noexcept { return time_; }
+  /// Which transformed error left the funnel: "e1" or "e2".
+  std::string_view which() const noexcept { return which_; }
+  /// Its Euclidean norm |e1| or |e2| (dimensionless; >= 1 up to root-finding
+  /// tolerance when reported by a witness).
+  double value() const noexcept { return value_; }
+
+ private:
+  double time_;
+  const char* which_;  // a string literal: keeps copying nothrow
+  double value_;
+};
+
+}  // namespace safedock
