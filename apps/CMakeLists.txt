@@ -7,7 +7,8 @@ add_executable(safedock_cli
   gnuplot.cc
   open_loop.cc
   demo_command.cc
-  high_gain_command.cc)
+  high_gain_command.cc
+  simulate_command.cc)
 set_target_properties(safedock_cli PROPERTIES OUTPUT_NAME safedock RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(safedock_cli PRIVATE safedock::safedock CLI11::CLI11)
 install(TARGETS safedock_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,3 +8,4 @@ function(safedock_add_benchmark name)
 endfunction()
 
 safedock_add_benchmark(simulator_bench simulator_bench.cc)
+safedock_add_benchmark(satellite_dynamics_bench satellite_dynamics_bench.cc)

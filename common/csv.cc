@@ -85,8 +85,9 @@ NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string
 
 std::string FormatDouble(double value) {
   char buf[32];
-  const int n = std::snprintf(buf, sizeof(buf), "%.17g", value);
-  return std::string(buf, n);
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), value);  // shortest exact form
+  if (ec != std::errc()) throw std::logic_error("FormatDouble: to_chars failed");
+  return std::string(buf, end);
 }
 
 }  // namespace safedock

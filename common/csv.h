@@ -21,7 +21,7 @@ struct NumericCsv {
 /// or infinity. If `expected_header` is not empty, the header must equal it.
 NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header = {});
 
-/// Formats `value` with 17 significant digits (exact round trip through text).
+/// Formats `value` in the shortest form that reads back exactly (std::to_chars).
 std::string FormatDouble(double value);
 
 }  // namespace safedock

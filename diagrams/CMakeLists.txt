@@ -5,3 +5,4 @@ safedock_object_library(safedock_diagrams
   integrators/cvode_solver.cc
   integrators/arkode_solver.cc
   integrators/rk4_solver.cc)
+add_subdirectory(docking)

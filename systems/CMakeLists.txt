@@ -12,7 +12,8 @@ safedock_object_library(safedock_systems
   primitives/demultiplexer.cc
   primitives/integrator.cc
   primitives/zero_order_hold.cc
-  primitives/vector_log_sink.cc)
+  primitives/vector_log_sink.cc
+  primitives/running_maximum_sink.cc)
 # Each domain folder adds its own sources.
 add_subdirectory(satellite)
 add_subdirectory(control)

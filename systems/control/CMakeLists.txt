@@ -9,4 +9,6 @@ target_sources(safedock_systems PRIVATE
   policy.cc
   zero_policy.cc
   uniform_random_policy.cc
-  sampled_policy.cc)
+  sampled_policy.cc
+  dwell_time_activation.cc
+  funnel_monitor.cc)

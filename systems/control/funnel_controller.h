@@ -29,8 +29,8 @@ namespace safedock {
 /// "funnel_e2" (guard 1 - |e2|, and -1 where |e1| >= 1), both kPositiveToNegative,
 /// locate the exit time and throw FunnelViolation there; computing the outputs at a
 /// point outside the funnel (e.g. at an integrator's trial step) throws
-/// FunnelViolation too. A Simulator rethrows either as std::runtime_error carrying
-/// the FunnelViolation's message.
+/// FunnelViolation too (recoverable: an adaptive integrator retries the step
+/// shorter). The Simulator lets it through unchanged, type included.
 class FunnelController final : public LeafSystem {
  public:
   /// A controller for outputs of size `m` >= 1 with funnel `phi`.

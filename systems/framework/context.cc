@@ -89,15 +89,8 @@ bool Context::has_fixed_input(int index) const {
   return index >= 0 && index < static_cast<int>(fixed_inputs_.size()) && fixed_inputs_[index].has_value();
 }
 
-const Context& Context::get_subcontext(int i) const {
-  if (i < 0 || i >= num_subcontexts()) {
-    throw std::out_of_range(Where(*this) + ": no subcontext " + std::to_string(i));
-  }
-  return *children_[i];
-}
-
-Context& Context::get_mutable_subcontext(int i) {
-  return const_cast<Context&>(static_cast<const Context*>(this)->get_subcontext(i));
+void Context::ThrowNoSubcontext(int i) const {
+  throw std::out_of_range(Where(*this) + ": no subcontext " + std::to_string(i));
 }
 
 void Context::BindStorage(internal::ContextStorage* storage) {

@@ -127,9 +127,15 @@ class Context {
   /// Number of subcontexts (the subsystems of a Diagram; 0 for a leaf).
   int num_subcontexts() const { return static_cast<int>(children_.size()); }
   /// Subcontext `i` (the i-th subsystem's context, in the Diagram's order).
-  const Context& get_subcontext(int i) const;
+  const Context& get_subcontext(int i) const {
+    if (i < 0 || i >= num_subcontexts()) ThrowNoSubcontext(i);
+    return *children_[i];
+  }
   /// Subcontext `i`, writable.
-  Context& get_mutable_subcontext(int i);
+  Context& get_mutable_subcontext(int i) {
+    if (i < 0 || i >= num_subcontexts()) ThrowNoSubcontext(i);
+    return *children_[i];
+  }
   /// The parent (Diagram) context, or nullptr for the root.
   const Context* get_parent() const { return parent_; }
 
@@ -152,6 +158,7 @@ class Context {
 
   explicit Context(const System* system) : system_(system) {}
 
+  [[noreturn]] void ThrowNoSubcontext(int i) const;
   AbstractValue& abstract_state_at(int index);
   const AbstractValue& abstract_state_at(int index) const;
   AbstractValue& scratch_at(int index) const;

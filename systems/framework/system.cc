@@ -179,11 +179,9 @@ void System::AppendLeafContexts(Context* context, std::vector<Context*>* leaf_co
   for (auto& child : context->children_) AppendLeafContexts(child.get(), leaf_contexts);
 }
 
-void System::ValidateContext(const Context& context) const {
-  if (context.system_ != this) {
-    throw std::logic_error("a context of system '" + context.get_system().GetSystemPathname() +
-                           "' was passed to system '" + GetSystemPathname() + "'");
-  }
+void System::ThrowWrongContext(const Context& context) const {
+  throw std::logic_error("a context of system '" + context.get_system().GetSystemPathname() +
+                         "' was passed to system '" + GetSystemPathname() + "'");
 }
 
 const Eigen::VectorXd& System::DoEvalSubsystemInput(const Context&, int, int) const {

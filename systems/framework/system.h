@@ -86,7 +86,9 @@ class System {
   static void AppendLeafContexts(Context* context, std::vector<Context*>* leaf_contexts);
 
   /// Throws std::logic_error unless `context` belongs to this system.
-  void ValidateContext(const Context& context) const;
+  void ValidateContext(const Context& context) const {
+    if (context.system_ != this) ThrowWrongContext(context);
+  }
 
  protected:
   /// Counts the storage a context tree needs while it is allocated.
@@ -125,6 +127,7 @@ class System {
   static Context* NewContext(const System* system) { return new Context(system); }
   static void AdoptSubcontext(Context* parent, std::unique_ptr<Context> child, int index);
   static internal::ContextStorage& storage(const Context& c) { return *c.storage_; }
+  [[noreturn]] void ThrowWrongContext(const Context& context) const;
 
   /// Forwarders that let a Diagram call its subsystems' protected hooks.
   static std::unique_ptr<Context> AllocateContextOf(const System& s, ContextSizes* sizes) {

@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// DockingScenario: everything one run of the guarded docking loop depends on.
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "safedock/diagrams/simulator_config.h"
+
+namespace safedock {
+
+/// The funnel's shape: 1/phi(t) is the funnel radius (the bound on |e(t)|).
+struct FunnelSpec {
+  enum class Kind { kConstant, kExponential };
+  Kind kind = Kind::kConstant;
+  double phi = 8.0 / 3.14159265358979323846;  ///< kConstant: phi [1/rad] (the seed: 8/pi)
+  double r0 = 0.5;                            ///< kExponential: radius at t = 0
+  double r_inf = 0.1;                         ///< kExponential: radius as t -> inf (> 0)
+  double c = 0.1;                             ///< kExponential: decay rate [1/s]
+};
+
+/// One run of the docking loop: plant, reference, funnel controller, dwell-time
+/// activation, safety filter and sampled policy. The defaults are the seed paper's.
+struct DockingScenario {
+  bool funnel_enabled = true;      ///< false: pure RL, u = u_RL
+  FunnelSpec funnel;               ///< funnel function phi
+  double lambda = 0.8;             ///< activation threshold on |e2|, in (0, 1)
+  double dwell_time = 1.0;         ///< t_d [s], > 0
+  double policy_period = 1.0;      ///< Delta h [s], > 0
+  double horizon = 60.0;           ///< episode length T [s], > 0
+  Eigen::Matrix<double, 9, 1> action_lower;  ///< per-input lower bound of u_RL
+  Eigen::Matrix<double, 9, 1> action_upper;  ///< per-input upper bound of u_RL
+  std::string reference = "paper";  ///< "paper" (the seed's), or a planned reference file
+  Eigen::Matrix<double, 18, 1> initial_state = Eigen::Matrix<double, 18, 1>::Zero();  ///< (q, qdot)
+  SimulatorConfig integrator;      ///< method and tolerances
+  double log_period = 0.1;         ///< trajectory CSV sample period [s], > 0
+
+  /// The seed's scenario (the default-constructed one).
+  DockingScenario();
+};
+
+/// Reads a scenario from YAML text; keys left out keep their defaults. Throws
+/// std::invalid_argument naming the key and line for unknown keys, wrong types and
+/// out-of-range values, and for an initial state that breaks the funnel theorem's
+/// precondition (|e1(0)| < 1, |e2(0)| < 1) with that reason. `source` names the
+/// text in messages (a file name).
+DockingScenario ParseDockingScenario(const std::string& yaml, const std::string& source = "<scenario>");
+/// Reads a scenario file (as ParseDockingScenario).
+DockingScenario LoadDockingScenario(const std::string& path);
+/// The scenario as commented YAML that ParseDockingScenario reads back identically.
+std::string DockingScenarioToYaml(const DockingScenario& scenario);
+/// Throws std::invalid_argument if any value is out of range (as the parser does).
+void ValidateDockingScenario(const DockingScenario& scenario);
+
+}  // namespace safedock

@@ -1,0 +1,368 @@
+#include "safedock/diagrams/docking/docking_scenario.h"
+
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "safedock/systems/control/sampled_policy.h"
+
+namespace safedock {
+namespace {
+
+using Catch::Contains;
+
+// Field-by-field equality of two scenarios (exact: the YAML must round-trip bits).
+void CheckEqual(const DockingScenario& a, const DockingScenario& b) {
+  CHECK(a.funnel_enabled == b.funnel_enabled);
+  CHECK(a.funnel.kind == b.funnel.kind);
+  CHECK(a.funnel.phi == b.funnel.phi);
+  CHECK(a.funnel.r0 == b.funnel.r0);
+  CHECK(a.funnel.r_inf == b.funnel.r_inf);
+  CHECK(a.funnel.c == b.funnel.c);
+  CHECK(a.lambda == b.lambda);
+  CHECK(a.dwell_time == b.dwell_time);
+  CHECK(a.policy_period == b.policy_period);
+  CHECK(a.horizon == b.horizon);
+  CHECK(a.action_lower == b.action_lower);
+  CHECK(a.action_upper == b.action_upper);
+  CHECK(a.reference == b.reference);
+  CHECK(a.initial_state == b.initial_state);
+  CHECK(a.integrator.integrator == b.integrator.integrator);
+  CHECK(a.integrator.rtol == b.integrator.rtol);
+  CHECK(a.integrator.atol == b.integrator.atol);
+  CHECK(a.integrator.max_step == b.integrator.max_step);
+  CHECK(a.integrator.min_step == b.integrator.min_step);
+  CHECK(a.integrator.fixed_step == b.integrator.fixed_step);
+  CHECK(a.integrator.witness_tolerance == b.integrator.witness_tolerance);
+  CHECK(a.log_period == b.log_period);
+}
+
+// The message of ParseDockingScenario(yaml, "scenario.yaml"), or "" if it succeeds.
+std::string ParseError(const std::string& yaml) {
+  try {
+    ParseDockingScenario(yaml, "scenario.yaml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Parsing `yaml` fails on `line` with a message containing `key` and `what`.
+void CheckError(const std::string& yaml, int line, const std::string& key, const std::string& what = "") {
+  const std::string message = ParseError(yaml);
+  INFO("YAML:\n" << yaml << "message: " << message);
+  CHECK_THAT(message, Catch::StartsWith("scenario.yaml:" + std::to_string(line) + ": "));
+  CHECK_THAT(message, Contains(key));
+  CHECK_THAT(message, Contains(what));
+}
+
+// A scenario unlike the default in every field, with awkward doubles.
+DockingScenario OddScenario() {
+  DockingScenario s;
+  s.funnel_enabled = false;
+  s.funnel.kind = FunnelSpec::Kind::kExponential;
+  s.funnel.phi = 1.0 / 3.0;
+  s.funnel.r0 = 0.1 + 0.2;
+  s.funnel.r_inf = 1e-3 / 7.0;
+  s.funnel.c = 0.0;
+  s.lambda = std::nextafter(0.8, 1.0);
+  s.dwell_time = 2.0 / 3.0;
+  s.policy_period = 0.25;
+  s.horizon = 123.456789012345678;
+  for (int i = 0; i < 9; ++i) {
+    s.action_lower[i] = -1.0 / (i + 3.0);
+    s.action_upper[i] = std::sqrt(i + 2.0) * 1e10;
+  }
+  s.reference = "plans/ref #1: \"a\\b\"\t.csv";
+  for (int i = 0; i < 18; ++i) s.initial_state[i] = 1e-3 * std::sin(i + 1.0);
+  s.initial_state[16] += std::numbers::pi / 40;  // psi1_dot follows the reference
+  s.integrator.integrator = IntegratorScheme::kRk4;
+  s.integrator.rtol = 1.0 / 9e7;
+  s.integrator.atol = 5e-300;
+  s.integrator.max_step = 0.0;
+  s.integrator.min_step = 0.0;
+  s.integrator.fixed_step = 1e-4 / 3.0;
+  s.integrator.witness_tolerance = 1e-14;
+  s.log_period = 0.01;
+  return s;
+}
+
+TEST_CASE("The default scenario is the seed paper's") {
+  const DockingScenario s;
+  CHECK(s.funnel_enabled);
+  CHECK(s.funnel.kind == FunnelSpec::Kind::kConstant);
+  CHECK(s.funnel.phi == 8.0 / std::numbers::pi);
+  CHECK(s.lambda == 0.8);
+  CHECK(s.dwell_time == 1.0);
+  CHECK(s.policy_period == 1.0);
+  CHECK(s.horizon == 60.0);
+  const auto [lower, upper] = SampledPolicy::SeedActionBounds();
+  CHECK(Eigen::VectorXd(s.action_lower) == lower);
+  CHECK(Eigen::VectorXd(s.action_upper) == upper);
+  CHECK(s.action_upper[0] == 0.75);
+  CHECK(s.action_upper[5] == 0.75);
+  CHECK(s.action_lower[6] == -0.15);
+  CHECK(s.action_lower[8] == -0.15);
+  CHECK(s.reference == "paper");
+  CHECK(s.initial_state.isZero(0.0));
+  CHECK(s.integrator.integrator == IntegratorScheme::kCvodeBdf);
+  CHECK(s.integrator.rtol == 1e-6);
+  CHECK(s.integrator.atol == 1e-8);
+  CHECK(s.integrator.max_step == 0.05);
+  const SimulatorConfig config;
+  CHECK(s.integrator.min_step == config.min_step);
+  CHECK(s.integrator.fixed_step == config.fixed_step);
+  CHECK(s.integrator.witness_tolerance == config.witness_tolerance);
+  CHECK(s.log_period == 0.1);
+  CHECK_NOTHROW(ValidateDockingScenario(s));
+}
+
+TEST_CASE("Empty or comment-only YAML gives the default scenario") {
+  CheckEqual(ParseDockingScenario(""), DockingScenario());
+  CheckEqual(ParseDockingScenario("# nothing here\n"), DockingScenario());
+  CheckEqual(ParseDockingScenario("funnel:\nintegrator:\n"), DockingScenario());
+}
+
+TEST_CASE("DockingScenarioToYaml reads back identically") {
+  SECTION("the default") {
+    const std::string yaml = DockingScenarioToYaml(DockingScenario());
+    INFO(yaml);
+    CHECK_THAT(yaml, Contains("value: 2.5464790894703255"));
+    CHECK_THAT(yaml, Contains("lambda: 0.8  #"));
+    CHECK_THAT(yaml, Contains("horizon: 60.0  #"));
+    CHECK_THAT(yaml, Contains("rtol: 1.0e-06  #"));
+    CHECK_THAT(yaml, Contains("scheme: cvode-bdf  #"));
+    CheckEqual(ParseDockingScenario(yaml), DockingScenario());
+  }
+  SECTION("every field changed") {
+    const DockingScenario s = OddScenario();
+    REQUIRE_NOTHROW(ValidateDockingScenario(s));
+    const std::string yaml = DockingScenarioToYaml(s);
+    INFO(yaml);
+    CheckEqual(ParseDockingScenario(yaml), s);
+  }
+  SECTION("every scheme and funnel type") {
+    for (auto scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams, IntegratorScheme::kArkodeErk,
+                        IntegratorScheme::kRk4}) {
+      for (auto kind : {FunnelSpec::Kind::kConstant, FunnelSpec::Kind::kExponential}) {
+        DockingScenario s;
+        s.integrator.integrator = scheme;
+        s.funnel.kind = kind;
+        CheckEqual(ParseDockingScenario(DockingScenarioToYaml(s)), s);
+      }
+    }
+  }
+  SECTION("every key has a comment") {
+    std::istringstream lines(DockingScenarioToYaml(OddScenario()));
+    int keys = 0;
+    for (std::string line; std::getline(lines, line);) {
+      INFO(line);
+      const auto first = line.find_first_not_of(' ');
+      REQUIRE(first != std::string::npos);
+      if (line[first] == '#') continue;
+      ++keys;
+      CHECK(line.find(":") < line.find("  # "));
+      CHECK(line.find("  # ") != std::string::npos);
+    }
+    CHECK(keys == 27);
+  }
+}
+
+TEST_CASE("A partial YAML overrides only the keys it names") {
+  const DockingScenario s = ParseDockingScenario(
+      "activation:\n"
+      "  lambda: 0.5\n"
+      "integrator: {scheme: rk4, fixed_step: 2e-3}\n"
+      "funnel:\n"
+      "  phi: {type: exponential, r0: 0.6}\n"
+      "reference: plans/approach.csv\n");
+  DockingScenario expected;
+  expected.lambda = 0.5;
+  expected.integrator.integrator = IntegratorScheme::kRk4;
+  expected.integrator.fixed_step = 2e-3;
+  expected.funnel.kind = FunnelSpec::Kind::kExponential;
+  expected.funnel.r0 = 0.6;
+  expected.reference = "plans/approach.csv";
+  CheckEqual(s, expected);
+
+  const DockingScenario t = ParseDockingScenario(
+      "initial_state:\n"
+      "  [0.01, 0, 0, 0, 0, 0, 0.1, -0.1, 0.05, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n"
+      "horizon: +20\n"
+      "log_period: .5\n"
+      "funnel: {enabled: false}\n");
+  DockingScenario expected_t;
+  expected_t.initial_state[0] = 0.01;
+  expected_t.initial_state[6] = 0.1;
+  expected_t.initial_state[7] = -0.1;
+  expected_t.initial_state[8] = 0.05;
+  expected_t.horizon = 20.0;
+  expected_t.log_period = 0.5;
+  expected_t.funnel_enabled = false;
+  CheckEqual(t, expected_t);
+}
+
+TEST_CASE("Unknown and duplicate keys are reported with their path and line") {
+  CheckError("horizon: 60\nhorizn: 5\n", 2, "unknown key 'horizn'",
+             "expected one of funnel, activation, policy, horizon, reference, initial_state, integrator, log_period");
+  CheckError("funnel:\n  enabled: true\n  phy: 3\n", 3, "unknown key 'funnel.phy'", "expected one of enabled, phi");
+  CheckError("funnel:\n  phi:\n    type: constant\n    vale: 3\n", 4, "unknown key 'funnel.phi.vale'",
+             "expected one of type, value, r0, r_inf, c");
+  CheckError("integrator: {scheme: rk4, step: 0.1}\n", 1, "unknown key 'integrator.step'");
+  CheckError("activation:\n  lambda: 0.5\n  lambda: 0.6\n", 3, "duplicate key 'activation.lambda'", "line 2");
+}
+
+TEST_CASE("Wrong types are reported with their path, value and line") {
+  CheckError("horizon: 60\npolicy:\n  action_lower: [-1, -1, -1, -1, -1, -1, -1, -1, -1]\n\n  period: abc\n", 5,
+             "policy.period = 'abc' is not a number");
+  CheckError("funnel:\n  enabled: maybe\n", 2, "funnel.enabled = 'maybe' is not a boolean");
+  CheckError("activation: 3\n", 1, "activation is a scalar ('3'), expected a map with keys lambda, dwell_time");
+  CheckError("horizon: 1e400\n", 1, "horizon = '1e400' is beyond the range of a double");
+  CheckError("horizon: 60 s\n", 1, "horizon = '60 s' is not a number");
+  CheckError("horizon: [1, 2]\n", 1, "horizon is a sequence, expected a number");
+  CheckError("log_period: 0.1\nhorizon:\n", 2, "horizon has no value, expected a number");
+  CheckError("initial_state: 0\n", 1, "initial_state is a scalar ('0'), expected a sequence of 18 numbers");
+  CheckError("reference: [a, b]\n", 1, "reference is a sequence, expected a string");
+  CheckError("funnel:\n  phi: {type: linear}\n", 2, "funnel.phi.type = 'linear' is not a valid type",
+             "expected constant or exponential");
+  CheckError("- 1\n- 2\n", 1, "the scenario is a sequence, expected a map");
+  std::string block = "initial_state:\n  - 0\n  - 0\n  - x\n";
+  for (int i = 3; i < 18; ++i) block += "  - 0\n";
+  CheckError(block, 4, "initial_state[2] = 'x' is not a number");
+}
+
+TEST_CASE("Out-of-range values are reported with their path, value, range and line") {
+  CheckError("horizon: 60\n\n\n\n\nactivation:\n  lambda: 1.5\n", 7, "activation.lambda = 1.5 is out of range",
+             "expected 0 < lambda < 1");
+  CheckError("activation: {lambda: 0}\n", 1, "activation.lambda = 0 is out of range");
+  CheckError("activation:\n  dwell_time: 0\n", 2, "activation.dwell_time = 0 is out of range",
+             "expected 0 < dwell_time < inf");
+  CheckError("funnel:\n  phi:\n    value: -1\n", 3, "funnel.phi.value = -1 is out of range");
+  CheckError("funnel:\n  phi:\n    type: exponential\n    r0: 0.05\n", 4, "funnel.phi.r0 = 0.05 is out of range",
+             "expected r_inf (0.1) <= r0");
+  CheckError("funnel:\n  phi:\n    type: exponential\n    r_inf: 0\n", 4, "funnel.phi.r_inf = 0 is out of range");
+  CheckError("funnel:\n  phi:\n    type: exponential\n    c: -0.1\n", 4, "funnel.phi.c = -0.1 is out of range",
+             "expected 0 <= c < inf");
+  CheckError("policy:\n  period: 0\n", 2, "policy.period = 0 is out of range");
+  CheckError("policy:\n  period: .inf\n", 2, "policy.period = inf is out of range");
+  CheckError("horizon: -5\n", 1, "horizon = -5 is out of range");
+  CheckError(
+      "policy:\n  action_lower: [-1, -1, 0.5, -1, -1, -1, -1, -1, -1]\n  action_upper: [1, 1, 0.1, 1, 1, 1, 1, 1, 1]\n",
+      2, "policy.action_lower[2] = 0.5 is above policy.action_upper[2] = 0.1");
+  CheckError("policy:\n  action_upper: [1, 1, 1, 1, 1, 1, 1, 1, -1]\n", 2, "policy.action_lower[8] = -0.15 is above");
+  CheckError("reference: ''\n", 1, "reference is empty");
+  CheckError("initial_state: [0, 0, 0, .nan, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n", 1,
+             "initial_state[3] = nan is not finite");
+  CheckError("integrator:\n  rtol: 0\n", 2, "integrator.rtol = 0 is out of range");
+  CheckError("integrator:\n  atol: -1e-8\n", 2, "integrator.atol = -1e-08 is out of range");
+  CheckError("integrator:\n  max_step: -1\n", 2, "integrator.max_step = -1 is out of range", "0 <= max_step");
+  CheckError("integrator:\n  min_step: -1\n", 2, "integrator.min_step = -1 is out of range", "0 <= min_step");
+  CheckError("integrator:\n  min_step: 0.1\n", 2, "integrator.min_step = 0.1 is out of range", "max_step (0.05)");
+  CheckError("integrator:\n  fixed_step: 0\n", 2, "integrator.fixed_step = 0 is out of range");
+  CheckError("integrator:\n  witness_tolerance: 0\n", 2, "integrator.witness_tolerance = 0 is out of range");
+  CheckError("log_period: 0\n", 1, "log_period = 0 is out of range");
+}
+
+TEST_CASE("Arrays of the wrong length are reported with their entry count") {
+  CheckError("horizon: 1\ninitial_state: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n", 2,
+             "initial_state has 17 entries, expected 18");
+  CheckError("policy:\n  action_lower: [-1, -1, -1, -1, -1, -1, -1, -1]\n", 2,
+             "policy.action_lower has 8 entries, expected 9");
+  CheckError("policy:\n  action_upper:\n    - 1\n    - 1\n", 2, "policy.action_upper has 2 entries, expected 9");
+}
+
+TEST_CASE("Malformed YAML is reported with its line") {
+  CheckError("horizon: 60\nactivation: {lambda: 0.8\nlog_period: 0.1\n", 3, "malformed YAML");
+  CheckError("funnel:\n  enabled: true\n   phi: 3\n", 3, "malformed YAML");
+  CheckError("horizon: 1\n---\nhorizon: 2\n", 3, "2 YAML documents, expected one");
+}
+
+TEST_CASE("A bad integrator scheme lists the valid ones") {
+  CheckError("integrator:\n  rtol: 1e-6\n  scheme: euler\n", 3, "integrator.scheme = 'euler' is not a valid scheme",
+             "cvode-bdf, cvode-adams, arkode-erk, rk4");
+}
+
+TEST_CASE("An initial state outside the funnel breaks the theorem's precondition") {
+  const std::string arm_error =
+      "initial_state: [0, 0, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n";  // theta1(0) = 0.5 rad
+  SECTION("|e1(0)| = 8/pi * 0.5") {
+    CheckError("horizon: 60\n" + arm_error, 2, "initial_state breaks the funnel precondition: |e1(0)| = 1.27",
+               "(needs < 1)");
+  }
+  SECTION("also with the funnel off") {
+    CheckError("funnel: {enabled: false}\n" + arm_error, 2, "initial_state breaks the funnel precondition");
+  }
+  SECTION("|e2(0)| from the initial velocity") {
+    // e1 = 0, e2 = phi * e_dot = 8/pi * 0.45.
+    CheckError("initial_state: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.45, 0, 0, 0, 0.07853981633974483, 0]\n", 1,
+               "|e2(0)| = 1.14", "(needs < 1)");
+  }
+  SECTION("a narrow funnel and the default state: the reference's psi1 speed pi/40") {
+    // phi(0) = 1/r0 = 20: e2 = 20 * pi/40 = 1.57. No initial_state in the file: the funnel's line.
+    CheckError("horizon: 60\nfunnel:\n  phi: {type: exponential, r0: 0.05, r_inf: 0.01}\n", 3, "|e2(0)| = 1.57");
+  }
+  SECTION("inside the funnel") {
+    CHECK_NOTHROW(ParseDockingScenario("initial_state: [0, 0, 0, 0, 0, 0, 0.1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n"));
+  }
+  SECTION("a planned reference is checked elsewhere") {
+    const DockingScenario s = ParseDockingScenario("reference: plans/ref.csv\n" + arm_error);
+    CHECK(s.reference == "plans/ref.csv");
+    CHECK(s.initial_state[6] == 0.5);
+  }
+}
+
+TEST_CASE("ValidateDockingScenario checks a programmatic scenario") {
+  DockingScenario s;
+  CHECK_NOTHROW(ValidateDockingScenario(s));
+  s.lambda = 1.5;
+  CHECK_THROWS_AS(ValidateDockingScenario(s), std::invalid_argument);
+  CHECK_THROWS_WITH(ValidateDockingScenario(s),
+                    "DockingScenario: activation.lambda = 1.5 is out of range, expected 0 < lambda < 1");
+  s = DockingScenario();
+  s.action_lower[4] = 1.0;
+  CHECK_THROWS_WITH(ValidateDockingScenario(s), Contains("policy.action_lower[4] = 1 is above"));
+  s = DockingScenario();
+  s.initial_state[6] = 0.5;
+  CHECK_THROWS_WITH(ValidateDockingScenario(s), Contains("|e1(0)| = 1.27"));
+  s = DockingScenario();
+  s.integrator.integrator = static_cast<IntegratorScheme>(42);
+  CHECK_THROWS_WITH(ValidateDockingScenario(s), Contains("integrator.scheme = 42 is not a valid scheme"));
+  s = DockingScenario();
+  s.funnel.kind = FunnelSpec::Kind::kExponential;
+  s.funnel.r_inf = std::nan("");
+  CHECK_THROWS_WITH(ValidateDockingScenario(s), Contains("funnel.phi.r_inf = nan is out of range"));
+}
+
+TEST_CASE("LoadDockingScenario reads a file and names it in messages") {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("docking_scenario_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "scenario.yaml";
+
+  SECTION("a missing file") {
+    const std::string missing = (dir / "no_such_scenario.yaml").string();
+    CHECK_THROWS_AS(LoadDockingScenario(missing), std::invalid_argument);
+    CHECK_THROWS_WITH(LoadDockingScenario(missing), Contains(missing));
+    CHECK_THROWS_WITH(LoadDockingScenario(dir.string()), Contains(dir.string()));
+  }
+  SECTION("a written scenario") {
+    const DockingScenario s = OddScenario();
+    std::ofstream(file) << DockingScenarioToYaml(s);
+    CheckEqual(LoadDockingScenario(file.string()), s);
+  }
+  SECTION("an error names the file and line") {
+    std::ofstream(file) << "horizon: 60\nactivation:\n  lambda: 2\n";
+    CHECK_THROWS_WITH(LoadDockingScenario(file.string()), Catch::StartsWith(file.string() + ":3: activation.lambda"));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace safedock
