@@ -3,6 +3,7 @@
 #include "safedock/systems/control/dwell_time_activation.h"
 
 #include <cmath>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -27,13 +28,24 @@ struct SignalSource final : LeafSystem {
 
 constexpr double kLambda = 0.8, kDwell = 1.0;
 
-double BruteForceAlpha(double t) {
-  double best = 0.0;
-  const double start = std::max(0.0, t - kDwell);
-  const int n = 20000;
-  for (int i = 0; i <= n; ++i) best = std::max(best, Signal(start + (t - start) * i / n));
-  return std::max(0.0, best - kLambda);
-}
+// The definition evaluated by brute force: the signal on a 1e-4 s grid, the window
+// maximum by scanning the grid points inside [max(0, t - t_d), t] plus both ends.
+class BruteForce {
+ public:
+  explicit BruteForce(double horizon) : step_(1e-4) {
+    for (int i = 0; i * step_ <= horizon + kDwell; ++i) grid_.push_back(Signal(i * step_));
+  }
+  double Alpha(double t) const {
+    const double start = std::max(0.0, t - kDwell);
+    double best = std::max(Signal(start), Signal(t));
+    for (int i = static_cast<int>(std::ceil(start / step_)); i * step_ <= t; ++i) best = std::max(best, grid_[i]);
+    return std::max(0.0, best - kLambda);
+  }
+
+ private:
+  double step_;
+  std::vector<double> grid_;
+};
 
 struct Setup {
   std::unique_ptr<Diagram> diagram;
@@ -62,13 +74,14 @@ TEST_CASE("alpha(t) matches a brute-force evaluation of the definition") {
     config.max_step = 0.01;
     config.fixed_step = 0.01;
     Simulator sim(*s.diagram, nullptr, config);
+    const BruteForce brute(21.0);
     double worst = 0.0;
     int active_samples = 0;
     for (int i = 1; i <= 1500; ++i) {
       const double t = 0.0137 * i;
       sim.AdvanceTo(t);
       const double alpha = s.diagram->get_output_port(0).Eval(sim.get_context())[0];
-      const double expected = BruteForceAlpha(t);
+      const double expected = brute.Alpha(t);
       worst = std::max(worst, std::abs(alpha - expected));
       active_samples += expected > 0.0;
     }
@@ -88,10 +101,11 @@ TEST_CASE("Onsets are located where the brute-force alpha leaves zero, at least 
   sim.AdvanceTo(horizon);
   const auto record = s.activation->GetInterventions(s.diagram->GetSubsystemContext(*s.activation, sim.get_context()));
   // Brute force: where alpha leaves 0 on a fine grid.
+  const BruteForce brute(horizon);
   std::vector<double> expected;
-  double previous = BruteForceAlpha(0.0);
+  double previous = brute.Alpha(0.0);
   for (double t = 0.002; t <= horizon; t += 0.002) {
-    const double a = BruteForceAlpha(t);
+    const double a = brute.Alpha(t);
     if (previous == 0.0 && a > 0.0) expected.push_back(t);
     previous = a;
   }
@@ -103,7 +117,7 @@ TEST_CASE("Onsets are located where the brute-force alpha leaves zero, at least 
   for (size_t k = 0; k < record.releases.size(); ++k) CHECK(record.releases[k] - record.onsets[k] >= kDwell);
   // Active time from the record equals the brute-force measure of {alpha > 0}.
   double active = 0.0;
-  for (double t = 0.001; t < horizon; t += 0.002) active += (BruteForceAlpha(t) > 0.0) * 0.002;
+  for (double t = 0.001; t < horizon; t += 0.002) active += (brute.Alpha(t) > 0.0) * 0.002;
   CHECK(record.ActiveTime(horizon) == Approx(active).margin(0.02));
 }
 
