@@ -9,3 +9,4 @@ endfunction()
 
 safedock_add_benchmark(simulator_bench simulator_bench.cc)
 safedock_add_benchmark(satellite_dynamics_bench satellite_dynamics_bench.cc)
+safedock_add_benchmark(docking_episode_bench docking_episode_bench.cc)

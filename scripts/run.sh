@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-"${SAFEDOCK_BUILD_DIR:-build}/bin/safedock" demo --out results/demo "$@"
+"${SAFEDOCK_BUILD_DIR:-build}/bin/safedock" simulate --out results/simulate "$@"

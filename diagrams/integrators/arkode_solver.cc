@@ -49,6 +49,9 @@ class ArkodeErkSolver final : public OdeSolver {
     } else {
       accumulated_ = counters();  // ERKStepReInit zeroes ARKODE's own counters
       ++accumulated_.restarts;
+      // The first step after a restart is estimated afresh. Reusing the last step
+      // size saves the ramp-up but can step over a whole excursion of a witness
+      // guard (a bouncing ball's next flight) without seeing its sign change.
       CheckFlag(ERKStepReInit(mem_, &ArkodeErkSolver::Rhs, t0, sun_.y()), "ERKStepReInit");
     }
   }

@@ -78,6 +78,8 @@ class CvodeSolver final : public OdeSolver {
     } else {
       accumulated_ = counters();  // CVodeReInit zeroes CVODE's own counters
       ++accumulated_.restarts;
+      // The first step after a restart is estimated afresh (order 1): reusing the
+      // last step size fails the error test repeatedly there.
       CheckFlag(CVodeReInit(mem_, t0, sun_.y()), "CVodeReInit");
     }
   }
