@@ -46,13 +46,15 @@ file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${SAFEDOCK_BUILD_INCLUDE_DIR}/sa
 add_subdirectory(common)
 add_subdirectory(systems)
 add_subdirectory(diagrams)
+add_subdirectory(learning)
 
 # The public library: one shared object so that users link only Eigen besides it;
 # SUNDIALS, Boost.Graph, Ipopt and OMPL stay private.
 add_library(safedock SHARED
   $<TARGET_OBJECTS:safedock_common>
   $<TARGET_OBJECTS:safedock_systems>
-  $<TARGET_OBJECTS:safedock_diagrams>)
+  $<TARGET_OBJECTS:safedock_diagrams>
+  $<TARGET_OBJECTS:safedock_learning>)
 add_library(safedock::safedock ALIAS safedock)
 target_include_directories(safedock PUBLIC
   $<BUILD_INTERFACE:${SAFEDOCK_BUILD_INCLUDE_DIR}>

@@ -184,9 +184,7 @@ class Simulator::Impl final : public internal::OdeProblem {
           continue;
         }
         const internal::OdeStepResult r = solver_->Step(t_stop, ScratchState());
-        storage().time = r.t;
-        storage().continuous_state = scratch_state_;
-        context_->Invalidate();
+        SetTimeAndState(r.t, scratch_state_.data());
         if (r.root_found && HandleWitnesses(r)) {
           if (++witness_streak > 1000) {
             std::ostringstream msg;
@@ -255,10 +253,15 @@ class Simulator::Impl final : public internal::OdeProblem {
     return scratch_state_.data();
   }
 
+  // Moves the context to (t, x). When it is there already (SUNDIALS evaluates the
+  // guards at the step's end point, where the step's result then lands too), the
+  // cache stays valid and nothing is computed twice.
   void SetTimeAndState(double t, const double* x) {
     internal::ContextStorage& st = storage();
+    const Eigen::Map<const Eigen::VectorXd> state(x, size());
+    if (st.time == t && st.continuous_state == state) return;
     st.time = t;
-    st.continuous_state = Eigen::Map<const Eigen::VectorXd>(x, size());
+    st.continuous_state = state;
     ++st.epoch;
   }
 

@@ -18,7 +18,7 @@ class ArkodeErkSolver final : public OdeSolver {
  public:
   ArkodeErkSolver(OdeProblem* problem, const OdeSolverSettings& settings)
       : problem_(problem), settings_(settings), n_(problem->size()), sun_(n_),
-        crossings_(problem->num_guards(), 0), raw_roots_(problem->num_guards(), 0) {}
+        crossings_(problem->num_guards(), 0) {}
 
   ~ArkodeErkSolver() override {
     if (mem_ != nullptr) ERKStepFree(&mem_);
@@ -61,28 +61,11 @@ class ArkodeErkSolver final : public OdeSolver {
     double t_reached = t_;
     const int flag = ERKStepEvolve(mem_, t_stop, sun_.y(), &t_reached, ARK_ONE_STEP);
     sun_.AfterCall(flag, &ERKStepGetReturnFlagName, name_, t_reached);
-    OdeStepResult result;
-    std::fill(crossings_.begin(), crossings_.end(), 0);
-    if (flag == ARK_TSTOP_RETURN) {
-      if (std::abs(t_reached - t_stop) > 1e-12 * std::max(1.0, std::abs(t_stop))) {
-        std::ostringstream msg;
-        msg << name() << " reported reaching the stop time " << t_stop << " at t = " << t_reached;
-        throw OdeSolverError(msg.str());
-      }
-      t_reached = t_stop;
-      result.reached_stop = true;
-    } else if (flag == ARK_ROOT_RETURN) {
-      CheckFlag(ERKStepGetRootInfo(mem_, raw_roots_.data()), "ERKStepGetRootInfo");
-      crossings_ = raw_roots_;
-      result.root_found = true;
-    } else if (t_reached >= t_stop) {
-      t_reached = t_stop;
-      result.reached_stop = true;
-    }
-    t_ = t_reached;
+    const OdeStepResult result = ClassifyStep(
+        flag == ARK_TSTOP_RETURN, flag == ARK_ROOT_RETURN, t_reached, t_stop, name_,
+        [this](int* roots) { CheckFlag(ERKStepGetRootInfo(mem_, roots), "ERKStepGetRootInfo"); }, &crossings_);
+    t_ = result.t;
     std::copy(sun_.y_data(), sun_.y_data() + n_, x);
-    result.t = t_reached;
-    result.crossings = &crossings_;
     return result;
   }
 
@@ -119,7 +102,6 @@ class ArkodeErkSolver final : public OdeSolver {
   double t_ = 0.0;
   OdeSolverCounters accumulated_;
   std::vector<int> crossings_;
-  std::vector<int> raw_roots_;
 };
 
 }  // namespace

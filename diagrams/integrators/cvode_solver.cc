@@ -31,7 +31,7 @@ class CvodeSolver final : public OdeSolver {
  public:
   CvodeSolver(OdeProblem* problem, const OdeSolverSettings& settings, bool bdf)
       : problem_(problem), name_(bdf ? "CVODE BDF" : "CVODE Adams"), settings_(settings), bdf_(bdf), n_(problem->size()), sun_(n_),
-        crossings_(problem->num_guards(), 0), raw_roots_(problem->num_guards(), 0) {
+        crossings_(problem->num_guards(), 0) {
     mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sun_.context());
     if (mem_ == nullptr) throw OdeSolverError("CVodeCreate failed");
   }
@@ -89,28 +89,11 @@ class CvodeSolver final : public OdeSolver {
     double t_reached = t_;
     const int flag = CVode(mem_, t_stop, sun_.y(), &t_reached, CV_ONE_STEP);
     sun_.AfterCall(flag, &CVodeGetReturnFlagName, name_, t_reached);
-    OdeStepResult result;
-    std::fill(crossings_.begin(), crossings_.end(), 0);
-    if (flag == CV_TSTOP_RETURN) {
-      if (std::abs(t_reached - t_stop) > 1e-12 * std::max(1.0, std::abs(t_stop))) {
-        std::ostringstream msg;
-        msg << name() << " reported reaching the stop time " << t_stop << " at t = " << t_reached;
-        throw OdeSolverError(msg.str());
-      }
-      t_reached = t_stop;
-      result.reached_stop = true;
-    } else if (flag == CV_ROOT_RETURN) {
-      CheckFlag(CVodeGetRootInfo(mem_, raw_roots_.data()), "CVodeGetRootInfo");
-      crossings_ = raw_roots_;
-      result.root_found = true;
-    } else if (t_reached >= t_stop) {
-      t_reached = t_stop;
-      result.reached_stop = true;
-    }
-    t_ = t_reached;
+    const OdeStepResult result = ClassifyStep(
+        flag == CV_TSTOP_RETURN, flag == CV_ROOT_RETURN, t_reached, t_stop, name_,
+        [this](int* roots) { CheckFlag(CVodeGetRootInfo(mem_, roots), "CVodeGetRootInfo"); }, &crossings_);
+    t_ = result.t;
     std::copy(sun_.y_data(), sun_.y_data() + n_, x);
-    result.t = t_reached;
-    result.crossings = &crossings_;
     return result;
   }
 
@@ -190,7 +173,6 @@ class CvodeSolver final : public OdeSolver {
   double t_ = 0.0;
   OdeSolverCounters accumulated_;
   std::vector<int> crossings_;
-  std::vector<int> raw_roots_;
 };
 
 }  // namespace

@@ -2,10 +2,13 @@
 /// @file
 /// Private helpers shared by the SUNDIALS-based solvers (not installed).
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nvector/nvector_serial.h>
 
@@ -104,6 +107,34 @@ class SundialsResources {
   std::exception_ptr pending_;
   std::string last_message_;
 };
+
+/// Turns a successful one-step return of CVODE or ARKODE into an OdeStepResult:
+/// `stop_return` / `root_return` say whether the method reported reaching the stop
+/// time or a root; `read_roots(int*)` fills the crossings for a root. A stop-time
+/// return must land on t_stop (checked: SUNDIALS 6.4 interpolates there).
+template <class ReadRoots>
+OdeStepResult ClassifyStep(bool stop_return, bool root_return, double t_reached, double t_stop,
+                           const std::string& method, ReadRoots read_roots, std::vector<int>* crossings) {
+  OdeStepResult result;
+  std::fill(crossings->begin(), crossings->end(), 0);
+  if (stop_return) {
+    if (std::abs(t_reached - t_stop) > 1e-12 * std::max(1.0, std::abs(t_stop))) {
+      throw OdeSolverError(method + " reported reaching the stop time " + std::to_string(t_stop) + " at t = " +
+                           std::to_string(t_reached));
+    }
+    t_reached = t_stop;
+    result.reached_stop = true;
+  } else if (root_return) {
+    read_roots(crossings->data());
+    result.root_found = true;
+  } else if (t_reached >= t_stop) {
+    t_reached = t_stop;
+    result.reached_stop = true;
+  }
+  result.t = t_reached;
+  result.crossings = crossings;
+  return result;
+}
 
 /// Throws std::runtime_error if a SUNDIALS set-up call returned a failure flag.
 inline void CheckFlag(int flag, const char* call) {

@@ -18,40 +18,7 @@
 #include "safedock/systems/control/uniform_random_policy.h"
 #include "safedock/systems/primitives/constant_vector_source.h"
 
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-}
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-double* volatile g_escape = nullptr;
-// A place for a debugger's breakpoint: `break OnCountedAllocation` shows who allocates.
-extern "C" __attribute__((noinline)) void OnCountedAllocation() { asm volatile(""); }
-void Count() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    OnCountedAllocation();
-  }
-}
-}  // namespace
-
-extern "C" {
-void* malloc(size_t n) {
-  Count();
-  return __libc_malloc(n);
-}
-void* calloc(size_t n, size_t m) {
-  Count();
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, size_t n) {
-  Count();
-  return __libc_realloc(p, n);
-}
-}
+#include "tests/support/allocation_counter.h"
 
 namespace safedock {
 namespace {

@@ -1,0 +1,6 @@
+# The learning layer. learning/nn/ is pure Eigen and the standard library.
+safedock_object_library(safedock_learning
+  nn/dense.cc
+  nn/mlp.cc
+  nn/adam.cc
+  nn/text_io.cc)

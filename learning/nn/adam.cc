@@ -1,0 +1,145 @@
+#include "safedock/learning/nn/adam.h"
+
+#include <cmath>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+#include "safedock/learning/nn/text_io.h"
+
+namespace safedock::nn {
+namespace {
+
+constexpr int kAdamFormatVersion = 1;
+
+void CheckOptions(const AdamOptions& o) {
+  if (!(o.learning_rate >= 0.0)) throw std::invalid_argument("Adam: learning rate must be >= 0");
+  if (!(o.beta1 >= 0.0 && o.beta1 < 1.0)) throw std::invalid_argument("Adam: beta1 must be in [0, 1)");
+  if (!(o.beta2 >= 0.0 && o.beta2 < 1.0)) throw std::invalid_argument("Adam: beta2 must be in [0, 1)");
+  if (!(o.epsilon >= 0.0)) throw std::invalid_argument("Adam: epsilon must be >= 0");
+  if (std::isnan(o.max_grad_norm)) throw std::invalid_argument("Adam: max_grad_norm is NaN");
+}
+
+}  // namespace
+
+Adam::Adam(int num_parameters, AdamOptions options) : options_(options) {
+  if (num_parameters < 0) throw std::invalid_argument("Adam: negative parameter count");
+  CheckOptions(options_);
+  m_ = Eigen::VectorXd::Zero(num_parameters);
+  v_ = Eigen::VectorXd::Zero(num_parameters);
+  clipped_ = Eigen::VectorXd::Zero(num_parameters);
+}
+
+void Adam::set_learning_rate(double lr) {
+  AdamOptions o = options_;
+  o.learning_rate = lr;
+  CheckOptions(o);
+  options_ = o;
+}
+
+double Adam::ClipByGlobalNorm(Eigen::Ref<Eigen::VectorXd> g, double max_norm) {
+  const double norm = g.norm();
+  if (max_norm > 0.0 && norm > max_norm) g *= max_norm / norm;
+  return norm;
+}
+
+double Adam::Step(Eigen::Ref<Eigen::VectorXd> params, const Eigen::Ref<const Eigen::VectorXd>& grad) {
+  if (params.size() != m_.size() || grad.size() != m_.size()) {
+    throw std::invalid_argument("Adam::Step: expected " + std::to_string(m_.size()) + " parameters and gradients, got " +
+                                std::to_string(params.size()) + " and " + std::to_string(grad.size()));
+  }
+  clipped_ = grad;
+  const double norm = ClipByGlobalNorm(clipped_, options_.max_grad_norm);
+  ++step_;
+  const double t = static_cast<double>(step_);
+  const double bias1 = 1.0 - std::pow(options_.beta1, t);
+  const double bias2 = 1.0 - std::pow(options_.beta2, t);
+  m_ = options_.beta1 * m_ + (1.0 - options_.beta1) * clipped_;
+  v_ = options_.beta2 * v_ + (1.0 - options_.beta2) * clipped_.cwiseProduct(clipped_);
+  const double step_size = options_.learning_rate / bias1;
+  const double sqrt_bias2 = std::sqrt(bias2);
+  params.array() -= step_size * m_.array() / (v_.array().sqrt() / sqrt_bias2 + options_.epsilon);
+  return norm;
+}
+
+void Adam::SetState(const Eigen::VectorXd& m, const Eigen::VectorXd& v, std::int64_t step) {
+  if (m.size() != m_.size() || v.size() != v_.size()) {
+    throw std::invalid_argument("Adam::SetState: moments have " + std::to_string(m.size()) + " and " +
+                                std::to_string(v.size()) + " entries, expected " + std::to_string(m_.size()));
+  }
+  if (step < 0) throw std::invalid_argument("Adam::SetState: negative step count");
+  if ((v.array() < 0.0).any()) throw std::invalid_argument("Adam::SetState: negative second moment");
+  m_ = m;
+  v_ = v;
+  step_ = step;
+}
+
+void Adam::Write(std::ostream& os) const {
+  os << "safedock-adam " << kAdamFormatVersion << "\n";
+  const auto write = [&os](const char* key, double x) {
+    os << key << ' ';
+    detail::WriteExactDouble(os, x);
+    os << '\n';
+  };
+  write("learning_rate", options_.learning_rate);
+  write("beta1", options_.beta1);
+  write("beta2", options_.beta2);
+  write("epsilon", options_.epsilon);
+  write("max_grad_norm", options_.max_grad_norm);
+  os << "step " << step_ << "\n";
+  os << "parameters " << m_.size() << "\n";
+  os << "m\n";
+  for (Eigen::Index i = 0; i < m_.size(); ++i) {
+    detail::WriteExactDouble(os, m_[i]);
+    os << '\n';
+  }
+  os << "v\n";
+  for (Eigen::Index i = 0; i < v_.size(); ++i) {
+    detail::WriteExactDouble(os, v_[i]);
+    os << '\n';
+  }
+  os << "end\n";
+  if (!os) throw std::runtime_error("Adam::Write: stream error");
+}
+
+Adam Adam::Read(std::istream& is) {
+  detail::TokenReader in(is, "Adam");
+  in.Expect("safedock-adam");
+  const std::int64_t version = in.NextInteger("version");
+  if (version != kAdamFormatVersion) {
+    in.Fail("unsupported format version " + std::to_string(version) + " (this build reads " +
+            std::to_string(kAdamFormatVersion) + ")");
+  }
+  AdamOptions o;
+  in.Expect("learning_rate");
+  o.learning_rate = in.NextDouble("learning_rate");
+  in.Expect("beta1");
+  o.beta1 = in.NextDouble("beta1");
+  in.Expect("beta2");
+  o.beta2 = in.NextDouble("beta2");
+  in.Expect("epsilon");
+  o.epsilon = in.NextDouble("epsilon");
+  in.Expect("max_grad_norm");
+  o.max_grad_norm = in.NextDouble("max_grad_norm");
+  in.Expect("step");
+  const std::int64_t step = in.NextInteger("step");
+  in.Expect("parameters");
+  const std::int64_t n = in.NextInteger("parameter count");
+  if (n < 0 || n > (std::int64_t{1} << 31) - 1) in.Fail("bad parameter count " + std::to_string(n));
+  Eigen::VectorXd m(n), v(n);
+  in.Expect("m");
+  in.NextDoubles("first moment", m);
+  in.Expect("v");
+  in.NextDoubles("second moment", v);
+  in.ExpectEnd();
+  try {
+    Adam adam(static_cast<int>(n), o);
+    adam.SetState(m, v, step);
+    return adam;
+  } catch (const std::invalid_argument& e) {
+    in.Fail(e.what());
+  }
+}
+
+}  // namespace safedock::nn

@@ -1,0 +1,200 @@
+#include "safedock/learning/nn/mlp.h"
+
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "safedock/learning/nn/text_io.h"
+
+namespace safedock::nn {
+namespace {
+
+constexpr int kMlpFormatVersion = 1;
+
+}  // namespace
+
+Mlp::Mlp(std::vector<int> sizes, Activation hidden_activation)
+    : sizes_(std::move(sizes)), hidden_activation_(hidden_activation) {
+  if (sizes_.size() < 2) throw std::invalid_argument("Mlp: needs at least two sizes (input and output)");
+  for (int s : sizes_) {
+    if (s <= 0) throw std::invalid_argument("Mlp: sizes must be positive, got " + std::to_string(s));
+  }
+  layers_.reserve(sizes_.size() - 1);
+  for (std::size_t l = 0; l + 1 < sizes_.size(); ++l) layers_.emplace_back(sizes_[l], sizes_[l + 1]);
+  activations_.resize(sizes_.size());
+  grads_.resize(layers_.size());
+}
+
+int Mlp::num_parameters() const {
+  int n = 0;
+  for (const Dense& layer : layers_) n += layer.num_parameters();
+  return n;
+}
+
+void Mlp::InitOrthogonal(std::mt19937_64& rng, double hidden_gain, double output_gain) {
+  for (std::size_t l = 0; l < layers_.size(); ++l) {
+    layers_[l].InitOrthogonal(l + 1 == layers_.size() ? output_gain : hidden_gain, rng);
+  }
+}
+
+void Mlp::InitXavierUniform(std::mt19937_64& rng, double gain) {
+  for (Dense& layer : layers_) layer.InitXavierUniform(gain, rng);
+}
+
+const Eigen::MatrixXd& Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXd>& x) {
+  if (x.rows() != in_dim()) {
+    throw std::invalid_argument("Mlp::Forward: input has " + std::to_string(x.rows()) + " rows, expected " +
+                                std::to_string(in_dim()));
+  }
+  const Eigen::Index n = x.cols();
+  activations_[0] = x;  // reallocates only when the batch size changes
+  for (std::size_t l = 0; l < layers_.size(); ++l) {
+    Eigen::MatrixXd& out = activations_[l + 1];
+    if (out.rows() != sizes_[l + 1] || out.cols() != n) out.resize(sizes_[l + 1], n);
+    layers_[l].Forward(activations_[l], out);
+    if (l + 1 < layers_.size()) ActivationForward(hidden_activation_, out, out);
+  }
+  has_forward_ = true;
+  return activations_.back();
+}
+
+const Eigen::MatrixXd& Mlp::Backward(const Eigen::Ref<const Eigen::MatrixXd>& dy) {
+  if (!has_forward_) throw std::logic_error("Mlp::Backward: no Forward before it");
+  const Eigen::Index n = activations_[0].cols();
+  if (dy.rows() != out_dim() || dy.cols() != n) {
+    throw std::invalid_argument("Mlp::Backward: dY is " + std::to_string(dy.rows()) + "x" +
+                                std::to_string(dy.cols()) + ", expected " + std::to_string(out_dim()) + "x" +
+                                std::to_string(n));
+  }
+  for (std::size_t k = layers_.size(); k-- > 0;) {
+    Eigen::MatrixXd& dx = grads_[k];
+    if (dx.rows() != sizes_[k] || dx.cols() != n) dx.resize(sizes_[k], n);
+    if (k + 1 == layers_.size()) {
+      layers_[k].Backward(activations_[k], dy, dx);
+    } else {
+      // grads_[k + 1] holds dL/d(output of layer k's activation); turn it into
+      // dL/d(pre-activation) in place.
+      ActivationBackward(hidden_activation_, activations_[k + 1], grads_[k + 1], grads_[k + 1]);
+      layers_[k].Backward(activations_[k], grads_[k + 1], dx);
+    }
+  }
+  return grads_[0];
+}
+
+void Mlp::ZeroGrad() {
+  for (Dense& layer : layers_) layer.ZeroGrad();
+}
+
+void Mlp::GetParameters(Eigen::VectorXd* out) const {
+  out->resize(num_parameters());
+  Eigen::Index at = 0;
+  for (const Dense& layer : layers_) {
+    const Eigen::Index w = layer.weight().size();
+    out->segment(at, w) = layer.weight().reshaped();
+    at += w;
+    out->segment(at, layer.out_dim()) = layer.bias();
+    at += layer.out_dim();
+  }
+}
+
+void Mlp::SetParameters(const Eigen::VectorXd& flat) {
+  if (flat.size() != num_parameters()) {
+    throw std::invalid_argument("Mlp::SetParameters: got " + std::to_string(flat.size()) + " values, expected " +
+                                std::to_string(num_parameters()));
+  }
+  Eigen::Index at = 0;
+  for (Dense& layer : layers_) {
+    const Eigen::Index w = layer.weight().size();
+    layer.weight().reshaped() = flat.segment(at, w);
+    at += w;
+    layer.bias() = flat.segment(at, layer.out_dim());
+    at += layer.out_dim();
+  }
+}
+
+void Mlp::GetGradients(Eigen::VectorXd* out) const {
+  out->resize(num_parameters());
+  Eigen::Index at = 0;
+  for (const Dense& layer : layers_) {
+    const Eigen::Index w = layer.weight_grad().size();
+    out->segment(at, w) = layer.weight_grad().reshaped();
+    at += w;
+    out->segment(at, layer.out_dim()) = layer.bias_grad();
+    at += layer.out_dim();
+  }
+}
+
+void Mlp::SetGradients(const Eigen::VectorXd& flat) {
+  if (flat.size() != num_parameters()) {
+    throw std::invalid_argument("Mlp::SetGradients: got " + std::to_string(flat.size()) + " values, expected " +
+                                std::to_string(num_parameters()));
+  }
+  Eigen::Index at = 0;
+  for (Dense& layer : layers_) {
+    const Eigen::Index w = layer.weight_grad().size();
+    layer.weight_grad().reshaped() = flat.segment(at, w);
+    at += w;
+    layer.bias_grad() = flat.segment(at, layer.out_dim());
+    at += layer.out_dim();
+  }
+}
+
+void Mlp::Write(std::ostream& os) const {
+  os << "safedock-mlp " << kMlpFormatVersion << "\n";
+  os << "activation " << ActivationName(hidden_activation_) << "\n";
+  os << "sizes " << sizes_.size();
+  for (int s : sizes_) os << ' ' << s;
+  os << "\n";
+  Eigen::VectorXd flat;
+  GetParameters(&flat);
+  os << "parameters " << flat.size() << "\n";
+  for (Eigen::Index i = 0; i < flat.size(); ++i) {
+    detail::WriteExactDouble(os, flat[i]);
+    os << '\n';
+  }
+  os << "end\n";
+  if (!os) throw std::runtime_error("Mlp::Write: stream error");
+}
+
+Mlp Mlp::Read(std::istream& is) {
+  detail::TokenReader in(is, "Mlp");
+  in.Expect("safedock-mlp");
+  const std::int64_t version = in.NextInteger("version");
+  if (version != kMlpFormatVersion) {
+    in.Fail("unsupported format version " + std::to_string(version) + " (this build reads " +
+            std::to_string(kMlpFormatVersion) + ")");
+  }
+  in.Expect("activation");
+  Activation act = Activation::kTanh;
+  const std::string act_name = in.Next("activation name");
+  try {
+    act = ActivationFromName(act_name);
+  } catch (const std::invalid_argument& e) {
+    in.Fail(e.what());
+  }
+  in.Expect("sizes");
+  const std::int64_t count = in.NextInteger("size count");
+  if (count < 2 || count > 1000) in.Fail("bad size count " + std::to_string(count));
+  std::vector<int> sizes;
+  for (std::int64_t i = 0; i < count; ++i) {
+    const std::int64_t s = in.NextInteger("size");
+    if (s <= 0 || s > (1 << 24)) in.Fail("bad layer size " + std::to_string(s));
+    sizes.push_back(static_cast<int>(s));
+  }
+  Mlp mlp(std::move(sizes), act);
+  in.Expect("parameters");
+  const std::int64_t n = in.NextInteger("parameter count");
+  if (n != mlp.num_parameters()) {
+    in.Fail("parameter count " + std::to_string(n) + " does not match the sizes (" +
+            std::to_string(mlp.num_parameters()) + ")");
+  }
+  Eigen::VectorXd flat(n);
+  in.NextDoubles("parameter", flat);
+  in.ExpectEnd();
+  mlp.SetParameters(flat);
+  return mlp;
+}
+
+}  // namespace safedock::nn

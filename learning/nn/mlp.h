@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// Mlp: a multilayer perceptron (Dense layers, hidden activation, linear output).
+
+#include <iosfwd>
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "safedock/learning/nn/activation.h"
+#include "safedock/learning/nn/dense.h"
+
+namespace safedock::nn {
+
+/// A multilayer perceptron: sizes {in, h1, ..., out} give sizes.size() - 1 Dense
+/// layers; every hidden layer is followed by the hidden activation, the output layer
+/// is linear.
+///
+/// Batches are column-major (in x n in, out x n out). Forward keeps the activations
+/// of every layer (in member workspace, resized only when the batch size changes);
+/// Backward(dY) uses those of the LAST Forward, accumulates every parameter gradient
+/// and returns dL/dX. So the call order is Forward, Backward (once), and gradients
+/// add up over several Forward/Backward pairs until ZeroGrad.
+///
+/// Flat parameter order (GetParameters, SetParameters, GetGradients): layer by layer
+/// from the input, each layer's W in column-major order, then its b.
+class Mlp {
+ public:
+  /// At least two sizes, all positive. Parameters start at zero; call an Init*.
+  Mlp(std::vector<int> sizes, Activation hidden_activation);
+
+  const std::vector<int>& sizes() const { return sizes_; }
+  int in_dim() const { return sizes_.front(); }
+  int out_dim() const { return sizes_.back(); }
+  Activation hidden_activation() const { return hidden_activation_; }
+  int num_layers() const { return static_cast<int>(layers_.size()); }
+  const Dense& layer(int i) const { return layers_.at(static_cast<std::size_t>(i)); }
+  Dense& layer(int i) { return layers_.at(static_cast<std::size_t>(i)); }
+  int num_parameters() const;
+
+  /// Orthogonal init (Dense::InitOrthogonal) of every layer from `rng`, input layer
+  /// first: hidden layers with `hidden_gain`, the output layer with `output_gain`
+  /// (the PPO convention is sqrt(2) and 0.01 for a policy head, 1 for a value head).
+  /// Biases are zero.
+  void InitOrthogonal(std::mt19937_64& rng, double hidden_gain, double output_gain);
+
+  /// Xavier-uniform init (Dense::InitXavierUniform) of every layer with `gain`.
+  void InitXavierUniform(std::mt19937_64& rng, double gain = 1.0);
+
+  /// The output (out x n) for a batch x (in x n). The reference stays valid until the
+  /// next Forward; the activations are kept for Backward.
+  const Eigen::MatrixXd& Forward(const Eigen::Ref<const Eigen::MatrixXd>& x);
+
+  /// Given dL/dY (out x n, n as in the last Forward), accumulates all parameter
+  /// gradients and returns dL/dX (in x n), valid until the next Backward. Throws
+  /// std::logic_error without a preceding Forward, std::invalid_argument on shapes.
+  const Eigen::MatrixXd& Backward(const Eigen::Ref<const Eigen::MatrixXd>& dy);
+
+  /// All gradients = 0.
+  void ZeroGrad();
+
+  /// The parameters as one vector (resized to num_parameters()).
+  void GetParameters(Eigen::VectorXd* out) const;
+  /// Sets the parameters from one vector of num_parameters() entries.
+  void SetParameters(const Eigen::VectorXd& flat);
+  /// The accumulated gradients as one vector, in the parameters' order.
+  void GetGradients(Eigen::VectorXd* out) const;
+  /// Sets the gradients from one vector (e.g. after averaging them across processes).
+  void SetGradients(const Eigen::VectorXd& flat);
+
+  /// Writes sizes, activation and parameters (not gradients) as text:
+  ///   safedock-mlp <version=1>
+  ///   activation <name>
+  ///   sizes <count> <s0> <s1> ...
+  ///   parameters <count>
+  ///   <one hexadecimal floating-point number per line (std::to_chars hex): exact>
+  ///   end
+  void Write(std::ostream& os) const;
+
+  /// Reads what Write wrote. Throws std::runtime_error naming the problem for a wrong
+  /// header or version, bad sizes or numbers, and "truncated" for a stream that ends
+  /// early.
+  static Mlp Read(std::istream& is);
+
+ private:
+  std::vector<int> sizes_;
+  Activation hidden_activation_;
+  std::vector<Dense> layers_;
+  // activations_[0] is the input, activations_[l + 1] the output of layer l (after
+  // its activation for hidden layers). grads_[l] is dL/d activations_[l].
+  std::vector<Eigen::MatrixXd> activations_;
+  std::vector<Eigen::MatrixXd> grads_;
+  bool has_forward_ = false;
+};
+
+}  // namespace safedock::nn
