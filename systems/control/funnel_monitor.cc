@@ -44,10 +44,13 @@ void FunnelMonitor::CalcSignals(const Context& c, Eigen::Ref<Eigen::VectorXd> s)
   s.head(m_) = get_input_port(0).Eval(c) - get_input_port(2).Eval(c);
   const double e1 = phi * s.head(m_).norm();
   if (e1 >= 1.0) throw FunnelViolation(GetSystemPathname(), c.get_time(), "e1", e1);
+  // e2 = phi e_dot + e1 / (1 - |e1|^2), with e1 = phi e.
   const double gain = 1.0 / (1.0 - e1 * e1);
+  const Eigen::VectorXd& y_dot = get_input_port(1).Eval(c);
+  const Eigen::VectorXd& y_ref_dot = get_input_port(3).Eval(c);
   double e2_squared = 0.0;
   for (int i = 0; i < m_; ++i) {
-    const double e2_i = phi * (get_input_port(1).Eval(c)[i] - get_input_port(3).Eval(c)[i]) + gain * phi * s[i];
+    const double e2_i = phi * (y_dot[i] - y_ref_dot[i]) + gain * phi * s[i];
     e2_squared += e2_i * e2_i;
   }
   s[m_] = e1;
