@@ -3,4 +3,5 @@ safedock_object_library(safedock_learning
   nn/dense.cc
   nn/mlp.cc
   nn/adam.cc
-  nn/text_io.cc)
+  nn/text_io.cc
+  nn/diagonal_gaussian.cc)
