@@ -67,6 +67,9 @@ int RunSimulate(const SimulateOptions& options) {
   namespace fs = std::filesystem;
   if (options.episodes < 1) throw std::invalid_argument("--episodes must be >= 1");
   const DockingScenario scenario = ScenarioFrom(options.config, options.funnel);
+  if (scenario.log_period <= 0.0) {
+    throw std::invalid_argument("safedock simulate writes trajectories: the scenario's log_period must be > 0");
+  }
   const DockingDiagram docking = MakeDockingDiagram(scenario, PolicyFrom(options.policy, scenario));
   fs::create_directories(options.out_dir);
   const std::string dir = options.out_dir;

@@ -14,6 +14,7 @@ void BM_DockingEpisode(benchmark::State& state) {
   DockingScenario scenario;
   scenario.integrator.integrator = static_cast<IntegratorScheme>(state.range(0));
   scenario.funnel_enabled = state.range(1) != 0;
+  if (state.range(2) == 0) scenario.log_period = 0.0;  // as in training: no trajectory log
   const DockingDiagram docking = MakeDockingDiagram(
       scenario, std::make_shared<UniformRandomPolicy>(18, scenario.action_lower, scenario.action_upper));
   std::uint64_t seed = 0;
@@ -28,15 +29,19 @@ void BM_DockingEpisode(benchmark::State& state) {
   state.counters["steps"] = steps / n;
   state.counters["derivs"] = derivs / n;
   state.counters["sim_s"] = simulated / n;
-  state.SetLabel(to_string(scenario.integrator.integrator) + (scenario.funnel_enabled ? ", funnel on" : ", funnel off"));
+  state.SetLabel(to_string(scenario.integrator.integrator) + (scenario.funnel_enabled ? ", funnel on" : ", funnel off") +
+                 (scenario.log_period > 0.0 ? ", log 0.1 s" : ", no log"));
 }
 BENCHMARK(BM_DockingEpisode)
-    ->Args({static_cast<int>(IntegratorScheme::kCvodeBdf), 1})
-    ->Args({static_cast<int>(IntegratorScheme::kCvodeAdams), 1})
-    ->Args({static_cast<int>(IntegratorScheme::kArkodeErk), 1})
-    ->Args({static_cast<int>(IntegratorScheme::kRk4), 1})
-    ->Args({static_cast<int>(IntegratorScheme::kCvodeBdf), 0})
-    ->Args({static_cast<int>(IntegratorScheme::kArkodeErk), 0})
+    ->Args({static_cast<int>(IntegratorScheme::kCvodeBdf), 1, 1})
+    ->Args({static_cast<int>(IntegratorScheme::kCvodeAdams), 1, 1})
+    ->Args({static_cast<int>(IntegratorScheme::kArkodeErk), 1, 1})
+    ->Args({static_cast<int>(IntegratorScheme::kRk4), 1, 1})
+    ->Args({static_cast<int>(IntegratorScheme::kCvodeBdf), 1, 0})
+    ->Args({static_cast<int>(IntegratorScheme::kCvodeAdams), 1, 0})
+    ->Args({static_cast<int>(IntegratorScheme::kArkodeErk), 1, 0})
+    ->Args({static_cast<int>(IntegratorScheme::kCvodeBdf), 0, 1})
+    ->Args({static_cast<int>(IntegratorScheme::kArkodeErk), 0, 1})
     ->Unit(benchmark::kMillisecond);
 
 // The diagram's derivative at a state inside the funnel, alpha > 0: the cost of one

@@ -55,9 +55,15 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
   auto* sampled = b.AddSystem<SampledPolicy>(policy, scenario.policy_period, scenario.action_lower,
                                              scenario.action_upper, 0, 0.0, "policy");
   auto* filter = b.AddSystem<SafetyFilter>(9, scenario.funnel_enabled, "safety_filter");
-  auto* mux = b.AddSystem<Multiplexer>(std::vector<int>{18, 9, 9, 1, 1, 1, 9, 9}, "log_signals");
-  auto* logger = b.AddSystem<VectorLogSink>(static_cast<int>(DockingDiagram::LogColumns().size()), scenario.log_period,
-                                            "logger");
+  // The trajectory log stops the integrator at every sample, so it exists only if asked for.
+  const bool logging = scenario.log_period > 0.0;
+  Multiplexer* mux = nullptr;
+  VectorLogSink* logger = nullptr;
+  if (logging) {
+    mux = b.AddSystem<Multiplexer>(std::vector<int>{18, 9, 9, 1, 1, 1, 9, 9}, "log_signals");
+    logger = b.AddSystem<VectorLogSink>(static_cast<int>(DockingDiagram::LogColumns().size()), scenario.log_period,
+                                        "logger");
+  }
   auto* norms = b.AddSystem<Multiplexer>(std::vector<int>{1, 1}, "error_norms");
   auto* peaks = b.AddSystem<RunningMaximumSink>(2, "peaks");
   b.Connect(plant->GetOutputPort("state"), sampled->get_input_port(0));
@@ -75,8 +81,10 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
     b.Connect(funnel->get_e2_norm_output_port(), activation->get_e2_norm_input_port());
     b.Connect(activation->get_alpha_output_port(), filter->GetInputPort("alpha"));
     b.Connect(funnel->get_u_funnel_output_port(), filter->GetInputPort("u_funnel"));
-    b.Connect(activation->get_alpha_output_port(), mux->get_input_port(5));
-    b.Connect(funnel->get_u_funnel_output_port(), mux->get_input_port(6));
+    if (logging) {
+      b.Connect(activation->get_alpha_output_port(), mux->get_input_port(5));
+      b.Connect(funnel->get_u_funnel_output_port(), mux->get_input_port(6));
+    }
     e1 = &funnel->get_e1_norm_output_port();
     e2 = &funnel->get_e2_norm_output_port();
     d.funnel = funnel;
@@ -87,21 +95,25 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
     b.Connect(plant->GetOutputPort("y_dot"), monitor->GetInputPort("y_dot"));
     b.Connect(reference->GetOutputPort("y_ref"), monitor->GetInputPort("y_ref"));
     b.Connect(reference->GetOutputPort("y_ref_dot"), monitor->GetInputPort("y_ref_dot"));
-    auto* no_alpha = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(1), "no_alpha");
-    auto* no_u_funnel = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(9), "no_u_funnel");
-    b.Connect(no_alpha->get_output_port(0), mux->get_input_port(5));
-    b.Connect(no_u_funnel->get_output_port(0), mux->get_input_port(6));
+    if (logging) {
+      auto* no_alpha = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(1), "no_alpha");
+      auto* no_u_funnel = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(9), "no_u_funnel");
+      b.Connect(no_alpha->get_output_port(0), mux->get_input_port(5));
+      b.Connect(no_u_funnel->get_output_port(0), mux->get_input_port(6));
+    }
     e1 = &monitor->GetOutputPort("e1_norm");
     e2 = &monitor->GetOutputPort("e2_norm");
     d.monitor = monitor;
   }
-  b.Connect(plant->GetOutputPort("state"), mux->get_input_port(0));
-  b.Connect(filter->GetOutputPort("u"), mux->get_input_port(1));
-  b.Connect(reference->GetOutputPort("y_ref"), mux->get_input_port(2));
-  b.Connect(*e1, mux->get_input_port(3));
-  b.Connect(*e2, mux->get_input_port(4));
-  b.Connect(sampled->get_output_port(0), mux->get_input_port(7));
-  b.Connect(*mux, *logger);
+  if (logging) {
+    b.Connect(plant->GetOutputPort("state"), mux->get_input_port(0));
+    b.Connect(filter->GetOutputPort("u"), mux->get_input_port(1));
+    b.Connect(reference->GetOutputPort("y_ref"), mux->get_input_port(2));
+    b.Connect(*e1, mux->get_input_port(3));
+    b.Connect(*e2, mux->get_input_port(4));
+    b.Connect(sampled->get_output_port(0), mux->get_input_port(7));
+    b.Connect(*mux, *logger);
+  }
   b.Connect(*e1, norms->get_input_port(0));
   b.Connect(*e2, norms->get_input_port(1));
   b.Connect(*norms, *peaks);

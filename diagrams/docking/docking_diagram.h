@@ -43,7 +43,7 @@ struct DockingDiagram {
   const DwellTimeActivation* activation = nullptr;   ///< null with the funnel off
   const SafetyFilter* filter = nullptr;
   const SampledPolicy* policy = nullptr;
-  const VectorLogSink* logger = nullptr;             ///< columns LogColumns() (without t)
+  const VectorLogSink* logger = nullptr;             ///< columns LogColumns() (without t); null if log_period is 0
   const RunningMaximumSink* peaks = nullptr;         ///< (|e1|, |e2|)
 
   /// Names of the logged columns after t: the 18 state names, u1..u9, the 9

@@ -22,8 +22,10 @@ DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, const Dock
   Context& context = sim.get_mutable_context();
   diagram.GetMutableSubsystemContext(*docking.plant, &context).SetContinuousState(scenario.initial_state);
   docking.policy->SetSeed(&diagram.GetMutableSubsystemContext(*docking.policy, &context), seed);
-  docking.logger->GetMutableLog(&diagram.GetMutableSubsystemContext(*docking.logger, &context))
-      .Reserve(static_cast<int>(scenario.horizon / scenario.log_period) + 4);
+  if (docking.logger != nullptr) {
+    docking.logger->GetMutableLog(&diagram.GetMutableSubsystemContext(*docking.logger, &context))
+        .Reserve(static_cast<int>(scenario.horizon / scenario.log_period) + 4);
+  }
   DockingEpisodeResult r;
   r.seed = seed;
   try {
@@ -54,7 +56,9 @@ DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, const Dock
   const SimulatorStatistics stats = sim.get_statistics();
   r.steps = stats.steps;
   r.derivative_evaluations = stats.derivative_evaluations;
-  r.log = docking.logger->GetLog(diagram.GetSubsystemContext(*docking.logger, final_context));
+  if (docking.logger != nullptr) {
+    r.log = docking.logger->GetLog(diagram.GetSubsystemContext(*docking.logger, final_context));
+  }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -28,7 +28,7 @@ struct DockingEpisodeResult {
   long steps = 0;                  ///< integrator steps
   long derivative_evaluations = 0;
   double wall_time_s = 0.0;
-  VectorLog log;                   ///< DockingDiagram::LogColumns() every log_period
+  VectorLog log;                   ///< DockingDiagram::LogColumns() every log_period (empty if 0)
 };
 
 /// Runs one episode of `docking` (built from `scenario`) with the policy's random

@@ -196,7 +196,7 @@ void Check(const DockingScenario& s, const Reporter& fail) {
   RequirePositive(c.fixed_step, "integrator.fixed_step", fail);
   RequirePositive(c.witness_tolerance, "integrator.witness_tolerance", fail);
 
-  RequirePositive(s.log_period, "log_period", fail);
+  RequireNonNegative(s.log_period, "log_period", fail);  // 0: no trajectory log
 
   // The funnel theorem's precondition: the error starts inside the funnel. It is
   // checked even with the funnel off (pure RL): the error would then start outside
@@ -500,7 +500,7 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "  fixed_step: " << YamlDouble(c.fixed_step) << "  # step of rk4 [s], > 0\n"
       << "  witness_tolerance: " << YamlDouble(c.witness_tolerance)
       << "  # width of rk4's bracket of a witness crossing [s], > 0\n"
-      << "log_period: " << YamlDouble(s.log_period) << "  # trajectory CSV sample period [s], > 0\n";
+      << "log_period: " << YamlDouble(s.log_period) << "  # trajectory CSV sample period [s], >= 0 (0: no trajectory log, for training)\n";
   return out.str();
 }
 

@@ -35,7 +35,7 @@ struct DockingScenario {
   std::string reference = "paper";  ///< "paper" (the seed's), or a planned reference file
   Eigen::Matrix<double, 18, 1> initial_state = Eigen::Matrix<double, 18, 1>::Zero();  ///< (q, qdot)
   SimulatorConfig integrator;      ///< method and tolerances
-  double log_period = 0.1;         ///< trajectory CSV sample period [s], > 0
+  double log_period = 0.1;         ///< trajectory CSV sample period [s]; 0: no log (training)
 
   /// The seed's scenario (the default-constructed one).
   DockingScenario();

@@ -90,3 +90,30 @@ TEST_CASE("The docking diagram is refused with a policy of the wrong size") {
 
 }  // namespace
 }  // namespace safedock
+
+namespace safedock {
+namespace {
+
+TEST_CASE("Without the trajectory log (log_period 0, as in training) an episode has the same outcome") {
+  DockingScenario logged;
+  DockingScenario silent;
+  silent.log_period = 0.0;
+  const DockingDiagram a = MakeDockingDiagram(logged, RandomPolicy(logged));
+  const DockingDiagram b = MakeDockingDiagram(silent, RandomPolicy(silent));
+  REQUIRE(b.logger == nullptr);
+  for (std::uint64_t seed : {3u, 4u}) {
+    const DockingEpisodeResult ra = RunDockingEpisode(a, logged, seed);
+    const DockingEpisodeResult rb = RunDockingEpisode(b, silent, seed);
+    CHECK(rb.log.num_samples() == 0);
+    CHECK_FALSE(rb.violated);
+    // The integrator stops elsewhere, so the results agree to the tolerances, not bits.
+    CHECK(rb.max_e1_norm == Approx(ra.max_e1_norm).margin(1e-3));
+    CHECK(rb.max_e2_norm == Approx(ra.max_e2_norm).margin(1e-3));
+    REQUIRE(rb.onsets.size() == ra.onsets.size());
+    for (size_t k = 0; k < ra.onsets.size(); ++k) CHECK(rb.onsets[k] == Approx(ra.onsets[k]).margin(1e-2));
+    CHECK(rb.steps < ra.steps);
+  }
+}
+
+}  // namespace
+}  // namespace safedock

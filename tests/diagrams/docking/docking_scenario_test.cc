@@ -267,7 +267,7 @@ TEST_CASE("Out-of-range values are reported with their path, value, range and li
   CheckError("integrator:\n  min_step: 0.1\n", 2, "integrator.min_step = 0.1 is out of range", "max_step (0.05)");
   CheckError("integrator:\n  fixed_step: 0\n", 2, "integrator.fixed_step = 0 is out of range");
   CheckError("integrator:\n  witness_tolerance: 0\n", 2, "integrator.witness_tolerance = 0 is out of range");
-  CheckError("log_period: 0\n", 1, "log_period = 0 is out of range");
+  CheckError("log_period: -0.1\n", 1, "log_period = -0.1 is out of range");
 }
 
 TEST_CASE("Arrays of the wrong length are reported with their entry count") {
