@@ -39,6 +39,7 @@
 #include "safedock/systems/framework/output_port.h"
 #include "safedock/systems/framework/recoverable_evaluation_error.h"
 #include "safedock/systems/framework/system.h"
+#include "safedock/systems/pendulum/gym_pendulum.h"
 #include "safedock/systems/primitives/adder.h"
 #include "safedock/systems/primitives/constant_vector_source.h"
 #include "safedock/systems/primitives/demultiplexer.h"

@@ -6,4 +6,5 @@ safedock_object_library(safedock_learning
   nn/text_io.cc
   nn/diagonal_gaussian.cc
   rl/gae.cc
-  rl/running_mean_std.cc)
+  rl/running_mean_std.cc
+  rl/ppo_loss.cc)

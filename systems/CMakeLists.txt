@@ -17,3 +17,4 @@ safedock_object_library(safedock_systems
 # Each domain folder adds its own sources.
 add_subdirectory(satellite)
 add_subdirectory(control)
+add_subdirectory(pendulum)

@@ -1,0 +1,1 @@
+safedock_add_test(gym_pendulum_test gym_pendulum_test.cc)
