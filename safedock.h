@@ -18,6 +18,7 @@
 #include "safedock/learning/nn/mlp.h"
 #include "safedock/learning/rl/gae.h"
 #include "safedock/learning/rl/ppo_loss.h"
+#include "safedock/learning/rl/ppo_update.h"
 #include "safedock/learning/rl/running_mean_std.h"
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/funnel_controller.h"

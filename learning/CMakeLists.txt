@@ -7,4 +7,5 @@ safedock_object_library(safedock_learning
   nn/diagonal_gaussian.cc
   rl/gae.cc
   rl/running_mean_std.cc
-  rl/ppo_loss.cc)
+  rl/ppo_loss.cc
+  rl/ppo_update.cc)
