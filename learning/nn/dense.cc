@@ -8,19 +8,14 @@
 
 #include <Eigen/QR>
 
+#include "safedock/learning/nn/check_shape.h"
+
 namespace safedock::nn {
 namespace {
 
-std::string Shape(Eigen::Index rows, Eigen::Index cols) {
-  return std::to_string(rows) + "x" + std::to_string(cols);
-}
-
 void CheckShape(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
                 Eigen::Index want_cols) {
-  if (rows != want_rows || cols != want_cols) {
-    throw std::invalid_argument(std::string("Dense: ") + what + " is " + Shape(rows, cols) + ", expected " +
-                                Shape(want_rows, want_cols));
-  }
+  nn::CheckShape("Dense", what, rows, cols, want_rows, want_cols);
 }
 
 }  // namespace

@@ -5,21 +5,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "safedock/learning/nn/check_shape.h"
+
 #include "safedock/learning/nn/diagonal_gaussian.h"
 
 namespace safedock::rl {
 namespace {
 
-std::string Shape(Eigen::Index rows, Eigen::Index cols) {
-  return std::to_string(rows) + "x" + std::to_string(cols);
-}
-
 void CheckShape(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
                 Eigen::Index want_cols) {
-  if (rows != want_rows || cols != want_cols) {
-    throw std::invalid_argument(std::string("ComputePpoLoss: ") + what + " is " + Shape(rows, cols) + ", expected " +
-                                Shape(want_rows, want_cols));
-  }
+  nn::CheckShape("ComputePpoLoss", what, rows, cols, want_rows, want_cols);
 }
 
 void CheckConfig(const PpoLossConfig& c) {
