@@ -8,7 +8,12 @@ add_executable(safedock_cli
   open_loop.cc
   demo_command.cc
   high_gain_command.cc
-  simulate_command.cc)
+  simulate_command.cc
+  plan_command.cc
+  learning_commands.cc)
 set_target_properties(safedock_cli PROPERTIES OUTPUT_NAME safedock RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(safedock_cli PRIVATE safedock::safedock CLI11::CLI11)
+if(SAFEDOCK_BUILD_PLANNING)
+  target_compile_definitions(safedock_cli PRIVATE SAFEDOCK_WITH_PLANNING)  # plan_command.cc
+endif()
 install(TARGETS safedock_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,7 +6,9 @@
 
 #include "demo_command.h"
 #include "high_gain_command.h"
+#include "learning_commands.h"
 #include "open_loop.h"
+#include "plan_command.h"
 #include "simulate_command.h"
 
 int main(int argc, char** argv) {
@@ -51,6 +53,61 @@ int main(int argc, char** argv) {
   auto* high_gain = app.add_subcommand("check-high-gain", "Check the high-gain property on the seed's grid");
   high_gain->add_option("--points", points, "Grid points per axis (>= 2)")->capture_default_str();
 
+  PlanOptions plan;
+  auto* plan_cmd = app.add_subcommand("plan", "Plan a collision-free, certified docking reference (OMPL, Ipopt, FCL)");
+  plan_cmd->add_option("--scene", plan.scene, "Scene YAML (default: the built-in docking scene)");
+  plan_cmd->add_option("--goal", plan.goal, "Goal joint angles theta1 psi1 theta2 [rad] (default: IK of the grasp)")
+      ->expected(3);
+  plan_cmd->add_option("--duration", plan.duration, "Reference duration [s]")->capture_default_str();
+  plan_cmd->add_option("--planner", plan.planner, "rrtconnect, rrtstar, bitstar or prmstar")->capture_default_str();
+  plan_cmd->add_option("--seed", plan.seed, "OMPL seed")->capture_default_str();
+  plan_cmd->add_option("--time-limit", plan.time_limit, "Planning time limit [s]")->capture_default_str();
+  plan_cmd->add_option("--phi", plan.phi, "Constant funnel phi the reference is certified for")->capture_default_str();
+  plan_cmd->add_option("--scenario", plan.scenario, "Docking scenario YAML whose funnel and horizon to certify for");
+  plan_cmd->add_option("--out", plan.out, "Reference YAML to write (REF.csv and PNG figures beside it)")->required();
+  TrainOptions train;
+  auto* train_cmd = app.add_subcommand("train", "Train a PPO policy on the docking task (one run)");
+  auto add_train_options = [&](CLI::App* cmd, const char* default_out) {
+    train.out_dir = default_out;
+    cmd->add_option("--config", train.config, "Training config YAML (default: the seed's settings)");
+    cmd->add_option("--iterations", train.iterations, "PPO iterations (overrides the config)");
+    cmd->add_option("--seed", train.seed, "Seed of networks, rollouts and evaluations (overrides the config)");
+    cmd->add_option("--out", train.out_dir, "Folder for the results")->capture_default_str();
+    cmd->add_option("--threads", train.threads, "Threads stepping the environments")->capture_default_str();
+  };
+  add_train_options(train_cmd, "results/train");
+  train_cmd->add_option("--funnel", train.funnel, "on or off (overrides the scenario)");
+  train_cmd->add_option("--resume", train.resume, "Checkpoint to continue from (same config; --iterations may grow)");
+  TrainOptions experiment_options;
+  auto* experiment = app.add_subcommand(
+      "experiment", "Train with and without the funnel from the same seed; write DIR/report.md with the seed's figures");
+  experiment->add_option("--config", experiment_options.config, "Training config YAML (default: the seed's settings)");
+  experiment->add_option("--iterations", experiment_options.iterations, "PPO iterations per run (overrides the config)");
+  experiment->add_option("--seed", experiment_options.seed, "Seed (overrides the config)");
+  experiment_options.out_dir = "results/experiment";
+  experiment->add_option("--out", experiment_options.out_dir, "Folder for the results")->capture_default_str();
+  experiment->add_option("--threads", experiment_options.threads, "Threads stepping the environments")
+      ->capture_default_str();
+  EvaluateOptions evaluate;
+  auto* evaluate_cmd = app.add_subcommand("evaluate", "Run a trained policy; write trajectories and summary.json");
+  evaluate_cmd->add_option("--policy", evaluate.policy, "Checkpoint (a train run's checkpoints/*.ckpt)")->required();
+  evaluate_cmd->add_option("--funnel", evaluate.funnel, "on or off (default: as trained)");
+  evaluate_cmd->add_option("--episodes", evaluate.episodes, "Number of episodes")->capture_default_str();
+  evaluate_cmd->add_option("--threads", evaluate.threads, "Threads")->capture_default_str();
+  evaluate_cmd->add_option("--out", evaluate.out_dir, "Folder for the results")->capture_default_str();
+  auto* validate = app.add_subcommand("validate", "Validate the learning code against published results");
+  validate->require_subcommand(1);
+  std::string pendulum_out = "results/validate-pendulum";
+  std::uint64_t pendulum_seed = 0;
+  long pendulum_steps = 102400;
+  int pendulum_threads = 2;
+  auto* pendulum = validate->add_subcommand(
+      "pendulum", "PPO on Gymnasium's Pendulum-v1 against rl-baselines3-zoo (-172 +- 104 after 100k steps)");
+  pendulum->add_option("--out", pendulum_out, "Folder for the results")->capture_default_str();
+  pendulum->add_option("--seed", pendulum_seed, "Seed")->capture_default_str();
+  pendulum->add_option("--steps", pendulum_steps, "Environment steps (rounded up to 4096)")->capture_default_str();
+  pendulum->add_option("--threads", pendulum_threads, "Threads")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*demo_cmd) return RunDemo(demo);
@@ -59,6 +116,11 @@ int main(int argc, char** argv) {
     if (*graph) return RunGraph(graph_config, graph_funnel);
     if (*config) return RunConfig();
     if (*high_gain) return RunCheckHighGain(points);
+    if (*train_cmd) return RunTrain(train);
+    if (*experiment) return RunExperiment(experiment_options);
+    if (*evaluate_cmd) return RunEvaluate(evaluate);
+    if (*pendulum) return RunValidatePendulum(pendulum_out, pendulum_seed, pendulum_steps, pendulum_threads);
+    if (*plan_cmd) return RunPlan(plan);
   } catch (const std::exception& e) {
     std::cerr << "safedock: error: " << e.what() << "\n";
     return 1;

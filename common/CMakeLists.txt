@@ -1,3 +1,5 @@
 safedock_object_library(safedock_common
   atomic_file.cc
-  csv.cc)
+  crc32.cc
+  csv.cc
+  thread_pool.cc)

@@ -12,6 +12,28 @@
 
 namespace safedock {
 
+namespace {
+
+// Makes the rename durable: fsync the folder holding `path` (its entry for the new
+// name). A file system that cannot sync folders (EINVAL) has nothing to make durable.
+void SyncFolderOf(const std::string& path) {
+  const std::string::size_type slash = path.rfind('/');
+  const std::string folder = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) {
+    throw std::runtime_error("cannot open the folder '" + folder + "' of '" + path + "' to sync it: " +
+                             std::strerror(errno));
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL) {
+    const std::string reason = std::strerror(errno);
+    ::close(fd);
+    throw std::runtime_error("cannot sync the folder '" + folder + "' of '" + path + "': " + reason);
+  }
+  ::close(fd);
+}
+
+}  // namespace
+
 void WriteFileAtomically(const std::string& path, const std::string& contents) {
   std::string tmpl = path + ".tmp.XXXXXX";
   std::vector<char> name(tmpl.begin(), tmpl.end());
@@ -45,6 +67,7 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
     ::unlink(name.data());
     throw std::runtime_error("cannot rename the temporary file to '" + path + "': " + reason);
   }
+  SyncFolderOf(path);
 }
 
 }  // namespace safedock

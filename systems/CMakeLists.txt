@@ -4,6 +4,7 @@ safedock_object_library(safedock_systems
   framework/system.cc
   framework/leaf_system.cc
   primitives/constant_vector_source.cc
+  primitives/clock.cc
   primitives/gain.cc
   primitives/adder.cc
   primitives/multiplier.cc

@@ -10,6 +10,7 @@ function(safedock_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:")
 endfunction()
 
+add_subdirectory(common)
 add_subdirectory(systems)
 add_subdirectory(diagrams)
 add_subdirectory(apps)
@@ -19,3 +20,6 @@ add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DSANITIZE=${SAFEDOCK_SANITIZE}
           -DWORK_DIR=${CMAKE_BINARY_DIR}/install_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 add_subdirectory(learning)
+if(SAFEDOCK_BUILD_PLANNING)
+  add_subdirectory(planning)
+endif()

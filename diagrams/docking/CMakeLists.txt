@@ -2,4 +2,5 @@
 target_sources(safedock_diagrams PRIVATE
   docking_scenario.cc
   docking_diagram.cc
-  docking_episode.cc)
+  docking_episode.cc
+  reference_file.cc)

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "safedock/diagrams/diagram_builder.h"
+#include "safedock/diagrams/docking/reference_file.h"
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/funnel_controller.h"
 #include "safedock/systems/control/funnel_monitor.h"
@@ -10,7 +11,12 @@
 #include "safedock/systems/control/safety_filter.h"
 #include "safedock/systems/control/sampled_policy.h"
 #include "safedock/systems/control/trajectory_source.h"
+#include "safedock/systems/control/docking_reward_signals.h"
+#include "safedock/systems/control/tracking_error.h"
+#include "safedock/systems/primitives/clock.h"
 #include "safedock/systems/primitives/constant_vector_source.h"
+#include "safedock/systems/primitives/gain.h"
+#include "safedock/systems/primitives/integrator.h"
 #include "safedock/systems/primitives/multiplexer.h"
 #include "safedock/systems/primitives/running_maximum_sink.h"
 #include "safedock/systems/primitives/vector_log_sink.h"
@@ -34,8 +40,7 @@ const std::vector<std::string>& DockingDiagram::LogColumns() {
 
 std::shared_ptr<const Trajectory> MakeScenarioReference(const DockingScenario& scenario) {
   if (scenario.reference == "paper") return std::make_shared<PaperReference>();
-  throw std::invalid_argument("reference '" + scenario.reference +
-                              "': planned reference files are not supported yet (only 'paper')");
+  return LoadReferenceFile(scenario.reference);  // a planned reference (safedock plan)
 }
 
 FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario) {
@@ -43,18 +48,47 @@ FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario) {
   return FunnelFunction::ExponentiallyShrinking(scenario.funnel.r0, scenario.funnel.r_inf, scenario.funnel.c);
 }
 
-DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_ptr<const Policy> policy) {
-  ValidateDockingScenario(scenario);
-  if (!policy || policy->observation_size() != 18 || policy->action_size() != 9) {
-    throw std::invalid_argument("MakeDockingDiagram: the policy must map the 18 plant states to 9 actions");
+std::vector<std::string> DockingDiagram::ObservationNames(DockingObservation observation) {
+  const auto& states = SatellitePlant::StateNames();
+  std::vector<std::string> names(states.begin(), states.end());
+  if (observation == DockingObservation::kFull) {
+    for (int i = 0; i < 9; ++i) names.push_back("e_" + SatellitePlant::StateNames()[i]);
+    for (int i = 0; i < 9; ++i) names.push_back("e_dot_" + SatellitePlant::StateNames()[i]);
+    names.push_back("t_over_T");
   }
+  return names;
+}
+
+namespace {
+
+// The loop with the sampled `policy`, or (policy null) with input "u_rl" exported
+// and the learning outputs added.
+DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<const Policy> policy,
+                            DockingObservation observation) {
+  ValidateDockingScenario(scenario);
+  const bool learning = policy == nullptr;
   DockingDiagram d;
-  DiagramBuilder b(scenario.funnel_enabled ? "guarded_docking" : "unguarded_docking");
+  DiagramBuilder b(std::string(learning ? "learning_" : "") +
+                   (scenario.funnel_enabled ? "guarded_docking" : "unguarded_docking"));
   auto* plant = b.AddSystem<SatellitePlant>();
   auto* reference = b.AddSystem<TrajectorySource>(MakeScenarioReference(scenario), "reference");
-  auto* sampled = b.AddSystem<SampledPolicy>(policy, scenario.policy_period, scenario.action_lower,
-                                             scenario.action_upper, 0, 0.0, "policy");
+  SampledPolicy* sampled = nullptr;
+  if (!learning) {
+    sampled = b.AddSystem<SampledPolicy>(policy, scenario.policy_period, scenario.action_lower, scenario.action_upper,
+                                         0, 0.0, "policy");
+  }
   auto* filter = b.AddSystem<SafetyFilter>(9, scenario.funnel_enabled, "safety_filter");
+  // Where u_rl comes from: the policy block's output, or the diagram input.
+  int u_rl_input = -1;
+  const auto connect_u_rl = [&](const InputPort& destination) {
+    if (sampled != nullptr) {
+      b.Connect(sampled->get_output_port(0), destination);
+    } else if (u_rl_input < 0) {
+      u_rl_input = b.ExportInput(destination, "u_rl");
+    } else {
+      b.ConnectInput(u_rl_input, destination);
+    }
+  };
   // The trajectory log stops the integrator at every sample, so it exists only if asked for.
   const bool logging = scenario.log_period > 0.0;
   Multiplexer* mux = nullptr;
@@ -66,11 +100,13 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
   }
   auto* norms = b.AddSystem<Multiplexer>(std::vector<int>{1, 1}, "error_norms");
   auto* peaks = b.AddSystem<RunningMaximumSink>(2, "peaks");
-  b.Connect(plant->GetOutputPort("state"), sampled->get_input_port(0));
-  b.Connect(sampled->get_output_port(0), filter->GetInputPort("u_rl"));
+  if (sampled != nullptr) b.Connect(plant->GetOutputPort("state"), sampled->get_input_port(0));
+  connect_u_rl(filter->GetInputPort("u_rl"));
   b.Connect(filter->GetOutputPort("u"), plant->get_input_port(0));
   const OutputPort* e1;
   const OutputPort* e2;
+  const OutputPort* alpha = nullptr;
+  const OutputPort* u_funnel = nullptr;
   if (scenario.funnel_enabled) {
     auto* funnel = b.AddSystem<FunnelController>(9, MakeScenarioFunnel(scenario), "funnel_controller");
     auto* activation = b.AddSystem<DwellTimeActivation>(scenario.lambda, scenario.dwell_time, 4096, "activation");
@@ -87,6 +123,8 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
     }
     e1 = &funnel->get_e1_norm_output_port();
     e2 = &funnel->get_e2_norm_output_port();
+    alpha = &activation->get_alpha_output_port();
+    u_funnel = &funnel->get_u_funnel_output_port();
     d.funnel = funnel;
     d.activation = activation;
   } else {
@@ -111,8 +149,43 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
     b.Connect(reference->GetOutputPort("y_ref"), mux->get_input_port(2));
     b.Connect(*e1, mux->get_input_port(3));
     b.Connect(*e2, mux->get_input_port(4));
-    b.Connect(sampled->get_output_port(0), mux->get_input_port(7));
+    connect_u_rl(mux->get_input_port(7));
     b.Connect(*mux, *logger);
+  }
+  if (learning) {
+    auto* error = b.AddSystem<TrackingError>(9, "tracking_error");
+    b.Connect(plant->GetOutputPort("y"), error->GetInputPort("y"));
+    b.Connect(plant->GetOutputPort("y_dot"), error->GetInputPort("y_dot"));
+    b.Connect(reference->GetOutputPort("y_ref"), error->GetInputPort("y_ref"));
+    b.Connect(reference->GetOutputPort("y_ref_dot"), error->GetInputPort("y_ref_dot"));
+    if (observation == DockingObservation::kFull) {
+      auto* clock = b.AddSystem<Clock>(1.0 / scenario.horizon, "episode_fraction");
+      auto* obs = b.AddSystem<Multiplexer>(std::vector<int>{18, 9, 9, 1}, "observation");
+      b.Connect(plant->GetOutputPort("state"), obs->get_input_port(0));
+      b.Connect(error->get_e_output_port(), obs->get_input_port(1));
+      b.Connect(error->get_e_dot_output_port(), obs->get_input_port(2));
+      b.Connect(clock->get_output_port(0), obs->get_input_port(3));
+      b.ExportOutput(obs->get_output_port(0), "observation");
+    } else {
+      b.ExportOutput(plant->GetOutputPort("state"), "observation");
+    }
+    auto* signals = b.AddSystem<DockingRewardSignals>(9, scenario.funnel_enabled, "reward_signals");
+    b.Connect(error->get_e_output_port(), signals->GetInputPort("e"));
+    if (scenario.funnel_enabled) {
+      b.Connect(*alpha, signals->GetInputPort("alpha"));
+      b.Connect(*u_funnel, signals->GetInputPort("u_funnel"));
+      connect_u_rl(signals->GetInputPort("u_rl"));
+    }
+    auto* cost = b.AddSystem<Integrator>(1, "intervention_cost");
+    auto* negate = b.AddSystem<Gain>(-1.0, 1, "running_reward");
+    auto* funnel_peak = b.AddSystem<RunningMaximumSink>(1, "funnel_input_peak");
+    b.Connect(signals->GetOutputPort("intervention_rate"), cost->get_input_port(0));
+    b.Connect(cost->get_output_port(0), negate->get_input_port(0));
+    b.Connect(signals->GetOutputPort("funnel_input_norm"), funnel_peak->get_input_port(0));
+    b.ExportOutput(signals->GetOutputPort("tracking_reward"), "tracking_reward");
+    b.ExportOutput(negate->get_output_port(0), "running_reward");
+    d.intervention_cost = cost;
+    d.funnel_input_peak = funnel_peak;
   }
   b.Connect(*e1, norms->get_input_port(0));
   b.Connect(*e2, norms->get_input_port(1));
@@ -126,6 +199,19 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
   d.peaks = peaks;
   d.diagram = b.Build();
   return d;
+}
+
+}  // namespace
+
+DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_ptr<const Policy> policy) {
+  if (!policy || policy->observation_size() != 18 || policy->action_size() != 9) {
+    throw std::invalid_argument("MakeDockingDiagram: the policy must map the 18 plant states to 9 actions");
+  }
+  return BuildDocking(scenario, std::move(policy), DockingObservation::kSeed);
+}
+
+DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation) {
+  return BuildDocking(scenario, nullptr, observation);
 }
 
 }  // namespace safedock

@@ -23,6 +23,13 @@ class Policy;
 class Trajectory;
 class VectorLogSink;
 class RunningMaximumSink;
+class Integrator;
+
+/// What a learning policy observes in the docking loop.
+enum class DockingObservation {
+  kSeed,  ///< the seed paper's: the plant state (q, qdot), 18
+  kFull,  ///< default: the plant state, e = y - y_ref (9), e_dot (9) and t / T (1), 37
+};
 
 /// The docking loop and typed handles to its blocks (owned by `diagram`).
 ///
@@ -45,13 +52,20 @@ struct DockingDiagram {
   const SampledPolicy* policy = nullptr;
   const VectorLogSink* logger = nullptr;             ///< columns LogColumns() (without t); null if log_period is 0
   const RunningMaximumSink* peaks = nullptr;         ///< (|e1|, |e2|)
+  /// Learning diagrams only (else null): the running integral of
+  /// alpha |u_funnel - u_rl| [input units x s] and the running maximum of |alpha u_funnel|.
+  const Integrator* intervention_cost = nullptr;
+  const RunningMaximumSink* funnel_input_peak = nullptr;
 
   /// Names of the logged columns after t: the 18 state names, u1..u9, the 9
   /// reference names (x_ref, ...), e1_norm, e2_norm, alpha, u_funnel1..9, u_rl1..9.
   static const std::vector<std::string>& LogColumns();
+  /// Names of the observation entries of a learning diagram.
+  static std::vector<std::string> ObservationNames(DockingObservation observation);
 };
 
-/// The reference a scenario names ("paper": the seed's PaperReference).
+/// The reference a scenario names ("paper": the seed's PaperReference; otherwise the path of a
+/// planned reference file, read by LoadReferenceFile, relative to the working directory).
 std::shared_ptr<const Trajectory> MakeScenarioReference(const DockingScenario& scenario);
 /// The funnel function a scenario names.
 FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario);
@@ -61,5 +75,15 @@ FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario);
 /// says. Throws std::invalid_argument for an invalid scenario or a policy whose
 /// sizes are not 18 -> 9.
 DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_ptr<const Policy> policy);
+
+/// The same loop for a learner that acts from outside: no policy block; the
+/// diagram's input "u_rl" (9, the plant-input units of the action bounds) feeds the
+/// safety filter directly. Exported outputs: "state" (18), "observation" (as
+/// `observation` says), "tracking_reward" = (1 - |e|)/10 (|e| the Euclidean norm of
+/// y - y_ref), "running_reward" = -integral_0^t alpha |u_funnel - u_rl| dt (an
+/// Integrator; 0 with the funnel off). The sink `funnel_input_peak` records the
+/// running maximum of |alpha u_funnel| over accepted steps. The seed's per-step reward is
+/// tracking_reward(t_{k+1}) + running_reward(t_{k+1}) - running_reward(t_k).
+DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation);
 
 }  // namespace safedock

@@ -109,10 +109,14 @@ PpoUpdateStats PpoUpdater::Update(nn::Mlp& policy, nn::Mlp& value, const PpoBatc
   // Advantage standardization over the whole train batch (RLlib: standardized()).
   advantages_ = batch.advantages;
   if (config_.standardize_advantages) {
-    const double mean = advantages_.mean();
-    advantages_.array() -= mean;
-    const double std = std::sqrt(advantages_.squaredNorm() / static_cast<double>(n));
-    advantages_ /= std::max(std, 1e-8);
+    // Two passes, each averaged over all processes' equal shares: the mean, then the
+    // population variance about it.
+    Eigen::VectorXd moment = Eigen::VectorXd::Constant(1, advantages_.mean());
+    if (reducer_ != nullptr) reducer_->Average(moment);
+    advantages_.array() -= moment[0];
+    moment[0] = advantages_.squaredNorm() / static_cast<double>(n);
+    if (reducer_ != nullptr) reducer_->Average(moment);
+    advantages_ /= std::max(std::sqrt(moment[0]), 1e-8);
   }
 
   const Eigen::Index mb = std::min<Eigen::Index>(config_.minibatch_size, n);
@@ -137,6 +141,10 @@ PpoUpdateStats PpoUpdater::Update(nn::Mlp& policy, nn::Mlp& value, const PpoBatc
       Accumulate(ComputePpoLoss(policy, value, *b, loss), &stats);
       policy.GetGradients(&policy_grad_);
       value.GetGradients(&value_grad_);
+      if (reducer_ != nullptr) {
+        reducer_->Average(policy_grad_);
+        reducer_->Average(value_grad_);
+      }
       policy_adam_.Step(policy_params_, policy_grad_);
       value_adam_.Step(value_params_, value_grad_);
       policy.SetParameters(policy_params_);
@@ -155,6 +163,11 @@ PpoUpdateStats PpoUpdater::Update(nn::Mlp& policy, nn::Mlp& value, const PpoBatc
   // The KL of the whole batch under the updated policy (it does not depend on the
   // advantages, so the batch is used as given).
   stats.final_kl = ComputePpoLoss(policy, value, batch, loss).kl;
+  if (reducer_ != nullptr) {
+    Eigen::VectorXd kl = Eigen::VectorXd::Constant(1, stats.final_kl);
+    reducer_->Average(kl);
+    stats.final_kl = kl[0];
+  }
   if (stats.final_kl > 2.0 * config_.kl_target) {
     kl_coeff_ *= 1.5;
   } else if (stats.final_kl < 0.5 * config_.kl_target) {

@@ -11,6 +11,7 @@
 
 #include "safedock/learning/nn/adam.h"
 #include "safedock/learning/nn/mlp.h"
+#include "safedock/learning/rl/batch_reducer.h"
 #include "safedock/learning/rl/ppo_loss.h"
 
 namespace safedock::rl {
@@ -67,6 +68,9 @@ class PpoUpdater {
   double kl_coeff() const { return kl_coeff_; }
   /// Restores the KL coefficient (from a checkpoint); >= 0.
   void set_kl_coeff(double kl_coeff);
+  /// Shares the update with other processes through `reducer` (not owned; null:
+  /// this process alone). Every process must then pass batches of the same size.
+  void set_reducer(const BatchReducer* reducer) { reducer_ = reducer; }
   nn::Adam& policy_adam() { return policy_adam_; }
   const nn::Adam& policy_adam() const { return policy_adam_; }
   nn::Adam& value_adam() { return value_adam_; }
@@ -79,6 +83,7 @@ class PpoUpdater {
   nn::Adam policy_adam_;
   nn::Adam value_adam_;
   double kl_coeff_;
+  const BatchReducer* reducer_ = nullptr;
   // Workspace, kept between updates.
   std::vector<Eigen::Index> indices_;
   Eigen::VectorXd advantages_;  // standardized (or copied) advantages of the batch

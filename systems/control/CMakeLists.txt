@@ -11,4 +11,7 @@ target_sources(safedock_systems PRIVATE
   uniform_random_policy.cc
   sampled_policy.cc
   dwell_time_activation.cc
-  funnel_monitor.cc)
+  funnel_monitor.cc
+  tracking_error.cc
+  docking_reward_signals.cc
+  quintic_spline.cc)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace safedock {
 
@@ -12,13 +13,17 @@ double GymPendulum::WrapAngle(double theta) {
   return std::fmod(std::fmod(theta + pi, 2.0 * pi) + 2.0 * pi, 2.0 * pi) - pi;
 }
 
-GymPendulum::GymPendulum(const GymPendulumParameters& parameters, std::string name) : LeafSystem(std::move(name)), p_(parameters) {
+GymPendulum::GymPendulum(const GymPendulumParameters& parameters, std::string name, double first_update)
+    : LeafSystem(std::move(name)), p_(parameters) {
   for (double v : {p_.g, p_.m, p_.l, p_.dt, p_.max_speed, p_.max_torque}) {
     if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("GymPendulum: every parameter must be > 0");
   }
+  if (!(first_update >= 0.0) || !std::isfinite(first_update)) {
+    throw std::invalid_argument("GymPendulum: first_update must be finite and >= 0, got " + std::to_string(first_update));
+  }
   DeclareVectorInputPort("u", 1);
   DeclareDiscreteState(2);
-  DeclarePeriodicDiscreteUpdateEvent(p_.dt, 0.0, [this](const Context& c, Eigen::Ref<Eigen::VectorXd> next) {
+  DeclarePeriodicDiscreteUpdateEvent(p_.dt, first_update, [this](const Context& c, Eigen::Ref<Eigen::VectorXd> next) {
     const auto x = c.get_discrete_state_vector();
     const double u = ClippedInput(c);
     const double theta_dot = std::clamp(

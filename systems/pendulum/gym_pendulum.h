@@ -24,9 +24,12 @@ struct GymPendulumParameters {
 /// state and input (wrap to [-pi, pi)), as Gymnasium rewards the step taken from it.
 class GymPendulum final : public LeafSystem {
  public:
-  /// A pendulum with `parameters` (all > 0).
+  /// A pendulum with `parameters` (all > 0) whose updates happen at
+  /// t = first_update + k dt (first_update >= 0 [s]). An environment that holds the
+  /// action over [k dt, (k + 1) dt) uses first_update = dt, so the update at the end
+  /// of each step applies that step's action.
   explicit GymPendulum(const GymPendulumParameters& parameters = GymPendulumParameters{},
-                       std::string name = "pendulum");
+                       std::string name = "pendulum", double first_update = 0.0);
   /// The constants.
   const GymPendulumParameters& parameters() const { return p_; }
   /// theta wrapped to [-pi, pi).

@@ -1,9 +1,13 @@
 #include "safedock/learning/rl/ppo_update.h"
 
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
+#include <mutex>
 #include <random>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -220,6 +224,110 @@ TEST_CASE("PpoUpdater rejects bad configurations and mismatched networks", "[ppo
   CHECK_THROWS_AS(updater.Update(nets.policy, nets.value, bad, rng), std::invalid_argument);
   CHECK(Params(nets.policy) == p0);
   CHECK(updater.policy_adam().step_count() == 0);
+}
+
+}  // namespace
+}  // namespace safedock::rl
+
+// Two "processes" as threads, meeting in a reducer (what an MPI all-reduce does):
+// each updates on its half of a batch with its own shuffle; with averaged advantage
+// statistics, gradients and KL they take identical steps.
+namespace safedock::rl {
+namespace {
+
+class ThreadReducer final : public BatchReducer {
+ public:
+  explicit ThreadReducer(int ranks) : ranks_(ranks), slots_(static_cast<std::size_t>(ranks)) {}
+  void Average(Eigen::Ref<Eigen::VectorXd> values) const override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    slots_[static_cast<std::size_t>(Rank())] = values;
+    const std::uint64_t generation = generation_;
+    if (++arrived_ == ranks_) {
+      mean_ = Eigen::VectorXd::Zero(values.size());
+      for (const auto& s : slots_) mean_ += s;
+      mean_ /= ranks_;
+      arrived_ = 0;
+      ++generation_;
+      cv_.notify_all();
+    } else {
+      cv_.wait(lock, [&] { return generation_ != generation; });
+    }
+    values = mean_;
+    ++calls_;
+  }
+  int calls() const { return calls_; }
+
+ private:
+  static int& ThreadRank() {
+    thread_local int rank = 0;
+    return rank;
+  }
+  int Rank() const { return ThreadRank(); }
+
+ public:
+  static void SetThreadRank(int r) { ThreadRank() = r; }
+
+ private:
+  int ranks_;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  mutable std::vector<Eigen::VectorXd> slots_;
+  mutable Eigen::VectorXd mean_;
+  mutable int arrived_ = 0;
+  mutable std::uint64_t generation_ = 0;
+  mutable int calls_ = 0;
+};
+
+TEST_CASE("PpoUpdater shared by two processes through a BatchReducer keeps them in lockstep") {
+  Nets base(21);
+  std::mt19937_64 data(4);
+  PpoBatch full = MakeBanditBatch(base.policy, 256, data);
+  for (Eigen::Index t = 0; t < 256; ++t) full.advantages[t] = 3.0 * full.advantages[t] + (t < 128 ? 1.0 : -0.5);
+  auto half = [&](int r) {
+    PpoBatch b;
+    const Eigen::Index c = 128 * r;
+    b.observations = full.observations.middleCols(c, 128);
+    b.actions = full.actions.middleCols(c, 128);
+    b.old_logp = full.old_logp.segment(c, 128);
+    b.old_mean = full.old_mean.middleCols(c, 128);
+    b.old_log_std = full.old_log_std.middleCols(c, 128);
+    b.advantages = full.advantages.segment(c, 128);
+    b.returns = full.returns.segment(c, 128);
+    return b;
+  };
+  PpoUpdateConfig config;
+  config.num_epochs = 3;
+  config.minibatch_size = 32;
+  ThreadReducer reducer(2);
+  Nets a(21), b(21);
+  PpoUpdater ua(a.policy, a.value, config), ub(b.policy, b.value, config);
+  ua.set_reducer(&reducer);
+  ub.set_reducer(&reducer);
+  PpoUpdateStats sa, sb;
+  std::thread other([&] {
+    ThreadReducer::SetThreadRank(1);
+    std::mt19937_64 rng(100);
+    sb = ub.Update(b.policy, b.value, half(1), rng);
+  });
+  ThreadReducer::SetThreadRank(0);
+  std::mt19937_64 rng(200);  // different shuffles: the ranks still agree
+  sa = ua.Update(a.policy, a.value, half(0), rng);
+  other.join();
+  Eigen::VectorXd pa, pb;
+  a.policy.GetParameters(&pa);
+  b.policy.GetParameters(&pb);
+  CHECK(pa == pb);
+  a.value.GetParameters(&pa);
+  b.value.GetParameters(&pb);
+  CHECK(pa == pb);
+  CHECK(sa.final_kl == sb.final_kl);
+  CHECK(ua.kl_coeff() == ub.kl_coeff());
+  // 2 advantage moments + 2 gradients x 3 epochs x 4 minibatches + 1 KL, per rank.
+  CHECK(reducer.calls() == 2 * (2 + 2 * 12 + 1));
+  Nets untouched(21);
+  untouched.policy.GetParameters(&pb);
+  a.policy.GetParameters(&pa);
+  CHECK(pa != pb);  // the update did move the policy
 }
 
 }  // namespace

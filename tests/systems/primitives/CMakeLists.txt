@@ -1,6 +1,7 @@
 # One test file per primitive, one executable for all of them.
 safedock_add_test(primitives_test
   constant_vector_source_test.cc
+  clock_test.cc
   gain_test.cc
   adder_test.cc
   multiplier_test.cc

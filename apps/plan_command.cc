@@ -1,0 +1,112 @@
+#include "plan_command.h"
+
+#include <stdexcept>
+
+#ifdef SAFEDOCK_WITH_PLANNING
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "gnuplot.h"
+#include "safedock/common/atomic_file.h"
+#include "safedock/diagrams/docking/docking_diagram.h"
+#include "safedock/diagrams/docking/docking_scenario.h"
+#include "safedock/planning/reference_planner.h"
+#include "safedock/planning/scene.h"
+#endif
+
+namespace safedock::apps {
+
+#ifndef SAFEDOCK_WITH_PLANNING
+int RunPlan(const PlanOptions&) {
+  throw std::runtime_error("this safedock was built without planning (SAFEDOCK_BUILD_PLANNING=OFF)");
+}
+#else
+
+namespace {
+
+// Runs `script` which writes to `png_tmp`, then moves it to `png` (a figure appears whole).
+void Plot(const std::string& script, const std::string& png, const std::string& what) {
+  const std::string tmp = png + ".tmp.png";
+  RunGnuplot("set terminal pngcairo size 1100,800\nset output " + GnuplotQuote(tmp) + "\n" + script, what);
+  std::filesystem::rename(tmp, png);
+}
+
+}  // namespace
+
+int RunPlan(const PlanOptions& o) {
+  if (o.out.empty()) throw std::invalid_argument("--out is required");
+  if (!o.goal.empty() && o.goal.size() != 3) {
+    throw std::invalid_argument("--goal takes 3 numbers (theta1 psi1 theta2 in rad), got " + std::to_string(o.goal.size()));
+  }
+  const Scene scene = o.scene.empty() ? DefaultDockingScene() : LoadScene(o.scene);
+  const CollisionWorld world(scene);
+  ReferencePlanOptions options;
+  if (!o.goal.empty()) options.goal = Eigen::Vector3d(o.goal[0], o.goal[1], o.goal[2]);
+  options.planner.planner = o.planner;
+  options.planner.seed = o.seed;
+  options.planner.time_limit = o.time_limit;
+  options.smoother.duration = o.duration;
+  options.smoother.max_velocity = o.max_velocity;
+  options.smoother.max_acceleration = o.max_acceleration;
+  options.extra_margin = o.extra_margin;
+  if (!o.scenario.empty()) {
+    const DockingScenario s = LoadDockingScenario(o.scenario);
+    options.funnel = MakeScenarioFunnel(s);
+    options.horizon = s.horizon;
+  } else {
+    if (!(o.phi > 0.0)) throw std::invalid_argument("--phi must be > 0");
+    options.funnel = FunnelFunction::Constant(o.phi);
+  }
+  std::printf("planning: %s scene, %s, seed %llu, duration %g s\n",
+              o.scene.empty() ? "built-in" : o.scene.c_str(), o.planner.c_str(),
+              static_cast<unsigned long long>(o.seed), o.duration);
+  const ReferencePlan plan = PlanReference(world, options);
+  std::printf("  goal (%.4f, %.4f, %.4f) rad; path: %zu waypoints, %.3f rad, plan %.1f ms\n", plan.goal[0], plan.goal[1],
+              plan.goal[2], plan.path.waypoints.size(), plan.path.length, 1e3 * plan.plan_time);
+  std::printf("  spline: %zu pieces, Ipopt %s in %d iterations, smooth %.1f ms; max |v| %.4f rad/s, max |a| %.4f rad/s^2\n",
+              plan.smoothing.spline->knots().size() - 1, plan.smoothing.status.c_str(), plan.smoothing.iterations,
+              1e3 * plan.smooth_time, plan.smoothing.dense_max_velocity, plan.smoothing.dense_max_acceleration);
+  std::printf("  certificate (funnel radius up to %.4f): %s, %.1f ms\n", plan.max_radius,
+              plan.certificate.Summary().c_str(), 1e3 * plan.certify_time);
+
+  std::string stem = o.out;
+  if (stem.size() > 5 && stem.substr(stem.size() - 5) == ".yaml") stem.resize(stem.size() - 5);
+  else if (stem.size() > 4 && stem.substr(stem.size() - 4) == ".yml") stem.resize(stem.size() - 4);
+  const std::string csv = stem + ".csv";
+  WriteFileAtomically(csv, ReferencePlanCsv(plan, world, 0.05));
+  if (o.plots) {
+    std::string joints = "set datafile separator ','\nset key autotitle columnhead\nset multiplot layout 3,1 title "
+                         "'Planned joint references'\nset grid\n";
+    const char* rows[3][2] = {{"2:3:4", "q2_ref [rad]"}, {"5:6:7", "q2_ref_dot [rad/s]"}, {"8:9:10", "q2_ref_ddot [rad/s^2]"}};
+    for (int r = 0; r < 3; ++r) {
+      const int c0 = 2 + 3 * r;
+      joints += std::string("set ylabel '") + rows[r][1] + "'\n" + (r == 2 ? "set xlabel 't [s]'\n" : "") + "plot ";
+      for (int j = 0; j < 3; ++j) {
+        joints += (j ? ", " : "") + GnuplotQuote(csv) + " using 1:" + std::to_string(c0 + j) + " with lines lw 2";
+      }
+      joints += "\n";
+    }
+    joints += "unset multiplot\n";
+    Plot(joints, stem + "_joints.png", "the joint reference figure");
+    const std::string clearance =
+        "set datafile separator ','\nset grid\nset xlabel 't [s]'\nset ylabel '[m]'\nset title 'Clearance along the "
+        "reference and the clearance the funnel tube needs (tightest pair)'\nplot " +
+        GnuplotQuote(csv) + " using 1:11 with lines lw 2 title 'clearance (smallest distance)', '' using 1:12 with lines "
+        "lw 2 dt 2 title 'needed by the tube', '' using 1:13 with lines lw 1 title 'slack of the tightest pair'\n";
+    Plot(clearance, stem + "_clearance.png", "the clearance figure");
+  }
+  // The reference file last: it appears only when everything else is done.
+  WriteFileAtomically(o.out, ReferencePlanYaml(plan, world, options));
+  std::printf("wrote %s, %s%s\n", o.out.c_str(), csv.c_str(),
+              o.plots ? (", " + stem + "_joints.png, " + stem + "_clearance.png").c_str() : "");
+  if (!plan.certificate.certified) {
+    std::printf("warning: the reference is NOT certified for this funnel (exit status 2)\n");
+    return 2;
+  }
+  return 0;
+}
+
+#endif  // SAFEDOCK_WITH_PLANNING
+
+}  // namespace safedock::apps

@@ -1,0 +1,32 @@
+#pragma once
+/// @file
+/// `safedock plan`: plan, smooth and certify a docking reference.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace safedock::apps {
+
+/// Options of `safedock plan`.
+struct PlanOptions {
+  std::string scene;                 ///< scene YAML; empty: the built-in docking scene
+  std::vector<double> goal;          ///< goal (theta1, psi1, theta2) [rad]; empty: IK of the grasp
+  double duration = 30.0;            ///< reference duration [s]
+  std::string planner = "rrtconnect";  ///< rrtconnect | rrtstar | bitstar | prmstar
+  std::uint64_t seed = 1;            ///< OMPL seed
+  double time_limit = 1.0;           ///< planning time limit [s]
+  double phi = 30.0;                 ///< constant funnel phi [1/rad] (ignored with `scenario`)
+  std::string scenario;              ///< docking scenario YAML: its funnel and horizon are used
+  double max_velocity = 0.2;         ///< joint speed bound [rad/s]
+  double max_acceleration = 0.05;    ///< joint acceleration bound [rad/s^2]
+  double extra_margin = 0.02;        ///< clearance beyond the tube's margin [m]
+  std::string out;                   ///< REF.yaml; REF.csv, REF_joints.png, REF_clearance.png beside it
+  bool plots = true;                 ///< draw the PNG figures with gnuplot
+};
+
+/// Plans and writes the files (atomically). Returns 0 if the certificate holds, 2 if
+/// the reference was written but is not certified; throws on failure (nothing is written).
+int RunPlan(const PlanOptions& options);
+
+}  // namespace safedock::apps

@@ -1,0 +1,48 @@
+// Plan + smooth + certify a reference for the built-in docking scene (issue 6), with
+// each stage's wall time as counters; and the cost of one clearance query.
+// Run: build/bench/planning_bench
+#include <benchmark/benchmark.h>
+
+#include "safedock/planning/reference_planner.h"
+
+namespace safedock {
+namespace {
+
+void BM_PlanSmoothCertify(benchmark::State& state) {
+  const CollisionWorld world(DefaultDockingScene());
+  ReferencePlanOptions options;  // RRTConnect, 30 s, phi = 30
+  double plan = 0, smooth = 0, certify = 0, iterations = 0, certified = 0;
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    options.planner.seed = seed++;
+    const ReferencePlan r = PlanReference(world, options);
+    plan += r.plan_time;
+    smooth += r.smooth_time;
+    certify += r.certify_time;
+    iterations += r.smoothing.iterations;
+    certified += r.certificate.certified ? 1.0 : 0.0;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["plan_ms"] = 1e3 * plan / n;
+  state.counters["smooth_ms"] = 1e3 * smooth / n;
+  state.counters["certify_ms"] = 1e3 * certify / n;
+  state.counters["ipopt_iter"] = iterations / n;
+  state.counters["certified"] = certified / n;
+}
+BENCHMARK(BM_PlanSmoothCertify)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+void BM_ClearanceQuery(benchmark::State& state) {
+  const CollisionWorld world(DefaultDockingScene());
+  Eigen::VectorXd d;
+  Eigen::Vector3d q(0.5, 0.5, -0.7);
+  for (auto _ : state) {
+    world.Distances(q, &d);
+    benchmark::DoNotOptimize(d.data());
+    q[0] += 1e-9;
+  }
+  state.counters["pairs"] = static_cast<double>(d.size());
+}
+BENCHMARK(BM_ClearanceQuery);
+
+}  // namespace
+}  // namespace safedock

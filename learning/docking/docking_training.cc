@@ -1,0 +1,275 @@
+#include "safedock/learning/docking/docking_training.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include "safedock/common/atomic_file.h"
+#include "safedock/common/csv.h"
+#include "safedock/learning/env/vector_environment.h"
+#include "safedock/learning/envs/docking_environment.h"
+#include "safedock/learning/rl/checkpoint.h"
+#include "safedock/learning/rl/derive_seed.h"
+#include "safedock/learning/rl/ppo_trainer.h"
+#include "safedock/systems/control/funnel_function.h"
+
+namespace safedock::rl {
+
+namespace {
+
+constexpr const char* kCheckpointKind = "safedock-docking-training";
+constexpr std::uint64_t kEvaluationStream = 0xE7A1ULL;
+
+double MetricOf(const EpisodeMetrics& m, const char* name) {
+  for (const auto& [n, v] : m) {
+    if (n == name) return v;
+  }
+  return 0.0;
+}
+
+std::string Duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  std::ostringstream o;
+  if (s >= 3600) o << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
+  else if (s >= 60) o << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
+  else o << s << "s";
+  return o.str();
+}
+
+std::unique_ptr<VectorEnvironment> MakeEnvironments(const std::shared_ptr<const DockingTask>& task, int n,
+                                                    int threads) {
+  return std::make_unique<VectorEnvironment>(
+      [task](int) { return std::make_unique<DockingEnvironment>(task); }, n, threads);
+}
+
+// The config as YAML, with `iterations` left out (a resumed run may train longer).
+std::string Fingerprint(DockingTrainingConfig c) {
+  c.iterations = 1;
+  return DockingTrainingConfigToYaml(c);
+}
+
+}  // namespace
+
+const char* DockingTrainingRun::ProgressHeader() {
+  return "iteration,samples,total_samples,episodes,mean_return,mean_length,violations,interventions,"
+         "peak_funnel_input,max_e1,kl,kl_coeff,entropy,value_loss,surrogate,collect_s,update_s";
+}
+
+const char* DockingTrainingRun::EvaluationHeader() {
+  return "iteration,episodes,mean_return,violations,interventions,interventions_per_episode,peak_funnel_input,max_e1";
+}
+
+DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string out_dir, int threads)
+    : config_(std::move(config)), out_dir_(std::move(out_dir)), threads_(threads) {
+  ValidateDockingTrainingConfig(config_);
+  if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
+  DockingScenario scenario = config_.scenario;
+  scenario.log_period = 0.0;
+  task_ = DockingTask::Make(scenario, config_.observation);
+  scenario.log_period = config_.scenario.log_period > 0.0 ? config_.scenario.log_period : 0.1;
+  logging_task_ = DockingTask::Make(scenario, config_.observation);
+  envs_ = MakeEnvironments(task_, config_.num_environments, threads);
+  collector_ = std::make_unique<VectorRolloutCollector>(*envs_, config_.steps_per_environment,
+                                                        DeriveSeed({config_.ppo.seed, 0xC011EC7ULL}));
+  trainer_ = std::make_unique<PpoTrainer>(config_.ppo, envs_->observation_size(), envs_->action_size());
+  progress_csv_ = std::string(ProgressHeader()) + "\n";
+  evaluation_csv_ = std::string(EvaluationHeader()) + "\n";
+}
+
+DockingTrainingRun::~DockingTrainingRun() = default;
+
+void DockingTrainingRun::Resume(const std::string& checkpoint_path) {
+  const Checkpoint checkpoint = Checkpoint::Load(checkpoint_path);
+  checkpoint.RequireKind(kCheckpointKind);
+  DockingTrainingConfig saved;
+  try {
+    saved = ParseDockingTrainingConfig(checkpoint.Get("config"), checkpoint_path + " [config]", "");
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("checkpoint's configuration is unreadable: ") + e.what());
+  }
+  // The scenario is compared by value (its file may have moved).
+  saved.scenario = config_.scenario;
+  saved.scenario_file = config_.scenario_file;
+  const std::string mine = Fingerprint(config_), theirs = Fingerprint(saved);
+  if (mine != theirs || DockingScenarioToYaml(config_.scenario) != checkpoint.Get("scenario")) {
+    std::istringstream a(mine), b(theirs);
+    std::string la, lb;
+    while (std::getline(a, la) && std::getline(b, lb) && la == lb) {
+    }
+    const std::string what = mine != theirs ? "'" + lb + "' in the checkpoint, '" + la + "' now"
+                                            : "the scenario differs";
+    throw std::runtime_error(checkpoint_path + ": trained with another configuration (" + what +
+                             "); resume with the same config (only iterations may change)");
+  }
+  trainer_->RestoreFromCheckpoint(checkpoint);
+  progress_csv_ = checkpoint.Get("progress");
+  evaluation_csv_ = checkpoint.Get("evaluation");
+  evaluations_.clear();
+  std::istringstream rows(evaluation_csv_);
+  std::string line;
+  std::getline(rows, line);
+  while (std::getline(rows, line)) {
+    DockingEvaluation e;
+    char comma;
+    std::istringstream r(line);
+    r >> e.iteration >> comma >> e.episodes >> comma >> e.mean_return >> comma >> e.violations >> comma >>
+        e.interventions;
+    evaluations_.push_back(e);
+  }
+}
+
+DockingEvaluation DockingTrainingRun::Evaluate(bool with_trajectories, std::string* psi1_csv) {
+  // The statistics always come from the task without the log: the log's samples stop
+  // the integrator, which changes the numbers in the last digits, and an evaluation
+  // must not depend on whether trajectories were asked for. The trajectories are a
+  // second pass over the same seeds.
+  const int n = std::min(config_.evaluation_episodes, std::max(10, 2 * threads_));
+  auto envs = MakeEnvironments(task_, n, threads_);
+  std::vector<std::vector<double>> psi1(static_cast<std::size_t>(config_.evaluation_episodes));
+  std::vector<double> times, psi1_ref;
+  const auto& columns = DockingDiagram::LogColumns();
+  const int psi1_col = static_cast<int>(std::find(columns.begin(), columns.end(), "psi1") - columns.begin());
+  const int ref_col = static_cast<int>(std::find(columns.begin(), columns.end(), "psi1_ref") - columns.begin());
+  std::function<void(int, const Environment&)> on_end;
+  if (with_trajectories) {
+    on_end = [&](int e, const Environment& env) {
+      const VectorLog log = static_cast<const DockingEnvironment&>(env).GetLog();
+      auto& column = psi1[static_cast<std::size_t>(e)];
+      for (int i = 0; i < log.num_samples(); ++i) {
+        column.push_back(log.value(i)[psi1_col]);
+        if (i >= static_cast<int>(times.size())) {
+          times.push_back(log.time(i));
+          psi1_ref.push_back(log.value(i)[ref_col]);
+        }
+      }
+    };
+  }
+  const std::uint64_t seed = DeriveSeed({config_.ppo.seed, kEvaluationStream});
+  const auto records = RunEpisodes(trainer_->model(), *envs, config_.evaluation_episodes, seed, true);
+  if (with_trajectories) {
+    auto logging = MakeEnvironments(logging_task_, n, threads_);
+    RunEpisodes(trainer_->model(), *logging, config_.evaluation_episodes, seed, true, on_end);
+  }
+  DockingEvaluation ev;
+  ev.iteration = trainer_->iteration();
+  ev.episodes = static_cast<int>(records.size());
+  for (const auto& r : records) {
+    ev.mean_return += r.episode_return / static_cast<double>(records.size());
+    ev.violations += MetricOf(r.metrics, "violated") > 0.5 ? 1 : 0;
+    ev.interventions += MetricOf(r.metrics, "interventions");
+    ev.peak_funnel_input = std::max(ev.peak_funnel_input, MetricOf(r.metrics, "peak_funnel_input"));
+    ev.max_e1 = std::max(ev.max_e1, MetricOf(r.metrics, "max_e1"));
+  }
+  if (with_trajectories && psi1_csv != nullptr) {
+    const FunnelFunction phi = MakeScenarioFunnel(config_.scenario);
+    std::string out = "t,psi1_ref,funnel_radius";
+    for (int e = 0; e < ev.episodes; ++e) out += ",psi1_" + std::to_string(e);
+    out += "\n";
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      out += FormatDouble(times[i]) + "," + FormatDouble(psi1_ref[i]) + "," + FormatDouble(phi.radius(times[i]));
+      for (const auto& column : psi1) out += "," + (i < column.size() ? FormatDouble(column[i]) : std::string("nan"));
+      out += "\n";
+    }
+    *psi1_csv = out;
+  }
+  return ev;
+}
+
+void DockingTrainingRun::WriteCheckpoint(const std::string& path) const {
+  Checkpoint checkpoint(kCheckpointKind);
+  trainer_->AddToCheckpoint(&checkpoint);
+  checkpoint.Add("config", DockingTrainingConfigToYaml(config_));
+  checkpoint.Add("scenario", DockingScenarioToYaml(config_.scenario));
+  checkpoint.Add("progress", progress_csv_);
+  checkpoint.Add("evaluation", evaluation_csv_);
+  checkpoint.Save(path);
+}
+
+void DockingTrainingRun::WriteTables() const {
+  WriteFileAtomically(out_dir_ + "/progress.csv", progress_csv_);
+  WriteFileAtomically(out_dir_ + "/evaluation.csv", evaluation_csv_);
+}
+
+void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log) {
+  std::filesystem::create_directories(out_dir_ + "/checkpoints");
+  WriteFileAtomically(out_dir_ + "/config.yaml", DockingTrainingConfigToYaml(config_));
+  WriteFileAtomically(out_dir_ + "/scenario.yaml", DockingScenarioToYaml(config_.scenario));
+  const bool funnel = config_.scenario.funnel_enabled;
+  auto add_evaluation = [&](bool with_trajectories, const char* psi1_file) {
+    std::string psi1;
+    const DockingEvaluation ev = Evaluate(with_trajectories, &psi1);
+    evaluations_.push_back(ev);
+    std::ostringstream row;
+    row << ev.iteration << "," << ev.episodes << "," << FormatDouble(ev.mean_return) << "," << ev.violations << ","
+        << FormatDouble(ev.interventions) << "," << FormatDouble(ev.interventions / ev.episodes) << ","
+        << FormatDouble(ev.peak_funnel_input) << "," << FormatDouble(ev.max_e1) << "\n";
+    evaluation_csv_ += row.str();
+    if (with_trajectories) WriteFileAtomically(out_dir_ + "/" + psi1_file, psi1);
+    std::ostringstream line;
+    line << "evaluation after " << ev.iteration << " iterations: " << ev.episodes << " episodes, mean return "
+         << std::fixed << std::setprecision(3) << ev.mean_return << ", " << ev.violations << " violations, "
+         << std::setprecision(0) << ev.interventions << " interventions, peak funnel input " << std::setprecision(3)
+         << ev.peak_funnel_input;
+    log(line.str());
+  };
+  if (trainer_->iteration() == 0) {
+    add_evaluation(true, "psi1_before.csv");
+    WriteTables();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const int first = trainer_->iteration();
+  while (trainer_->iteration() < config_.iterations) {
+    const IterationStats s = trainer_->RunIteration(*collector_);
+    int violations = 0;
+    double peak = 0.0, max_e1 = 0.0;
+    for (const auto& e : s.episode_records) {
+      violations += MetricOf(e.metrics, "violated") > 0.5 ? 1 : 0;
+      peak = std::max(peak, MetricOf(e.metrics, "peak_funnel_input"));
+      max_e1 = std::max(max_e1, MetricOf(e.metrics, "max_e1"));
+    }
+    const double interventions = s.Metric("interventions");
+    std::ostringstream row;
+    row << s.iteration << "," << s.samples << "," << s.total_samples << "," << s.episodes << ","
+        << FormatDouble(s.mean_return) << "," << FormatDouble(s.mean_length) << "," << violations << ","
+        << FormatDouble(interventions) << "," << FormatDouble(peak) << "," << FormatDouble(max_e1) << ","
+        << FormatDouble(s.update.final_kl) << "," << FormatDouble(s.update.kl_coeff_after) << ","
+        << FormatDouble(s.update.mean_entropy) << "," << FormatDouble(s.update.mean_value_loss) << ","
+        << FormatDouble(s.update.mean_surrogate) << "," << FormatDouble(s.collect_seconds) << ","
+        << FormatDouble(s.update_seconds) << "\n";
+    progress_csv_ += row.str();
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const int done = s.iteration - first;
+    const double eta = elapsed / done * (config_.iterations - s.iteration);
+    std::ostringstream line;
+    line << "iteration " << s.iteration << "/" << config_.iterations << "  return " << std::fixed
+         << std::setprecision(3) << s.mean_return << "  episodes " << s.episodes << "  "
+         << (funnel ? "interventions/episode " : "violations ") << std::setprecision(funnel ? 2 : 0)
+         << (funnel ? interventions : static_cast<double>(violations));
+    if (funnel) line << "  violations " << violations;
+    line << "  KL " << std::setprecision(4) << s.update.final_kl << "  entropy " << std::setprecision(2)
+         << s.update.mean_entropy << "  " << std::setprecision(0)
+         << s.samples / std::max(1e-9, s.collect_seconds + s.update_seconds) << " steps/s  ETA " << Duration(eta);
+    log(line.str());
+    const bool last = s.iteration == config_.iterations;
+    if (last) {
+      add_evaluation(true, "psi1_after.csv");
+    } else if (config_.evaluate_every > 0 && s.iteration % config_.evaluate_every == 0) {
+      add_evaluation(false, nullptr);
+    }
+    WriteTables();
+    if (last || s.iteration % config_.checkpoint_every == 0) {
+      std::ostringstream name;
+      name << out_dir_ << "/checkpoints/iteration_" << std::setw(6) << std::setfill('0') << s.iteration << ".ckpt";
+      WriteCheckpoint(name.str());
+      WriteCheckpoint(out_dir_ + "/checkpoints/latest.ckpt");
+      log("checkpoint " + name.str());
+    }
+  }
+}
+
+}  // namespace safedock::rl

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// DockingTrainingRun: a PPO training run on the docking task, with evaluations, checkpoints and its output folder.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "safedock/learning/docking/docking_training_config.h"
+#include "safedock/learning/rl/rollout_collector.h"
+
+namespace safedock::rl {
+
+class PpoTrainer;
+class VectorEnvironment;
+class VectorRolloutCollector;
+struct DockingTask;
+
+/// One evaluation: `episodes` stochastic episodes of the current policy from fixed
+/// seeds (the same at every evaluation of a run).
+struct DockingEvaluation {
+  int iteration = 0;            ///< iterations trained before it
+  int episodes = 0;
+  double mean_return = 0.0;
+  int violations = 0;           ///< episodes that left the funnel
+  double interventions = 0.0;   ///< funnel interventions (alpha onsets), summed over the episodes
+  double peak_funnel_input = 0.0;  ///< max over episodes of max_t |alpha u_funnel|
+  double max_e1 = 0.0;          ///< max over episodes of max_t phi |e|
+};
+
+/// A training run writing into `out_dir`:
+///   config.yaml        the effective configuration
+///   scenario.yaml      the scenario it trains on
+///   progress.csv       one row per iteration (training episodes' means, PPO statistics, timing)
+///   evaluation.csv     one row per evaluation (before training, every evaluate_every, at the end)
+///   psi1_before.csv, psi1_after.csv   t, psi1_ref, funnel radius, psi1 of every evaluation episode
+///                      (a second run of the same seeds with the 0.1 s log)
+///   checkpoints/iteration_NNNNNN.ckpt every checkpoint_every iterations and at the end;
+///   checkpoints/latest.ckpt           the newest
+/// Every file is written atomically (complete or absent). Checkpoints hold the
+/// learner (networks, optimisers, KL coefficient, normaliser, iteration), the
+/// configuration and the CSV histories, so a resumed run continues bit for bit.
+class DockingTrainingRun {
+ public:
+  /// A new run (nothing is written until Run). `threads` >= 1 steps the environments.
+  DockingTrainingRun(DockingTrainingConfig config, std::string out_dir, int threads);
+  ~DockingTrainingRun();
+
+  /// Continues from `checkpoint_path`: refuses (std::runtime_error with the reason) a
+  /// corrupt file, another kind of checkpoint, or one whose configuration differs
+  /// from this run's in anything but `iterations`.
+  void Resume(const std::string& checkpoint_path);
+
+  /// Trains up to config.iterations, calling `log` with one progress line per
+  /// iteration (and a line per evaluation and checkpoint).
+  void Run(const std::function<void(const std::string&)>& log);
+
+  /// Evaluates the current policy (config.evaluation_episodes episodes).
+  DockingEvaluation Evaluate(bool with_trajectories, std::string* psi1_csv = nullptr);
+
+  const DockingTrainingConfig& config() const { return config_; }
+  const std::vector<DockingEvaluation>& evaluations() const { return evaluations_; }
+  PpoTrainer& trainer() { return *trainer_; }
+  /// The progress.csv header.
+  static const char* ProgressHeader();
+  /// The evaluation.csv header.
+  static const char* EvaluationHeader();
+
+ private:
+  void WriteCheckpoint(const std::string& path) const;
+  void WriteTables() const;
+
+  DockingTrainingConfig config_;
+  std::string out_dir_;
+  int threads_;
+  std::shared_ptr<const DockingTask> task_;
+  std::shared_ptr<const DockingTask> logging_task_;
+  std::unique_ptr<VectorEnvironment> envs_;
+  std::unique_ptr<VectorRolloutCollector> collector_;
+  std::unique_ptr<PpoTrainer> trainer_;
+  std::string progress_csv_;
+  std::string evaluation_csv_;
+  std::vector<DockingEvaluation> evaluations_;
+};
+
+}  // namespace safedock::rl

@@ -1,0 +1,47 @@
+#pragma once
+/// @file
+/// DockingTrainingConfig: everything a PPO training run on the docking task depends on.
+
+#include <string>
+
+#include "safedock/diagrams/docking/docking_diagram.h"
+#include "safedock/diagrams/docking/docking_scenario.h"
+#include "safedock/learning/rl/ppo_trainer.h"
+
+namespace safedock::rl {
+
+/// A training run: the task (scenario, observation), PPO's hyperparameters, the
+/// rollout layout and the bookkeeping. Defaults: the seed's scenario and RLlib's PPO
+/// defaults with the seed's overrides; 67 environments x 60 steps = 4020 samples
+/// per iteration (RLlib's train batch of 4000 rounded up to whole 60-step episodes).
+struct DockingTrainingConfig {
+  std::string scenario_file;  ///< scenario YAML ("" = the built-in seed scenario)
+  DockingScenario scenario;   ///< loaded from scenario_file (or the default)
+  DockingObservation observation = DockingObservation::kFull;
+  PpoTrainerConfig ppo;
+  int iterations = 100;             ///< PPO iterations of the run
+  int num_environments = 67;        ///< environments stepped together (one rollout each per iteration)
+  int steps_per_environment = 60;   ///< steps of each per iteration
+  int evaluate_every = 10;          ///< iterations between evaluations (0: only before and after)
+  int evaluation_episodes = 100;    ///< episodes per evaluation
+  int checkpoint_every = 10;        ///< iterations between kept checkpoints (the last is always written)
+
+  /// The seed's configuration.
+  DockingTrainingConfig();
+};
+
+/// Reads a training config from YAML text; keys left out keep their defaults, a
+/// relative scenario path is taken relative to `base_dir`. Throws
+/// std::invalid_argument "<source>:<line>: <key> ..." for unknown keys, wrong types
+/// and out-of-range values (and the scenario file's own errors).
+DockingTrainingConfig ParseDockingTrainingConfig(const std::string& yaml, const std::string& source,
+                                                 const std::string& base_dir);
+/// Reads a training config file (as ParseDockingTrainingConfig).
+DockingTrainingConfig LoadDockingTrainingConfig(const std::string& path);
+/// The config as YAML that ParseDockingTrainingConfig reads back identically (the
+/// scenario inlined as a file name only if it came from one).
+std::string DockingTrainingConfigToYaml(const DockingTrainingConfig& config);
+/// Throws std::invalid_argument naming the key for an out-of-range value.
+void ValidateDockingTrainingConfig(const DockingTrainingConfig& config);
+
+}  // namespace safedock::rl

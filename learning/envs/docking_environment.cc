@@ -1,0 +1,123 @@
+#include "safedock/learning/envs/docking_environment.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "safedock/diagrams/docking/docking_episode.h"
+#include "safedock/systems/control/dwell_time_activation.h"
+#include "safedock/systems/control/funnel_function.h"
+#include "safedock/systems/control/funnel_violation.h"
+#include "safedock/systems/primitives/integrator.h"
+#include "safedock/systems/primitives/running_maximum_sink.h"
+#include "safedock/systems/satellite/satellite_plant.h"
+
+namespace safedock::rl {
+
+namespace {
+
+DiagramEnvironmentConfig DockingConfig(const DockingTask& task) {
+  const DockingScenario& s = task.scenario;
+  DiagramEnvironmentConfig c;
+  c.action_port = "u_rl";
+  c.observation_port = "observation";
+  c.reward_port = "tracking_reward";
+  c.reward_timing = RewardTiming::kAfterStep;
+  c.running_reward_port = "running_reward";
+  c.step_period = s.policy_period;
+  c.horizon = s.horizon;
+  c.horizon_is_terminal = true;
+  c.action_lower = s.action_lower;
+  c.action_upper = s.action_upper;
+  c.integrator = s.integrator;
+  return c;
+}
+
+std::shared_ptr<const Diagram> DiagramOf(const std::shared_ptr<const DockingTask>& task) {
+  if (!task) throw std::invalid_argument("DockingEnvironment: the task is null");
+  return std::shared_ptr<const Diagram>(task, task->docking.diagram.get());
+}
+
+}  // namespace
+
+std::shared_ptr<const DockingTask> DockingTask::Make(const DockingScenario& scenario, DockingObservation observation) {
+  auto task = std::make_shared<DockingTask>();
+  task->scenario = scenario;
+  task->observation = observation;
+  task->docking = MakeLearningDockingDiagram(scenario, observation);
+  return task;
+}
+
+DockingEnvironment::DockingEnvironment(std::shared_ptr<const DockingTask> task)
+    : DiagramEnvironment(DiagramOf(task), DockingConfig(*task)), task_(std::move(task)) {}
+
+void DockingEnvironment::SetInitialConditions(Context* context, std::uint64_t) {
+  const DockingDiagram& d = task_->docking;
+  d.diagram->GetMutableSubsystemContext(*d.plant, context).SetContinuousState(task_->scenario.initial_state);
+  if (d.logger != nullptr) {
+    const DockingScenario& s = task_->scenario;
+    d.logger->GetMutableLog(&d.diagram->GetMutableSubsystemContext(*d.logger, context))
+        .Reserve(static_cast<int>(s.horizon / s.log_period) + 4);
+  }
+  violated_ = false;
+  violation_time_ = 0.0;
+  violation_e1_ = 0.0;
+  violation_which_.clear();
+}
+
+bool DockingEnvironment::OnStepError(const std::exception& error, const Context&, double* reward) {
+  const auto* v = dynamic_cast<const FunnelViolation*>(&error);
+  if (v == nullptr) return false;
+  const DockingScenario& s = task_->scenario;
+  violated_ = true;
+  violation_time_ = v->time();
+  violation_which_ = std::string(v->which());
+  // |e| at the exit: |e1| = phi |e| = 1 for an exit through the e1 boundary. An exit
+  // through |e2| = 1 (only the funnel controller watches e2, and its theorem rules
+  // that out) is charged as if |e| had reached the radius.
+  const double phi = MakeScenarioFunnel(s).phi(v->time());
+  const double e_norm = v->which() == "e1" ? v->value() / phi : 1.0 / phi;
+  violation_e1_ = v->which() == "e1" ? v->value() : 1.0;
+  *reward = (1.0 - e_norm) / 10.0 - (s.horizon - v->time()) / s.policy_period * (1.0 + e_norm / 10.0);
+  return true;
+}
+
+EpisodeMetrics DockingEnvironment::GetEpisodeMetrics() const {
+  const DockingDiagram& d = task_->docking;
+  const Context& c = context();
+  const Diagram& diagram = *d.diagram;
+  const double end_time = violated_ ? violation_time_ : c.get_time();
+  const auto& peaks = d.peaks->GetRecord(diagram.GetSubsystemContext(*d.peaks, c));
+  double max_e1 = std::max(0.0, peaks.maximum[0]);
+  const double max_e2 = std::max(0.0, peaks.maximum[1]);
+  if (violated_) max_e1 = std::max(max_e1, violation_e1_);
+  double interventions = 0.0, active = 0.0;
+  if (d.activation != nullptr) {
+    const auto record = d.activation->GetInterventions(diagram.GetSubsystemContext(*d.activation, c));
+    interventions = static_cast<double>(record.onsets.size());
+    active = end_time > 0.0 ? record.ActiveTime(end_time) / end_time : 0.0;
+  }
+  const auto& funnel_peak = d.funnel_input_peak->GetRecord(diagram.GetSubsystemContext(*d.funnel_input_peak, c));
+  const double cost = diagram.GetSubsystemContext(*d.intervention_cost, c).get_continuous_state_vector()[0];
+  return {{"violated", violated_ ? 1.0 : 0.0},
+          {"end_time", end_time},
+          {"interventions", interventions},
+          {"active_fraction", active},
+          {"max_e1", max_e1},
+          {"max_e2", max_e2},
+          {"peak_funnel_input", std::max(0.0, funnel_peak.maximum[0])},
+          {"intervention_cost", cost}};
+}
+
+VectorLog DockingEnvironment::GetLog() const {
+  const DockingDiagram& d = task_->docking;
+  if (d.logger == nullptr) return VectorLog{};
+  return d.logger->GetLog(d.diagram->GetSubsystemContext(*d.logger, context()));
+}
+
+std::string DockingEnvironment::GetLogCsv() const {
+  DockingEpisodeResult r;
+  r.log = GetLog();
+  return DockingEpisodeCsv(r, task_->scenario);
+}
+
+}  // namespace safedock::rl

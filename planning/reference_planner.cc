@@ -1,0 +1,126 @@
+#include "safedock/planning/reference_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "safedock/common/csv.h"
+#include "safedock/diagrams/docking/reference_file.h"
+
+namespace safedock {
+
+namespace {
+
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+ReferencePlan PlanReference(const CollisionWorld& world, const ReferencePlanOptions& options) {
+  ReferencePlan plan;
+  const Scene& scene = world.scene();
+  const TubeCertificate certificate(scene.chaser);
+  const double horizon = options.horizon > 0.0 ? options.horizon : options.smoother.duration;
+  plan.max_radius = TubeCertificate::MaxRadius(options.funnel, 0.0, std::max(horizon, options.smoother.duration),
+                                               options.certificate_dt);
+  plan.margins = certificate.PairMargins(world, plan.max_radius).array() + options.extra_margin;
+
+  auto t0 = std::chrono::steady_clock::now();
+  PlannerOptions planner_options = options.planner;
+  planner_options.margins = plan.margins;
+  const ArmPathPlanner planner(world, planner_options);
+  plan.start = scene.start;
+  plan.goal = options.goal ? *options.goal : planner.GoalFromGrasp(scene.start);
+  plan.path = planner.Plan(plan.start, plan.goal);
+  plan.plan_time = Since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  SmootherOptions smoother_options = options.smoother;
+  smoother_options.margins = plan.margins;
+  const SplineSmoother smoother(world, smoother_options);
+  plan.smoothing = smoother.Smooth(plan.path);
+  plan.smooth_time = Since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  plan.certificate = certificate.Certify(world, *plan.smoothing.spline, options.funnel, horizon, options.certificate_dt);
+  plan.certify_time = Since(t0);
+  return plan;
+}
+
+std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& world,
+                              const ReferencePlanOptions& options) {
+  std::ostringstream out;
+  const auto f = [](double v) { return FormatDouble(v); };
+  const auto v3 = [&](const Eigen::Vector3d& v) { return "[" + f(v[0]) + ", " + f(v[1]) + ", " + f(v[2]) + "]"; };
+  out << "# Planned by `safedock plan`: an OMPL path, smoothed by Ipopt into a C2 piecewise quintic,\n"
+         "# with the tube certificate of its funnel (docs/planning.md).\n";
+  out << ReferenceFileYaml(*plan.smoothing.spline);
+  const CertificateResult& c = plan.certificate;
+  out << "certificate:\n"
+      << "  certified: " << (c.certified ? "true" : "false") << "\n"
+      << "  summary: \"" << c.Summary() << "\"\n"
+      << "  interval: [" << f(c.t_begin) << ", " << f(c.t_end) << "]  # s\n"
+      << "  dt: " << f(c.dt) << "  # s\n"
+      << "  max_funnel_radius: " << f(plan.max_radius) << "\n"
+      << "  lipschitz: {body: " << f(c.lipschitz.body) << ", link1: " << f(c.lipschitz.link1)
+      << ", link2: " << f(c.lipschitz.link2) << ", link2_in_body: " << f(c.lipschitz.link2_in_body)
+      << "}  # m per unit |e|\n"
+      << "  min_slack: " << f(c.min_slack) << "  # m\n"
+      << "  min_slack_time: " << f(c.min_slack_time) << "  # s\n";
+  if (!c.certified) {
+    out << "  failure: {time: " << f(c.failure_time) << ", pair: " << c.failure_pair
+        << ", clearance: " << f(c.failure_distance) << ", needed: " << f(c.failure_needed) << "}\n";
+  }
+  out << "plan:\n"
+      << "  planner: " << plan.path.planner << "\n"
+      << "  seed: " << options.planner.seed << "\n"
+      << "  start: " << v3(plan.start) << "  # rad\n"
+      << "  goal: " << v3(plan.goal) << "  # rad\n"
+      << "  path_waypoints: " << plan.path.waypoints.size() << "\n"
+      << "  path_length: " << f(plan.path.length) << "  # rad\n"
+      << "  duration: " << f(options.smoother.duration) << "  # s\n"
+      << "  max_velocity: " << f(options.smoother.max_velocity) << "  # rad/s\n"
+      << "  max_acceleration: " << f(options.smoother.max_acceleration) << "  # rad/s^2\n"
+      << "  objective: " << f(plan.smoothing.objective) << "  # integral of |q2_ddot|^2, rad^2/s^3\n"
+      << "  ipopt_status: " << plan.smoothing.status << "\n"
+      << "  ipopt_iterations: " << plan.smoothing.iterations << "\n"
+      << "  margins:\n";
+  for (size_t p = 0; p < world.pairs().size(); ++p) {
+    out << "    " << world.pairs()[p].name << ": " << f(plan.margins[static_cast<Eigen::Index>(p)]) << "  # m\n";
+  }
+  out << "  times: {plan: " << f(plan.plan_time) << ", smooth: " << f(plan.smooth_time)
+      << ", certify: " << f(plan.certify_time) << "}  # s\n";
+  return out.str();
+}
+
+std::string ReferencePlanCsv(const ReferencePlan& plan, const CollisionWorld& world, double dt) {
+  std::ostringstream out;
+  out << "t,theta1_ref,psi1_ref,theta2_ref,theta1_ref_dot,psi1_ref_dot,theta2_ref_dot,theta1_ref_ddot,psi1_ref_ddot,"
+         "theta2_ref_ddot,clearance,needed,slack\n";
+  const QuinticSpline& s = *plan.smoothing.spline;
+  const CertificateResult& c = plan.certificate;
+  Eigen::VectorXd y(9), yd(9), ydd(9), d;
+  const int n = static_cast<int>(std::ceil(s.end_time() / dt));
+  for (int i = 0; i <= n; ++i) {
+    const double t = std::min(s.end_time(), i * dt);
+    s.Evaluate(t, y, yd, ydd);
+    world.Distances(Eigen::Vector3d(y.tail<3>()), &d);
+    // The certificate's sample at (or just before) t.
+    double needed = 0.0, slack = 0.0;
+    if (!c.samples.empty()) {
+      const size_t k = std::min(c.samples.size() - 1, static_cast<size_t>(std::max(0.0, std::floor((t - c.t_begin) / c.dt + 1e-9))));
+      needed = c.samples[k].needed;
+      slack = c.samples[k].distance - c.samples[k].needed;
+    }
+    out << FormatDouble(t);
+    for (int j = 6; j < 9; ++j) out << "," << FormatDouble(y[j]);
+    for (int j = 6; j < 9; ++j) out << "," << FormatDouble(yd[j]);
+    for (int j = 6; j < 9; ++j) out << "," << FormatDouble(ydd[j]);
+    out << "," << FormatDouble(d.minCoeff()) << "," << FormatDouble(needed) << "," << FormatDouble(slack) << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace safedock

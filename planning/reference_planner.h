@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// PlanReference: scene -> collision-free path -> smooth spline -> tube certificate.
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "safedock/planning/arm_path_planner.h"
+#include "safedock/planning/collision_world.h"
+#include "safedock/planning/spline_smoother.h"
+#include "safedock/planning/tube_certificate.h"
+#include "safedock/systems/control/funnel_function.h"
+
+namespace safedock {
+
+/// What PlanReference does.
+struct ReferencePlanOptions {
+  /// Goal joint angles [rad]; empty: from the scene's grasp (ArmPathPlanner::GoalFromGrasp).
+  std::optional<Eigen::Vector3d> goal;
+  /// Planner settings; its margins are overwritten with the certificate's (below).
+  PlannerOptions planner;
+  /// Smoother settings (duration, bounds); its margins are overwritten likewise.
+  SmootherOptions smoother;
+  /// The funnel the reference will be tracked in (the docking scenario's phi).
+  FunnelFunction funnel = FunnelFunction::Constant(30.0);
+  /// Horizon of the episodes the reference is for [s]; 0: the smoother's duration.
+  double horizon = 0.0;
+  /// Clearance demanded beyond the tube's margin, for every pair [m].
+  double extra_margin = 0.02;
+  /// Step of the certificate's check [s].
+  double certificate_dt = 0.01;
+};
+
+/// Everything PlanReference produced, with each stage's time.
+struct ReferencePlan {
+  /// Start and goal joint angles [rad].
+  Eigen::Vector3d start, goal;
+  /// Margin per pair [m]: TubeCertificate::PairMargins(largest funnel radius) + extra_margin.
+  Eigen::VectorXd margins;
+  /// The largest funnel radius over [0, horizon].
+  double max_radius = 0.0;
+  /// The OMPL path.
+  PlannedPath path;
+  /// The Ipopt spline.
+  SmoothingResult smoothing;
+  /// The certificate of the spline.
+  CertificateResult certificate;
+  /// Wall times of the stages [s]: goal (IK) and path planning, smoothing, certification.
+  double plan_time = 0.0, smooth_time = 0.0, certify_time = 0.0;
+};
+
+/// Plans a reference for `world`: margins from the tube (the funnel's largest
+/// radius over the horizon times each pair's Lipschitz constant, plus
+/// extra_margin), the goal (given or by IK), an OMPL path with those margins,
+/// an Ipopt spline with those margins and the certificate. Throws PlanningError
+/// (start/goal in collision, unreachable grasp, no path, smoothing failed). A
+/// reference that is smooth but not certified is returned (certificate.certified
+/// is false): the caller decides.
+ReferencePlan PlanReference(const CollisionWorld& world, const ReferencePlanOptions& options);
+
+/// The reference file for `plan` (ReferenceFileYaml plus `certificate:` and `plan:`
+/// blocks that LoadReferenceFile accepts and ignores).
+std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& world,
+                              const ReferencePlanOptions& options);
+
+/// CSV of the reference every `dt` [s]: t, theta1_ref, psi1_ref, theta2_ref, their
+/// first and second derivatives, clearance (smallest distance over pairs) [m],
+/// needed (the certificate's needed clearance of the tightest pair) [m], slack [m].
+std::string ReferencePlanCsv(const ReferencePlan& plan, const CollisionWorld& world, double dt);
+
+}  // namespace safedock

@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// TubeCertificate: does every output inside the funnel around a reference stay clear?
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "safedock/planning/collision_world.h"
+#include "safedock/systems/control/funnel_function.h"
+#include "safedock/systems/control/quintic_spline.h"
+#include "safedock/systems/satellite/satellite_parameters.h"
+
+namespace safedock {
+
+/// Lipschitz constants [m per unit of |dq|, |dq| the Euclidean norm of the 9-vector
+/// (m and rad mixed, as the funnel's |e|)] of the positions of a chaser part's
+/// points: for configurations q, q' every point of the part moves by at most
+/// L |q - q'| (derivation in docs/planning.md).
+struct TubeLipschitz {
+  /// Body box points, in N: sqrt(1 + 3 W_b^2), W_b the box's half diagonal.
+  double body = 0.0;
+  /// Link 1 points, in N: sqrt(1 + 3 (|S| + l1)^2 + 2 l1^2).
+  double link1 = 0.0;
+  /// Link 2 points, in N: sqrt(1 + 3 (|S| + l1 + l2)^2 + 2 (l1 + l2)^2 + l2^2).
+  double link2 = 0.0;
+  /// Link 2 points relative to the body, in B (the body-link 2 pair): sqrt(2 (l1 + l2)^2 + l2^2).
+  double link2_in_body = 0.0;
+};
+
+/// One checked time of the certificate.
+struct CertificateSample {
+  /// Time [s].
+  double t = 0.0;
+  /// Largest funnel radius 1/phi over [t, t + dt] (rad or m).
+  double radius = 0.0;
+  /// Smallest signed distance over all pairs at the reference [m].
+  double clearance = 0.0;
+  /// Index of the pair with the smallest margin-to-clearance slack.
+  int pair = 0;
+  /// That pair's distance at the reference [m].
+  double distance = 0.0;
+  /// That pair's needed clearance [m]: L_p (radius + reference motion within the step).
+  double needed = 0.0;
+};
+
+/// The certificate's verdict.
+struct CertificateResult {
+  /// True iff distance > needed for every pair at every sample.
+  bool certified = false;
+  /// First failing time [s] (if not certified).
+  double failure_time = 0.0;
+  /// Pair that fails first (if not certified).
+  std::string failure_pair;
+  /// Its distance at the reference there [m].
+  double failure_distance = 0.0;
+  /// The clearance it needs there [m].
+  double failure_needed = 0.0;
+  /// min over samples and pairs of (distance - needed) [m].
+  double min_slack = 0.0;
+  /// Where the minimum slack occurs [s].
+  double min_slack_time = 0.0;
+  /// The Lipschitz constants used.
+  TubeLipschitz lipschitz;
+  /// Checked interval [t_begin, t_end] [s] and step [s].
+  double t_begin = 0.0, t_end = 0.0, dt = 0.0;
+  /// Every checked time.
+  std::vector<CertificateSample> samples;
+  /// One line: "certified: ..." or "NOT certified: first failure at t = ...".
+  std::string Summary() const;
+};
+
+/// Bounds how far any point of any chaser body can move for every output y with
+/// |y - y_ref(t)| < 1/phi(t) (the funnel) by Lipschitz constants of the forward
+/// kinematics, and compares that with the clearance along the reference, including
+/// the reference's own motion between samples (rigorous with the spline's bound
+/// on |y_ref''|). Sound for funnel radii that are monotone between samples (constant
+/// and exponentially shrinking funnels are). Immutable.
+class TubeCertificate {
+ public:
+  /// The constants for the chaser `parameters` (validated; throws std::invalid_argument).
+  explicit TubeCertificate(const SatelliteParameters& parameters = SatelliteParameters{});
+
+  /// The Lipschitz constants.
+  const TubeLipschitz& lipschitz() const { return lipschitz_; }
+  /// Lipschitz constant of pair p of `world` (the moving part's, or link2_in_body).
+  double PairLipschitz(const CollisionWorld& world, int p) const;
+  /// The clearance each pair of `world` needs for a tube of `radius`: L_p radius [m].
+  Eigen::VectorXd PairMargins(const CollisionWorld& world, double radius) const;
+  /// The largest funnel radius 1/phi(t) over [t0, t1], sampled every `dt` and at t1.
+  static double MaxRadius(const FunnelFunction& funnel, double t0, double t1, double dt);
+
+  /// Certifies `reference` (9 elements) with `funnel` on [reference.start_time(),
+  /// max(reference.end_time(), horizon)] every `dt` [s]. After the spline's end the
+  /// reference holds still and the largest radius until the horizon is used.
+  CertificateResult Certify(const CollisionWorld& world, const QuinticSpline& reference, const FunnelFunction& funnel,
+                            double horizon, double dt = 0.01) const;
+
+ private:
+  TubeLipschitz lipschitz_;
+};
+
+}  // namespace safedock

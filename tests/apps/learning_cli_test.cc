@@ -1,0 +1,142 @@
+// `safedock train`, `evaluate` and `experiment`, run as processes on a tiny configuration.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int exit_code;
+  std::string output;
+};
+
+Run RunCli(const std::string& args) {
+  const std::string command = std::string(SAFEDOCK_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string output;
+  char buffer[512];
+  while (fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
+}
+
+fs::path Scratch() {
+  const fs::path dir = fs::temp_directory_path() / ("safedock_learning_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string Read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+// Two environments x 60 steps, small networks, few epochs: seconds per iteration.
+const char* kTinyConfig =
+    "iterations: 2\nnum_environments: 2\nsteps_per_environment: 60\nhidden: [8, 8]\nnum_epochs: 2\n"
+    "minibatch_size: 60\nevaluate_every: 1\nevaluation_episodes: 3\ncheckpoint_every: 1\nseed: 7\n";
+
+TEST_CASE("train: a resumed run is identical to an uninterrupted one") {
+  const fs::path dir = Scratch();
+  Write(dir / "tiny.yaml", kTinyConfig);
+  const std::string config = "--config " + (dir / "tiny.yaml").string();
+  const Run straight = RunCli("train " + config + " --out " + (dir / "straight").string());
+  REQUIRE(straight.exit_code == 0);
+  CHECK(straight.output.find("iteration 2/2") != std::string::npos);
+  CHECK(straight.output.find("ETA") != std::string::npos);
+  const Run first = RunCli("train " + config + " --iterations 1 --out " + (dir / "resumed").string());
+  REQUIRE(first.exit_code == 0);
+  const Run second = RunCli("train " + config + " --out " + (dir / "resumed").string() + " --resume " +
+                            (dir / "resumed/checkpoints/iteration_000001.ckpt").string());
+  REQUIRE(second.exit_code == 0);
+  CHECK(second.output.find("resuming") != std::string::npos);
+  // Everything but the timing columns agrees bit for bit.
+  auto strip_timing = [](const std::string& csv) {
+    std::istringstream in(csv);
+    std::string line, out;
+    while (std::getline(in, line)) {
+      for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
+      out += line + "\n";
+    }
+    return out;
+  };
+  CHECK(strip_timing(Read(dir / "resumed/progress.csv")) == strip_timing(Read(dir / "straight/progress.csv")));
+  CHECK(Read(dir / "resumed/evaluation.csv") == Read(dir / "straight/evaluation.csv"));
+  CHECK(fs::exists(dir / "straight/psi1_before.csv"));
+  CHECK(fs::exists(dir / "straight/checkpoints/latest.ckpt"));
+
+  // A damaged checkpoint is refused with the reason, and nothing is trained.
+  std::string bytes = Read(dir / "straight/checkpoints/iteration_000001.ckpt");
+  bytes[bytes.size() / 2] ^= 0x10;
+  Write(dir / "flipped.ckpt", bytes);
+  const Run flipped = RunCli("train " + config + " --out " + (dir / "x").string() + " --resume " +
+                             (dir / "flipped.ckpt").string());
+  CHECK(flipped.exit_code == 1);
+  CHECK(flipped.output.find("flipped.ckpt") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "x/progress.csv"));
+  Write(dir / "short.ckpt", bytes.substr(0, 100));
+  const Run truncated = RunCli("train " + config + " --resume " + (dir / "short.ckpt").string() + " --out " +
+                               (dir / "x").string());
+  CHECK(truncated.exit_code == 1);
+  CHECK(truncated.output.find("truncated") != std::string::npos);
+  // Another configuration is refused, naming the difference.
+  Write(dir / "other.yaml", std::string(kTinyConfig) + "learning_rate: 0.001\n");
+  const Run other = RunCli("train --config " + (dir / "other.yaml").string() + " --out " + (dir / "x").string() +
+                           " --resume " + (dir / "straight/checkpoints/latest.ckpt").string());
+  CHECK(other.exit_code == 1);
+  CHECK(other.output.find("learning_rate") != std::string::npos);
+
+  // evaluate: the checkpoint's policy, trajectories and a summary.
+  const Run eval = RunCli("evaluate --policy " + (dir / "straight/checkpoints/latest.ckpt").string() +
+                          " --episodes 3 --out " + (dir / "eval").string());
+  REQUIRE(eval.exit_code == 0);
+  CHECK(fs::exists(dir / "eval/episode_002.csv"));
+  CHECK(Read(dir / "eval/summary.json").find("\"violations\": 0") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("train: a bad config names the file, line and key") {
+  const fs::path dir = Scratch();
+  Write(dir / "bad.yaml", "iterations: 2\ngamma: 1.5\n");
+  const Run r = RunCli("train --config " + (dir / "bad.yaml").string() + " --out " + (dir / "out").string());
+  CHECK(r.exit_code == 1);
+  CHECK(r.output.find("bad.yaml:2: gamma = 1.5 is out of range") != std::string::npos);
+  Write(dir / "typo.yaml", "iterations: 2\nlearnin_rate: 0.1\n");
+  const Run t = RunCli("train --config " + (dir / "typo.yaml").string() + " --out " + (dir / "out").string());
+  CHECK(t.output.find("typo.yaml:2: unknown key 'learnin_rate'") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("experiment: both runs and a report with the seed's figures") {
+  const fs::path dir = Scratch();
+  Write(dir / "tiny.yaml", kTinyConfig);
+  const Run r = RunCli("experiment --config " + (dir / "tiny.yaml").string() + " --out " + (dir / "exp").string());
+  REQUIRE(r.exit_code == 0);
+  const std::string report = Read(dir / "exp/report.md");
+  for (const char* figure : {"fig2b_return.png", "fig3a_violations.png", "fig3b_interventions.png",
+                             "fig4a_psi1_before.png", "fig4b_psi1_after.png", "peak_funnel_input.png"}) {
+    CHECK(fs::file_size(dir / "exp" / figure) > 1000);
+    CHECK(report.find(figure) != std::string::npos);
+  }
+  CHECK(report.find("zero violations with the funnel") != std::string::npos);
+  CHECK(report.find("**holds**") != std::string::npos);  // at least the funnel's guarantee
+  CHECK(fs::exists(dir / "exp/funnel_off/progress.csv"));
+  fs::remove_all(dir);
+}
+
+}  // namespace

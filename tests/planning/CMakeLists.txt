@@ -1,0 +1,15 @@
+# Planning (issue 6): scene, FCL distances, OMPL planner, Ipopt smoother, tube
+# certificate, reference files and the closed loop with a planned reference.
+safedock_add_test(planning_spline_test quintic_spline_test.cc reference_file_test.cc)
+safedock_add_test(planning_scene_test scene_test.cc)
+safedock_add_test(planning_collision_test collision_world_test.cc)
+safedock_add_test(planning_planner_test arm_path_planner_test.cc)
+safedock_add_test(planning_smoother_test spline_smoother_test.cc)
+safedock_add_test(planning_certificate_test tube_certificate_test.cc)
+safedock_add_test(planning_closed_loop_test closed_loop_test.cc)
+# `safedock plan`, run as a user runs it.
+if(TARGET safedock_cli)
+  safedock_add_test(planning_cli_test plan_cli_test.cc)
+  target_compile_definitions(planning_cli_test PRIVATE SAFEDOCK_CLI="$<TARGET_FILE:safedock_cli>")
+  add_dependencies(planning_cli_test safedock_cli)
+endif()

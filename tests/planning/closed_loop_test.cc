@@ -1,0 +1,68 @@
+// The docking loop driven by a planned reference: 50 seeds of the random policy stay
+// inside the funnel the reference was certified for and never collide (dense,
+// independent distance checks on the logged states).
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "safedock/common/atomic_file.h"
+#include "safedock/diagrams/docking/docking_episode.h"
+#include "safedock/planning/reference_planner.h"
+#include "safedock/systems/control/uniform_random_policy.h"
+#include "tests/planning/independent_geometry.h"
+
+namespace safedock {
+namespace {
+
+TEST_CASE("Closed loop: the planned reference with the random policy stays in the funnel and never collides, 50 seeds") {
+  const double phi = 30.0;
+  const CollisionWorld world(DefaultDockingScene());
+  ReferencePlanOptions options;
+  options.funnel = FunnelFunction::Constant(phi);
+  options.smoother.duration = 30.0;
+  const ReferencePlan plan = PlanReference(world, options);
+  REQUIRE(plan.certificate.certified);
+  const std::string path = (std::filesystem::temp_directory_path() / "safedock_closed_loop_reference.yaml").string();
+  WriteFileAtomically(path, ReferencePlanYaml(plan, world, options));
+
+  DockingScenario scenario;
+  scenario.reference = path;  // read back through the scenario's `reference` key
+  scenario.funnel.kind = FunnelSpec::Kind::kConstant;
+  scenario.funnel.phi = phi;
+  scenario.horizon = 35.0;     // 5 s of holding the goal after the spline's end
+  scenario.log_period = 0.02;  // the dense check's step
+  const auto policy = std::make_shared<UniformRandomPolicy>(18, scenario.action_lower, scenario.action_upper);
+  const DockingDiagram docking = MakeDockingDiagram(scenario, policy);
+  const auto& columns = DockingDiagram::LogColumns();
+  const int ref0 = static_cast<int>(std::find(columns.begin(), columns.end(), "x_ref") - columns.begin());
+  REQUIRE(ref0 + 9 <= static_cast<int>(columns.size()));
+  const Scene& scene = world.scene();
+  double worst_clearance = 1e9, worst_error = 0.0, worst_e2 = 0.0;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const DockingEpisodeResult r = RunDockingEpisode(docking, scenario, seed);
+    INFO("seed " << seed << ": " << r.violation_message);
+    REQUIRE_FALSE(r.violated);
+    CHECK(r.end_time == scenario.horizon);
+    CHECK(r.max_e1_norm < 1.0);
+    CHECK(r.max_e2_norm < 1.0);
+    worst_e2 = std::max(worst_e2, r.max_e2_norm);
+    REQUIRE(r.log.num_samples() == 1751);
+    for (int i = 0; i < r.log.num_samples(); ++i) {
+      const auto v = r.log.value(i);
+      const Vector9d q = v.head<9>();
+      const Vector9d y_ref = v.segment<9>(ref0);
+      worst_error = std::max(worst_error, (q - y_ref).norm());
+      worst_clearance = std::min(worst_clearance, test::CheckedPairsLowerBound(scene, world.dynamics(), q, 100));
+    }
+  }
+  std::remove(path.c_str());
+  INFO("worst |e| " << worst_error << " (funnel radius " << 1.0 / phi << "), worst |e2| " << worst_e2
+                    << ", smallest independent clearance " << worst_clearance << " m");
+  CHECK(worst_error < 1.0 / phi);
+  // Independent lower bound on the distance (100 axis points: at most 5 mm low).
+  CHECK(worst_clearance > 0.0);
+}
+
+}  // namespace
+}  // namespace safedock

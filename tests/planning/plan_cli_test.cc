@@ -1,0 +1,82 @@
+// `safedock plan`, run as a process: the files it writes, and its errors.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "safedock/common/csv.h"
+#include "safedock/diagrams/docking/reference_file.h"
+
+namespace safedock {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int exit_code;
+  std::string output;
+};
+
+Run RunCli(const std::string& args) {
+  const std::string command = std::string(SAFEDOCK_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string output;
+  char buffer[4096];
+  while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+TEST_CASE("safedock plan: writes a reference the docking scenario reads, a CSV and two figures") {
+  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = (dir / "ref.yaml").string();
+  const Run r = RunCli("plan --seed 3 --out " + out);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Catch::Contains("certified on [0, 30] s"));
+  const auto spline = LoadReferenceFile(out);
+  CHECK(spline->end_time() == Approx(30.0));
+  const NumericCsv csv = ReadNumericCsv((dir / "ref.csv").string());
+  CHECK(csv.header.size() == 13);
+  CHECK(csv.rows.size() == 601);  // every 0.05 s on [0, 30]
+  CHECK(fs::file_size(dir / "ref_joints.png") > 1000);
+  CHECK(fs::file_size(dir / "ref_clearance.png") > 1000);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::Contains("certified: true") && Catch::Contains("planner: rrtconnect"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("safedock plan: failures are clear errors and write no reference") {
+  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_errors";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = (dir / "ref.yaml").string();
+  {
+    std::ofstream scene(dir / "far.yaml");
+    scene << "target:\n  pose: [6, 0, 0, 0, 0, 0]\n";
+  }
+  Run r = RunCli("plan --scene " + (dir / "far.yaml").string() + " --out " + out);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("the grasp is unreachable"));
+  {
+    std::ofstream scene(dir / "bad.yaml");
+    scene << "grasp:\n  standoff: -1\n";
+  }
+  r = RunCli("plan --scene " + (dir / "bad.yaml").string() + " --out " + out);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("bad.yaml:2: grasp.standoff = -1 must be > 0"));
+  r = RunCli("plan --planner dijkstra --out " + out);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("planner 'dijkstra' is unknown"));
+  CHECK_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace safedock
