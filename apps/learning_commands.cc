@@ -302,20 +302,7 @@ int RunExperiment(const TrainOptions& options) {
 int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long steps, int threads) {
   CheckThreads(threads);
   if (steps < 4096) throw std::invalid_argument("--steps must be >= 4096 (one iteration), got " + std::to_string(steps));
-  // rl-baselines3-zoo's PPO settings for Pendulum-v1 (4 environments x 1024 steps,
-  // gamma 0.9, lambda 0.95, lr 1e-3, 10 epochs, clip 0.2), minibatch 256, no KL penalty.
-  rl::PpoTrainerConfig c;
-  c.gamma = 0.9;
-  c.lambda = 0.95;
-  c.model.hidden = {64, 64};
-  c.update.num_epochs = 10;
-  c.update.minibatch_size = 256;
-  c.update.learning_rate = 1e-3;
-  c.update.loss.clip_param = 0.2;
-  c.update.loss.kl_coeff = 0.0;
-  c.update.loss.vf_clip_param = 1e9;
-  c.update.max_grad_norm = 0.5;
-  c.seed = seed;
+  const rl::PpoTrainerConfig c = rl::ZooPendulumConfig(seed);
   auto diagram = rl::PendulumEnvironment::MakeDiagram();
   auto factory = [&](int) { return std::make_unique<rl::PendulumEnvironment>(diagram); };
   rl::VectorEnvironment envs(factory, 4, threads);

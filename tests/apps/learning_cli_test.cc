@@ -10,25 +10,14 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/support/run_cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
-  int exit_code;
-  std::string output;
-};
-
-Run RunCli(const std::string& args) {
-  const std::string command = std::string(SAFEDOCK_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string output;
-  char buffer[512];
-  while (fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
+using Run = safedock::testing::CliRun;
+using safedock::testing::RunCli;
 
 fs::path Scratch() {
   const fs::path dir = fs::temp_directory_path() / ("safedock_learning_cli_" + std::to_string(::getpid()));

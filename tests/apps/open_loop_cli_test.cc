@@ -10,6 +10,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/support/run_cli.h"
+
 #include "safedock/common/csv.h"
 #include "safedock/systems/satellite/satellite_dynamics.h"
 
@@ -18,21 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
-  int exit_code;
-  std::string output;
-};
-
-Run RunCli(const std::string& args) {
-  const std::string command = std::string(SAFEDOCK_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string output;
-  char buffer[512];
-  while (fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
+using Run = safedock::testing::CliRun;
+using safedock::testing::RunCli;
 
 fs::path Scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("safedock_cli_test_" + std::to_string(::getpid()));

@@ -14,23 +14,7 @@
 namespace safedock::rl {
 namespace {
 
-// rl-baselines3-zoo's PPO hyperparameters for Pendulum-v1 (gamma 0.9, lambda 0.95,
-// lr 1e-3, 10 epochs, clip 0.2, 4 environments x 1024 steps), minibatch 256, no KL penalty.
-PpoTrainerConfig PendulumConfig() {
-  PpoTrainerConfig c;
-  c.gamma = 0.9;
-  c.lambda = 0.95;
-  c.model.hidden = {64, 64};
-  c.update.num_epochs = 10;
-  c.update.minibatch_size = 256;
-  c.update.learning_rate = 1e-3;
-  c.update.loss.clip_param = 0.2;
-  c.update.loss.kl_coeff = 0.0;
-  c.update.loss.vf_clip_param = 1e9;  // returns reach -160: RLlib's cap of 10 would freeze the critic
-  c.update.max_grad_norm = 0.5;
-  c.seed = 1;
-  return c;
-}
+PpoTrainerConfig PendulumConfig() { return ZooPendulumConfig(1); }
 
 double MeanReturn(const std::vector<EpisodeRecord>& episodes) {
   double s = 0.0;
