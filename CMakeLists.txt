@@ -8,9 +8,11 @@ option(SAFEDOCK_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SAFEDOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SAFEDOCK_BUILD_APPS "Build the safedock command" ON)
 # Eigen's products use AVX2/FMA only when the compiler may emit them: the PPO
-# update runs 2x faster with -march=native (docs/performance.md). Turn it off for
-# binaries that must run on other CPUs (packages).
-option(SAFEDOCK_NATIVE_ARCH "Compile for the building machine's CPU (-march=native)" ON)
+# update runs 2x faster with -march=native (docs/performance.md). Off by default:
+# it changes Eigen's ABI (the alignment of its heap blocks), so every program that
+# links the library must be built the same way; targets linking
+# safedock::safedock inherit the flag.
+option(SAFEDOCK_NATIVE_ARCH "Compile for the building machine's CPU (-march=native)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,20 +29,19 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+set(SAFEDOCK_ARCH_FLAGS)
 if(SAFEDOCK_NATIVE_ARCH)
-  add_compile_options(-march=native)
+  set(SAFEDOCK_ARCH_FLAGS -march=native)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
      AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     # GCC 12's AVX-512 intrinsics raise false -Wmaybe-uninitialized warnings inside
-    # Eigen (GCC bug 105593); AVX2 + FMA keep most of the speed.
-    add_compile_options(-mno-avx512f)
+    # Eigen (GCC bug 105593), and its AVX code false -Warray-bounds warnings when a
+    # fixed-size vector is copied into a dynamic one: keep AVX2 + FMA, silence the latter.
+    list(APPEND SAFEDOCK_ARCH_FLAGS -mno-avx512f)
+    add_compile_options(-Wno-array-bounds)
   endif()
+  add_compile_options(${SAFEDOCK_ARCH_FLAGS})
 endif()
-# Eigen's alignment is part of the ABI of every struct holding a fixed-size matrix:
-# pin it to 16 bytes so that code built with other SIMD flags (a user's program
-# against the installed library) agrees with ours. Costs ~4% in the MLP products.
-set(SAFEDOCK_EIGEN_ABI EIGEN_MAX_ALIGN_BYTES=16)
-add_compile_definitions(${SAFEDOCK_EIGEN_ABI})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string`
   # (GCC bug 105329, fixed in GCC 13).
@@ -83,7 +84,7 @@ add_library(safedock::safedock ALIAS safedock)
 target_include_directories(safedock PUBLIC
   $<BUILD_INTERFACE:${SAFEDOCK_BUILD_INCLUDE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_definitions(safedock PUBLIC ${SAFEDOCK_EIGEN_ABI})
+target_compile_options(safedock INTERFACE ${SAFEDOCK_ARCH_FLAGS})
 target_link_libraries(safedock PUBLIC Eigen3::Eigen PRIVATE safedock_private_deps $<$<BOOL:${SAFEDOCK_BUILD_PLANNING}>:safedock_planning_deps>)
 set_target_properties(safedock PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 

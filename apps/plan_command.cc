@@ -5,7 +5,6 @@
 #ifdef SAFEDOCK_WITH_PLANNING
 #include <cstdio>
 #include <filesystem>
-#include <stdexcept>
 
 #include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
@@ -25,7 +24,8 @@ int RunPlan(const PlanOptions&) {
 
 namespace {
 
-// Runs `script` which writes to `png_tmp`, then moves it to `png` (a figure appears whole).
+// Runs `script` with its output set to a temporary PNG, then renames that to `png`
+// (a figure appears whole or not at all).
 void Plot(const std::string& script, const std::string& png, const std::string& what) {
   const std::string tmp = png + ".tmp.png";
   RunGnuplot("set terminal pngcairo size 1100,800\nset output " + GnuplotQuote(tmp) + "\n" + script, what);

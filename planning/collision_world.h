@@ -14,7 +14,11 @@
 namespace safedock {
 
 /// The chaser's collision bodies: the body box and the two link capsules.
-enum class ChaserPart { kBody, kLink1, kLink2 };
+enum class ChaserPart {
+  kBody,   ///< the body box
+  kLink1,  ///< link 1's capsule (shoulder to elbow)
+  kLink2   ///< link 2's capsule (elbow to tip)
+};
 
 /// One pair whose distance is checked. The pair list follows the shared model
 /// specification: body-link 1 (adjacent at the shoulder) is not checked; body-link 2

@@ -35,8 +35,10 @@ struct ReferencePlanOptions {
 
 /// Everything PlanReference produced, with each stage's time.
 struct ReferencePlan {
-  /// Start and goal joint angles [rad].
-  Eigen::Vector3d start, goal;
+  /// Start joint angles (theta1, psi1, theta2) [rad].
+  Eigen::Vector3d start;
+  /// Goal joint angles [rad].
+  Eigen::Vector3d goal;
   /// Margin per pair [m]: TubeCertificate::PairMargins(largest funnel radius) + extra_margin.
   Eigen::VectorXd margins;
   /// The largest funnel radius over [0, horizon].
@@ -47,8 +49,12 @@ struct ReferencePlan {
   SmoothingResult smoothing;
   /// The certificate of the spline.
   CertificateResult certificate;
-  /// Wall times of the stages [s]: goal (IK) and path planning, smoothing, certification.
-  double plan_time = 0.0, smooth_time = 0.0, certify_time = 0.0;
+  /// Wall time of the goal (IK) and the path planning [s].
+  double plan_time = 0.0;
+  /// Wall time of the smoothing [s].
+  double smooth_time = 0.0;
+  /// Wall time of the certification [s].
+  double certify_time = 0.0;
 };
 
 /// Plans a reference for `world`: margins from the tube (the funnel's largest

@@ -14,7 +14,10 @@ namespace safedock {
 /// One rigid part of the target: a box or a cylinder, posed in the target frame T.
 struct SceneObstacle {
   /// Shape of the part.
-  enum class Shape { kBox, kCylinder };
+  enum class Shape {
+    kBox,      ///< a box with edge lengths `size`
+    kCylinder  ///< a solid cylinder with `radius` and `length` along its own z axis
+  };
   /// Unique name, used in messages and reports (e.g. "left_panel").
   std::string name;
   /// Box or cylinder.

@@ -10,6 +10,8 @@ namespace safedock {
 
 namespace {
 
+constexpr double kDistanceAccuracy = 2e-6;  // [m], FCL's (libccd GJK) distance accuracy
+
 std::string Num(double v) {
   std::ostringstream out;
   out.precision(6);
@@ -122,7 +124,8 @@ CertificateResult TubeCertificate::Certify(const CollisionWorld& world, const Qu
       out.min_slack = worst;
       out.min_slack_time = t;
     }
-    if (out.certified && !(worst > 0.0)) {
+    // FCL's distances are accurate to about 1e-6 m: demand that much slack on top.
+    if (out.certified && !(worst > kDistanceAccuracy)) {
       out.certified = false;
       out.failure_time = t;
       out.failure_pair = world.pairs()[smp.pair].name;

@@ -47,7 +47,7 @@ struct CertificateSample {
 
 /// The certificate's verdict.
 struct CertificateResult {
-  /// True iff distance > needed for every pair at every sample.
+  /// True iff distance > needed + 2e-6 m (FCL's distance accuracy) for every pair at every sample.
   bool certified = false;
   /// First failing time [s] (if not certified).
   double failure_time = 0.0;
@@ -63,8 +63,12 @@ struct CertificateResult {
   double min_slack_time = 0.0;
   /// The Lipschitz constants used.
   TubeLipschitz lipschitz;
-  /// Checked interval [t_begin, t_end] [s] and step [s].
-  double t_begin = 0.0, t_end = 0.0, dt = 0.0;
+  /// Start of the checked interval [s].
+  double t_begin = 0.0;
+  /// End of the checked interval [s] (the spline's end or the horizon, the later).
+  double t_end = 0.0;
+  /// Step between checked times [s].
+  double dt = 0.0;
   /// Every checked time.
   std::vector<CertificateSample> samples;
   /// One line: "certified: ..." or "NOT certified: first failure at t = ...".
