@@ -9,30 +9,18 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/support/temp_folder.h"
+
 namespace safedock {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh folder under the system's temporary folder, removed at the end.
-struct TempFolder {
-  TempFolder() {
-    std::string tmpl = (fs::temp_directory_path() / "safedock_atomic_file_test.XXXXXX").string();
-    std::vector<char> name(tmpl.begin(), tmpl.end());
-    name.push_back('\0');
-    REQUIRE(::mkdtemp(name.data()) != nullptr);
-    path = name.data();
-  }
-  ~TempFolder() { fs::remove_all(path); }
-  fs::path path;
+using testing::ReadAll;
+// A fresh folder for this test's files.
+struct TempFolder : testing::TempFolder {
+  TempFolder() : testing::TempFolder("safedock_atomic_file_test") {}
 };
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> Entries(const fs::path& folder) {
   std::vector<std::string> names;

@@ -11,6 +11,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/support/temp_folder.h"
+
 namespace safedock::rl {
 namespace {
 
@@ -54,24 +56,11 @@ std::string ParseError(const std::string& bytes) {
   return "";
 }
 
-struct TempFolder {
-  TempFolder() {
-    std::string tmpl = (fs::temp_directory_path() / "safedock_checkpoint_test.XXXXXX").string();
-    std::vector<char> name(tmpl.begin(), tmpl.end());
-    name.push_back('\0');
-    REQUIRE(::mkdtemp(name.data()) != nullptr);
-    path = name.data();
-  }
-  ~TempFolder() { fs::remove_all(path); }
-  fs::path path;
+using testing::ReadAll;
+// A fresh folder for this test's files.
+struct TempFolder : testing::TempFolder {
+  TempFolder() : testing::TempFolder("safedock_checkpoint_test") {}
 };
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST_CASE("Checkpoint serializes to the documented bytes") {
   const Checkpoint c = Small();
