@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   DemoOptions demo;
   auto* demo_cmd = app.add_subcommand("demo", "Run the built-in default scenario (arm manoeuvre of the free-floating satellite)");
   demo_cmd->add_option("--out", demo.out_dir, "Folder for the results")->capture_default_str();
-  demo_cmd->add_option("--integrator", demo.integrator, "cvode-bdf, cvode-adams, arkode-erk or rk4")->capture_default_str();
+  demo_cmd->add_option("--integrator", demo.integrator, "cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5")->capture_default_str();
 
   SimulateOptions sim;
   auto* simulate = app.add_subcommand("simulate", "Simulate the guarded docking loop (or, with open-loop, the bare plant)");
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   open_loop_cmd->add_option("--out", open_loop.out_csv, "Trajectory CSV to write")->required();
   open_loop_cmd->add_option("--initial-state", open_loop.initial_state,
                             "CSV file (header x,...,theta2_dot and one row) or 18 comma-separated numbers; default 0");
-  open_loop_cmd->add_option("--integrator", open_loop.integrator, "cvode-bdf, cvode-adams, arkode-erk or rk4")
+  open_loop_cmd->add_option("--integrator", open_loop.integrator, "cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5")
       ->capture_default_str();
   open_loop_cmd->add_option("--rtol", open_loop.rtol, "Relative tolerance")->capture_default_str();
   open_loop_cmd->add_option("--atol", open_loop.atol, "Absolute tolerance")->capture_default_str();

@@ -4,5 +4,6 @@ safedock_object_library(safedock_diagrams
   simulator.cc
   integrators/cvode_solver.cc
   integrators/arkode_solver.cc
-  integrators/rk4_solver.cc)
+  integrators/rk4_solver.cc
+  integrators/dopri5_solver.cc)
 add_subdirectory(docking)

@@ -18,17 +18,18 @@ std::string to_string(IntegratorScheme scheme) {
     case IntegratorScheme::kCvodeAdams: return "cvode-adams";
     case IntegratorScheme::kArkodeErk: return "arkode-erk";
     case IntegratorScheme::kRk4: return "rk4";
+    case IntegratorScheme::kDopri5: return "dopri5";
   }
   return "unknown";
 }
 
 IntegratorScheme ParseIntegratorScheme(std::string_view name) {
   for (auto s : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams, IntegratorScheme::kArkodeErk,
-                 IntegratorScheme::kRk4}) {
+                 IntegratorScheme::kRk4, IntegratorScheme::kDopri5}) {
     if (name == to_string(s)) return s;
   }
   throw std::invalid_argument("unknown integrator '" + std::string(name) +
-                              "'; expected one of cvode-bdf, cvode-adams, arkode-erk, rk4");
+                              "'; expected one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5");
 }
 
 namespace {
@@ -145,6 +146,7 @@ class Simulator::Impl final : public internal::OdeProblem {
         case IntegratorScheme::kCvodeAdams: solver_ = internal::MakeCvodeSolver(this, s, false); break;
         case IntegratorScheme::kArkodeErk: solver_ = internal::MakeArkodeErkSolver(this, s); break;
         case IntegratorScheme::kRk4: solver_ = internal::MakeRk4Solver(this, s); break;
+        case IntegratorScheme::kDopri5: solver_ = internal::MakeDopri5Solver(this, s); break;
       }
     }
     derivative_evaluations_ = 0;
@@ -173,8 +175,12 @@ class Simulator::Impl final : public internal::OdeProblem {
         const double t = context_->get_time();
         if (HandleTimedEvents(t)) RestartSolver();
         if (t >= t_final) break;
+        // Updates stop the integrator; publishes do not (they are sampled from the
+        // method's dense output after the step).
         double t_stop = t_final;
-        for (const TimedEvent& e : timed_) t_stop = std::min(t_stop, e.next_time);
+        for (const TimedEvent& e : timed_) {
+          if (e.kind != TimedEvent::kPublish) t_stop = std::min(t_stop, e.next_time);
+        }
         if (t_stop - t <= std::max(config_.min_step, 4.0 * std::numeric_limits<double>::epsilon() * std::abs(t))) {
           // A sliver too short for any method (e.g. a witness just before an event):
           // step over it with the state held; the error is below |xdot| * min_step.
@@ -184,6 +190,7 @@ class Simulator::Impl final : public internal::OdeProblem {
           continue;
         }
         const internal::OdeStepResult r = solver_->Step(t_stop, ScratchState());
+        PublishInsideStep(r.t);
         SetTimeAndState(r.t, scratch_state_.data());
         if (r.root_found && HandleWitnesses(r)) {
           if (++witness_streak > 1000) {
@@ -350,6 +357,29 @@ class Simulator::Impl final : public internal::OdeProblem {
     return any;
   }
 
+  // Fires the periodic publishes due strictly before t_step, the time the last step
+  // reached, in time order, each on the context moved to its time and the method's
+  // dense-output state there (the discrete state does not change inside a step).
+  // Those due at t_step itself fire with the timed events there, after the updates.
+  void PublishInsideStep(double t_step) {
+    while (true) {
+      double t = t_step;
+      for (const TimedEvent& e : timed_) {
+        if (e.kind == TimedEvent::kPublish) t = std::min(t, e.next_time);
+      }
+      if (!(t < t_step)) return;
+      if (dense_state_.size() != size()) dense_state_.resize(size());
+      solver_->Interpolate(t, dense_state_.data());
+      SetTimeAndState(t, dense_state_.data());
+      for (TimedEvent& e : timed_) {
+        if (e.kind != TimedEvent::kPublish || e.next_time != t) continue;
+        leaves_[e.leaf]->publish_events()[e.index].handler(*leaf_contexts_[e.leaf]);
+        ++stats_.publishes;
+        e.Advance();
+      }
+    }
+  }
+
   void PublishPerStep() {
     for (const auto& [l, i] : per_step_) {
       leaves_[l]->publish_events()[i].handler(*leaf_contexts_[l]);
@@ -366,6 +396,7 @@ class Simulator::Impl final : public internal::OdeProblem {
   std::vector<int> directions_;
   Eigen::VectorXd discrete_next_;
   Eigen::VectorXd scratch_state_;
+  Eigen::VectorXd dense_state_;  // the dense output at a publish time inside a step
   SimulatorStatistics stats_;
   long derivative_evaluations_ = 0;
   long restarts_at_init_ = 0;

@@ -26,9 +26,11 @@ struct SimulatorStatistics {
   long events() const { return discrete_updates + unrestricted_updates + witness_triggers; }
 };
 
-/// Advances a System through time. Periodic events fire exactly at their times (the
-/// integrator stops there and restarts); witness crossings are located by the
-/// method's root finding and handled there. Failures throw std::runtime_error
+/// Advances a System through time. Periodic updates fire exactly at their times (the
+/// integrator stops there and restarts); periodic publishes fire exactly at their
+/// times too, on the method's dense-output state there, without stopping it (a
+/// publish due where the integrator stops fires there, after the updates); witness
+/// crossings are located by the method's root finding and handled there. Failures throw std::runtime_error
 /// naming the system, the time and, for SUNDIALS, the flag. One Simulator per
 /// thread; many may share one System, each with its own Context.
 class Simulator {

@@ -13,9 +13,13 @@ enum class IntegratorScheme {
   kCvodeAdams,  ///< SUNDIALS CVODE, Adams-Moulton with fixed-point iteration (smooth, non-stiff)
   kArkodeErk,   ///< SUNDIALS ARKODE, explicit adaptive Runge-Kutta (Dormand-Prince 5(4))
   kRk4,         ///< classical Runge-Kutta 4 with a fixed step
+  /// Dormand-Prince 5(4) in safedock itself (no SUNDIALS): dense output, cheap restarts
+  /// at events that leave the continuous state alone, one evaluation per step shared
+  /// with the witnesses and per-step publishes.
+  kDopri5,
 };
 
-/// The scheme's command-line name: cvode-bdf, cvode-adams, arkode-erk or rk4.
+/// The scheme's command-line name: cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5.
 std::string to_string(IntegratorScheme scheme);
 /// Parses a command-line name; throws std::invalid_argument listing the valid names.
 IntegratorScheme ParseIntegratorScheme(std::string_view name);

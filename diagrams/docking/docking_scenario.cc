@@ -178,11 +178,12 @@ void Check(const DockingScenario& s, const Reporter& fail) {
     case IntegratorScheme::kCvodeBdf:
     case IntegratorScheme::kCvodeAdams:
     case IntegratorScheme::kArkodeErk:
-    case IntegratorScheme::kRk4: break;
+    case IntegratorScheme::kRk4:
+    case IntegratorScheme::kDopri5: break;
     default:
       fail({"integrator.scheme"},
            "integrator.scheme = " + std::to_string(static_cast<int>(c.integrator)) +
-               " is not a valid scheme, expected one of cvode-bdf, cvode-adams, arkode-erk, rk4");
+               " is not a valid scheme, expected one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5");
   }
   RequirePositive(c.rtol, "integrator.rtol", fail);
   RequirePositive(c.atol, "integrator.atol", fail);
@@ -422,12 +423,12 @@ DockingScenario ParseDockingScenario(const std::string& yaml, const std::string&
                       F{"action_upper", reader.Vector(&s.action_upper)}});
     };
     auto scheme = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      const std::string& name = reader.Scalar(n, p, m, "one of cvode-bdf, cvode-adams, arkode-erk, rk4");
+      const std::string& name = reader.Scalar(n, p, m, "one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5");
       try {
         s.integrator.integrator = ParseIntegratorScheme(name);
       } catch (const std::invalid_argument&) {
         reader.Fail(
-            m, p + " = '" + name + "' is not a valid scheme, expected one of cvode-bdf, cvode-adams, arkode-erk, rk4");
+            m, p + " = '" + name + "' is not a valid scheme, expected one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5");
       }
     };
     auto integrator = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
@@ -492,7 +493,7 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "initial_state: " << YamlVector(s.initial_state)
       << "  # q = (x, y, z [m], phi, theta, psi, theta1, psi1, theta2 [rad]), then qdot [m/s, rad/s]\n"
       << "integrator:  # integration method and tolerances\n"
-      << "  scheme: " << to_string(c.integrator) << "  # cvode-bdf | cvode-adams | arkode-erk | rk4\n"
+      << "  scheme: " << to_string(c.integrator) << "  # cvode-bdf | cvode-adams | arkode-erk | rk4 | dopri5\n"
       << "  rtol: " << YamlDouble(c.rtol) << "  # relative tolerance (adaptive schemes), > 0\n"
       << "  atol: " << YamlDouble(c.atol) << "  # absolute tolerance (adaptive schemes), > 0\n"
       << "  max_step: " << YamlDouble(c.max_step) << "  # largest step [s] (adaptive schemes); 0 = no limit\n"

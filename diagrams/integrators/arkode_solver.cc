@@ -18,10 +18,14 @@ class ArkodeErkSolver final : public OdeSolver {
  public:
   ArkodeErkSolver(OdeProblem* problem, const OdeSolverSettings& settings)
       : problem_(problem), settings_(settings), n_(problem->size()), sun_(n_),
-        crossings_(problem->num_guards(), 0) {}
+        crossings_(problem->num_guards(), 0) {
+    dky_ = N_VNew_Serial(n_ > 0 ? n_ : 1, sun_.context());
+    if (dky_ == nullptr) throw OdeSolverError("N_VNew_Serial failed");
+  }
 
   ~ArkodeErkSolver() override {
     if (mem_ != nullptr) ERKStepFree(&mem_);
+    N_VDestroy(dky_);
   }
 
   std::string name() const override { return name_; }
@@ -69,6 +73,11 @@ class ArkodeErkSolver final : public OdeSolver {
     return result;
   }
 
+  void Interpolate(double t, double* x) override {
+    CheckFlag(ERKStepGetDky(mem_, t, 0, dky_), "ERKStepGetDky");
+    std::copy(N_VGetArrayPointer(dky_), N_VGetArrayPointer(dky_) + n_, x);
+  }
+
   OdeSolverCounters counters() const override {
     OdeSolverCounters c = accumulated_;
     if (mem_ == nullptr) return c;
@@ -99,6 +108,7 @@ class ArkodeErkSolver final : public OdeSolver {
   int n_;
   SundialsResources sun_;
   void* mem_ = nullptr;
+  N_Vector dky_ = nullptr;  // dense output
   double t_ = 0.0;
   OdeSolverCounters accumulated_;
   std::vector<int> crossings_;

@@ -34,10 +34,13 @@ class CvodeSolver final : public OdeSolver {
         crossings_(problem->num_guards(), 0) {
     mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sun_.context());
     if (mem_ == nullptr) throw OdeSolverError("CVodeCreate failed");
+    dky_ = N_VNew_Serial(n_ > 0 ? n_ : 1, sun_.context());
+    if (dky_ == nullptr) throw OdeSolverError("N_VNew_Serial failed");
   }
 
   ~CvodeSolver() override {
     CVodeFree(&mem_);
+    N_VDestroy(dky_);
     if (nls_ != nullptr) SUNNonlinSolFree(nls_);
     if (ls_ != nullptr) SUNLinSolFree(ls_);
     if (A_ != nullptr) SUNMatDestroy(A_);
@@ -95,6 +98,11 @@ class CvodeSolver final : public OdeSolver {
     t_ = result.t;
     std::copy(sun_.y_data(), sun_.y_data() + n_, x);
     return result;
+  }
+
+  void Interpolate(double t, double* x) override {
+    CheckFlag(CVodeGetDky(mem_, t, 0, dky_), "CVodeGetDky");
+    std::copy(N_VGetArrayPointer(dky_), N_VGetArrayPointer(dky_) + n_, x);
   }
 
   OdeSolverCounters counters() const override {
@@ -166,6 +174,7 @@ class CvodeSolver final : public OdeSolver {
   int n_;
   SundialsResources sun_;
   void* mem_ = nullptr;
+  N_Vector dky_ = nullptr;  // dense output
   SUNMatrix A_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
   SUNNonlinearSolver nls_ = nullptr;

@@ -62,6 +62,10 @@ class OdeSolver {
   /// reached into x. Stops early at the first guard crossing. Throws on failure with
   /// the method's flag and message.
   virtual OdeStepResult Step(double t_stop, double* x) = 0;
+  /// Writes into x the method's dense-output solution at time t, which must lie in
+  /// the last step taken (between the time before the last Step() and the time it
+  /// reached). May evaluate the problem (RK4 does).
+  virtual void Interpolate(double t, double* x) = 0;
   /// Counters since construction.
   virtual OdeSolverCounters counters() const = 0;
   /// The method's name, e.g. "CVODE BDF".
@@ -83,6 +87,10 @@ struct OdeSolverSettings {
 std::unique_ptr<OdeSolver> MakeCvodeSolver(OdeProblem* problem, const OdeSolverSettings& settings, bool bdf);
 /// ARKODE's explicit adaptive Runge-Kutta (Dormand-Prince 5(4)).
 std::unique_ptr<OdeSolver> MakeArkodeErkSolver(OdeProblem* problem, const OdeSolverSettings& settings);
+/// Dormand-Prince 5(4) written here, with Hairer's dense output of order 4, witness
+/// location by the Illinois method on it, and restarts that keep the step size when
+/// they resume where the method stopped.
+std::unique_ptr<OdeSolver> MakeDopri5Solver(OdeProblem* problem, const OdeSolverSettings& settings);
 /// Classical fixed-step RK4; guard crossings are bracketed by bisection on the RK4
 /// step length to settings.witness_tolerance.
 std::unique_ptr<OdeSolver> MakeRk4Solver(OdeProblem* problem, const OdeSolverSettings& settings);

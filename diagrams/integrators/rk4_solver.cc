@@ -27,7 +27,7 @@ class Rk4Solver final : public OdeSolver {
   Rk4Solver(OdeProblem* problem, const OdeSolverSettings& settings)
       : problem_(problem), n_(problem->size()), ng_(problem->num_guards()),
         h_(n_ == 0 ? std::numeric_limits<double>::infinity() : settings.fixed_step),
-        tolerance_(settings.witness_tolerance), x_(n_), k1_(n_), k2_(n_), k3_(n_), k4_(n_), tmp_(n_),
+        tolerance_(settings.witness_tolerance), x_start_(n_), x_save_(n_), x_(n_), k1_(n_), k2_(n_), k3_(n_), k4_(n_), tmp_(n_),
         x_new_(n_), x_mid_(n_), g_(ng_), g_new_(ng_), g_mid_(ng_), crossings_(ng_, 0) {
     if (!(h_ > 0.0)) throw std::invalid_argument("RK4 needs a fixed step > 0");
     if (!(tolerance_ > 0.0)) throw std::invalid_argument("RK4 needs a witness tolerance > 0");
@@ -44,6 +44,8 @@ class Rk4Solver final : public OdeSolver {
   }
 
   OdeStepResult Step(double t_stop, double* x) override {
+    t_start_ = t_;
+    x_start_ = x_;
     double h = std::min(h_, t_stop - t_);
     // Land exactly on the stop time rather than leave a sliver of a step.
     if (t_stop - (t_ + h) <= 1e-12 * std::max(1.0, std::abs(t_stop))) h = t_stop - t_;
@@ -86,6 +88,20 @@ class Rk4Solver final : public OdeSolver {
     return result;
   }
 
+  // The method's own solution at t: the RK4 step of length t - t_start from the
+  // last step's start.
+  void Interpolate(double t, double* x) override {
+    if (n_ == 0) return;
+    const double t_end = t_;
+    x_save_ = x_;
+    t_ = t_start_;
+    x_ = x_start_;
+    RkStep(t - t_start_, &x_mid_);
+    t_ = t_end;
+    x_ = x_save_;
+    std::copy(x_mid_.data(), x_mid_.data() + n_, x);
+  }
+
   OdeSolverCounters counters() const override { return counters_; }
 
  private:
@@ -112,7 +128,8 @@ class Rk4Solver final : public OdeSolver {
   int n_, ng_;
   double h_, tolerance_;
   bool initialised_ = false;
-  double t_ = 0.0;
+  double t_ = 0.0, t_start_ = 0.0;
+  Eigen::VectorXd x_start_, x_save_;
   Eigen::VectorXd x_, k1_, k2_, k3_, k4_, tmp_, x_new_, x_mid_;
   Eigen::VectorXd g_, g_new_, g_mid_;
   std::vector<int> crossings_;

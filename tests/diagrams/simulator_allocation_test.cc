@@ -35,7 +35,7 @@ TEST_CASE("Simulating a built diagram allocates no heap memory per step") {
   REQUIRE(g_allocations.load() == 1);
 
   for (auto scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams, IntegratorScheme::kArkodeErk,
-                      IntegratorScheme::kRk4}) {
+                      IntegratorScheme::kRk4, IntegratorScheme::kDopri5}) {
     INFO(to_string(scheme));
     CHECK(AllocationsWhile(scheme) == 0);
   }

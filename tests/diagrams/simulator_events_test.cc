@@ -15,7 +15,8 @@ namespace safedock {
 namespace {
 
 const std::vector<IntegratorScheme> kAllSchemes = {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams,
-                                                   IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4};
+                                                   IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4,
+                                                   IntegratorScheme::kDopri5};
 
 SimulatorConfig Tight(IntegratorScheme scheme) {
   SimulatorConfig c;
@@ -197,6 +198,47 @@ TEST_CASE("A log sink records the initial state and every step, or a fixed perio
   REQUIRE(half.num_samples() == 5);  // 0, 0.5, 1, 1.5 and 2: events at the end time fire too
   CHECK(half.time(4) == 2.0);
   CHECK_THAT(steps.ToCsv({"clock"}), Catch::StartsWith("t,clock\n0,0\n"));
+}
+
+}  // namespace
+}  // namespace safedock
+
+namespace safedock {
+namespace {
+
+// x'' = -x from x = 1, v = 0: x(t) = cos t.
+struct Oscillator final : LeafSystem {
+  Oscillator() : LeafSystem("oscillator") {
+    DeclareContinuousState(Eigen::Vector2d(1.0, 0.0));
+    DeclareVectorOutputPort(
+        "x", 1, [](const Context& c, Eigen::Ref<Eigen::VectorXd> y) { y[0] = c.get_continuous_state_vector()[0]; },
+        OutputDependencies::None());
+  }
+  void DoCalcTimeDerivatives(const Context& c, Eigen::Ref<Eigen::VectorXd> xdot) const override {
+    xdot << c.get_continuous_state_vector()[1], -c.get_continuous_state_vector()[0];
+  }
+};
+
+TEST_CASE("A periodic log is sampled from the dense output at its exact times, without stopping the integrator") {
+  for (auto scheme : kAllSchemes) {
+    INFO(to_string(scheme));
+    DiagramBuilder b("logged_oscillator");
+    auto* oscillator = b.AddSystem<Oscillator>();
+    auto* log = b.AddSystem<VectorLogSink>(1, 0.01, "log");
+    b.Connect(*oscillator, *log);
+    auto d = b.Build();
+    Simulator sim(*d, nullptr, Tight(scheme));
+    sim.AdvanceTo(10.0);
+    const VectorLog& samples = log->GetLog(d->GetSubsystemContext(*log, sim.get_context()));
+    REQUIRE(samples.num_samples() == 1001);
+    for (int i = 0; i < samples.num_samples(); ++i) {
+      CHECK(samples.time(i) == 0.01 * i);  // exactly the event's times
+      CHECK(samples.value(i)[0] == Approx(std::cos(samples.time(i))).margin(1e-7));
+    }
+    // RK4 (h = 1 ms) needs more steps than samples anyway; the adaptive methods far fewer.
+    if (scheme != IntegratorScheme::kRk4) CHECK(sim.get_statistics().steps < 1000);
+    CHECK(sim.get_statistics().integrator_restarts == 0);
+  }
 }
 
 }  // namespace

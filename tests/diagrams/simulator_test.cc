@@ -65,7 +65,7 @@ TEST_CASE("RK4 converges with order four") {
 
 TEST_CASE("Statistics: steps match the monitor, derivative evaluations are counted") {
   for (auto scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams, IntegratorScheme::kArkodeErk,
-                      IntegratorScheme::kRk4}) {
+                      IntegratorScheme::kRk4, IntegratorScheme::kDopri5}) {
     test::MassSpringDamper msd(kM, kK, kC);
     SimulatorConfig config;
     config.integrator = scheme;

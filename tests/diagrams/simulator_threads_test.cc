@@ -24,7 +24,8 @@ Eigen::VectorXd RunOne(const Diagram& diagram, int k, IntegratorScheme scheme) {
 
 TEST_CASE("Eight contexts of one diagram on eight threads give bit-identical results to a serial run") {
   const auto diagram = test::MakeControlledOscillators();
-  for (auto scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4}) {
+  for (auto scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4,
+                      IntegratorScheme::kDopri5}) {
     INFO(to_string(scheme));
     std::vector<Eigen::VectorXd> serial(8), parallel(8);
     for (int k = 0; k < 8; ++k) serial[k] = RunOne(*diagram, k, scheme);

@@ -106,12 +106,13 @@ TEST_CASE("Without the trajectory log (log_period 0, as in training) an episode 
     const DockingEpisodeResult rb = RunDockingEpisode(b, silent, seed);
     CHECK(rb.log.num_samples() == 0);
     CHECK_FALSE(rb.violated);
-    // The integrator stops elsewhere, so the results agree to the tolerances, not bits.
-    CHECK(rb.max_e1_norm == Approx(ra.max_e1_norm).margin(1e-3));
-    CHECK(rb.max_e2_norm == Approx(ra.max_e2_norm).margin(1e-3));
-    REQUIRE(rb.onsets.size() == ra.onsets.size());
-    for (size_t k = 0; k < ra.onsets.size(); ++k) CHECK(rb.onsets[k] == Approx(ra.onsets[k]).margin(1e-2));
-    CHECK(rb.steps < ra.steps);
+    // The log is sampled from the dense output and never stops the integrator, so
+    // both runs take the same steps and agree to the bit.
+    CHECK(rb.steps == ra.steps);
+    CHECK(rb.max_e1_norm == ra.max_e1_norm);
+    CHECK(rb.max_e2_norm == ra.max_e2_norm);
+    CHECK(rb.onsets == ra.onsets);
+    CHECK(rb.releases == ra.releases);
   }
 }
 
