@@ -1,5 +1,6 @@
 // One 60 s episode of the seed's guarded docking loop with the uniformly random
-// policy, per integration method; and the unguarded loop. Reports wall time per
+// policy, per integration method (DOPRI5, the scenario's default, first); and the
+// unguarded loop. Reports wall time per
 // episode, integrator steps and derivative evaluations per episode.
 // Run: build/bench/docking_episode_bench
 #include <benchmark/benchmark.h>
@@ -33,6 +34,9 @@ void BM_DockingEpisode(benchmark::State& state) {
                  (scenario.log_period > 0.0 ? ", log 0.1 s" : ", no log"));
 }
 BENCHMARK(BM_DockingEpisode)
+    ->Args({static_cast<int>(IntegratorScheme::kDopri5), 1, 1})
+    ->Args({static_cast<int>(IntegratorScheme::kDopri5), 1, 0})
+    ->Args({static_cast<int>(IntegratorScheme::kDopri5), 0, 1})
     ->Args({static_cast<int>(IntegratorScheme::kCvodeBdf), 1, 1})
     ->Args({static_cast<int>(IntegratorScheme::kCvodeAdams), 1, 1})
     ->Args({static_cast<int>(IntegratorScheme::kArkodeErk), 1, 1})

@@ -91,7 +91,28 @@ std::unique_ptr<Context> Diagram::DoAllocateContext(ContextSizes* sizes) const {
   }
   SetContextRanges(context.get(), xc_start, sizes->continuous - xc_start, xd_start, sizes->discrete - xd_start,
                    num_input_ports());
+  ResolveInputRoutes(context.get());
   return context;
+}
+
+void Diagram::ResolveInputRoutes(Context* context) const {
+  for (int k = 0; k < num_subsystems(); ++k) {
+    Context& child = *context->children_[k];
+    // Only leaf contexts have routes; a nested diagram resolved its own children.
+    for (int p = 0; p < static_cast<int>(child.input_routes_.size()); ++p) {
+      const InputSource& src = input_sources_[k][p];
+      if (!src.from_diagram_input) child.input_routes_[p] = RouteToOutput(src.system, src.port, *context);
+    }
+  }
+}
+
+internal::InputRoute Diagram::RouteToOutput(int system, int port, const Context& context) const {
+  const System* s = subsystems_[system].get();
+  const Context* c = context.children_[system].get();
+  if (const auto* leaf = dynamic_cast<const LeafSystem*>(s)) return {leaf, c, leaf->output_slot(port)};
+  const auto* nested = static_cast<const Diagram*>(s);
+  const OutputSource& src = nested->output_sources_[port];
+  return nested->RouteToOutput(src.system, src.port, *c);
 }
 
 void Diagram::DoSetDefaultContext(Context* context) const {

@@ -65,6 +65,11 @@ class Diagram final : public System {
   const Eigen::VectorXd& DoEvalVectorOutput(const Context& context, int index) const override;
   const Eigen::VectorXd& DoEvalSubsystemInput(const Context& context, int child, int port) const override;
   void DoAppendGraphviz(const std::string& id, std::string* out) const override;
+  // Points every leaf child's input that a sibling's output feeds at the leaf that
+  // computes that output (through nested diagrams), in `context` (this diagram's).
+  void ResolveInputRoutes(Context* context) const;
+  // The leaf, context and cache slot behind output `port` of subsystem `system`.
+  internal::InputRoute RouteToOutput(int system, int port, const Context& context) const;
   // Path of subcontext indices from this diagram to a (nested) subsystem.
   const std::vector<int>& PathTo(const System& subsystem) const;
 

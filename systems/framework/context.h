@@ -15,6 +15,7 @@
 
 namespace safedock {
 
+class Context;
 class System;
 class LeafSystem;
 class Diagram;
@@ -32,6 +33,17 @@ struct CacheEntry {
   Eigen::VectorXd value;
   std::uint64_t epoch = 0;  ///< storage epoch at which `value` was computed; 0 = never
   bool computing = false;   ///< set while its calculator runs (catches hidden loops)
+};
+
+/// Where a leaf's input port finds its value when it is wired, through any nesting
+/// of diagrams, to a leaf's output: that leaf, its context and the output's cache
+/// slot. Resolved once when the context tree is allocated, so that reading such an
+/// input costs one cache check; unresolved (source null) for inputs that come from
+/// a diagram's exported input, which take the general path.
+struct InputRoute {
+  const LeafSystem* source = nullptr;
+  const Context* context = nullptr;
+  int slot = -1;
 };
 
 /// The numeric storage shared by a root Context and all of its subcontexts. The
@@ -174,6 +186,7 @@ class Context {
   int xd_start_ = 0, xd_size_ = 0;
   int cache_start_ = 0, cache_size_ = 0;
   std::vector<std::optional<Eigen::VectorXd>> fixed_inputs_;
+  std::vector<internal::InputRoute> input_routes_;  // a leaf's wired inputs (see InputRoute)
   std::vector<Eigen::VectorXd> parameters_;
   std::vector<std::unique_ptr<AbstractValue>> abstract_state_;
   std::vector<std::unique_ptr<AbstractValue>> scratch_;

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "safedock/systems/framework/finite_check.h"
 #include "safedock/systems/framework/recoverable_evaluation_error.h"
 
 namespace safedock {
@@ -130,6 +131,7 @@ std::unique_ptr<Context> LeafSystem::DoAllocateContext(ContextSizes* sizes) cons
   context->cache_size_ = static_cast<int>(cache_slots_.size());
   sizes->cache += context->cache_size_;
   context->fixed_inputs_.resize(num_input_ports());
+  context->input_routes_.resize(num_input_ports());
   context->parameters_ = parameter_defaults_;
   for (const auto& a : abstract_defaults_) context->abstract_state_.push_back(a->Clone());
   for (const auto& s : scratch_defaults_) context->scratch_.push_back(s->Clone());
@@ -151,10 +153,10 @@ void LeafSystem::DoSetDefaultContext(Context* context) const {
   for (size_t k = 0; k < scratch_defaults_.size(); ++k) context->scratch_[k] = scratch_defaults_[k]->Clone();
 }
 
-const Eigen::VectorXd& LeafSystem::EvalCacheSlot(const Context& context, int slot) const {
+const Eigen::VectorXd& LeafSystem::ComputeCacheSlot(const Context& context, int slot,
+                                                     internal::CacheEntry* entry_ptr) const {
   auto& st = storage(context);
-  internal::CacheEntry& entry = st.cache[context.cache_start_ + slot];
-  if (entry.epoch == st.epoch) return entry.value;
+  internal::CacheEntry& entry = *entry_ptr;
   if (entry.computing) {
     throw std::logic_error("algebraic loop at run time: '" + cache_slots_[slot].name + "' of system '" +
                            GetSystemPathname() +
@@ -165,7 +167,7 @@ const Eigen::VectorXd& LeafSystem::EvalCacheSlot(const Context& context, int slo
     ComputingGuard guard{&entry};
     cache_slots_[slot].calc(context, entry.value);
   }
-  if (!entry.value.allFinite()) {
+  if (!internal::AllFinite(entry.value.data(), entry.value.size())) {
     Eigen::Index i = 0;
     while (std::isfinite(entry.value[i])) ++i;
     std::ostringstream msg;

@@ -151,7 +151,18 @@ class LeafSystem : public System {
   void DoSetDefaultContext(Context* context) const override;
   const Eigen::VectorXd& DoEvalVectorOutput(const Context& context, int index) const override;
   void DoAppendGraphviz(const std::string& id, std::string* out) const override;
-  const Eigen::VectorXd& EvalCacheSlot(const Context& context, int slot) const;
+  // Cache slot `slot` of this leaf in `context`: the cached value if current, else
+  // computed (ComputeCacheSlot). Inline: it runs on every port read.
+  const Eigen::VectorXd& EvalCacheSlot(const Context& context, int slot) const {
+    internal::CacheEntry& entry = storage(context).cache[context.cache_start_ + slot];
+    if (entry.epoch == storage(context).epoch) return entry.value;
+    return ComputeCacheSlot(context, slot, &entry);
+  }
+  const Eigen::VectorXd& ComputeCacheSlot(const Context& context, int slot, internal::CacheEntry* entry) const;
+  // The cache slot of output `index` (for Diagram's input routes).
+  int output_slot(int index) const { return output_slots_[index]; }
+  friend class System;   // reads routed inputs through EvalCacheSlot
+  friend class Diagram;  // resolves input routes (output_slot)
   static void ValidateTiming(const System& system, double period, double offset, const char* what);
 
   // Cache slots in declaration order; outputs and cache entries map onto them.

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "safedock/systems/framework/leaf_system.h"
+#include "safedock/systems/framework/finite_check.h"
 #include "safedock/systems/framework/recoverable_evaluation_error.h"
 
 namespace safedock {
@@ -129,7 +130,7 @@ void System::CalcTimeDerivatives(const Context& context, Eigen::Ref<Eigen::Vecto
   }
   if (derivatives.size() == 0) return;
   DoCalcTimeDerivatives(context, derivatives);
-  if (!derivatives.allFinite()) {
+  if (!internal::AllFinite(derivatives.data(), derivatives.size())) {
     Eigen::Index i = 0;
     while (std::isfinite(derivatives[i])) ++i;
     std::ostringstream msg;
@@ -145,6 +146,10 @@ const Eigen::VectorXd& System::EvalVectorInput(const Context& context, int index
   if (context.input_read_log_ != nullptr) context.input_read_log_->push_back(index);
   const auto& fixed = context.fixed_inputs_[index];
   if (fixed.has_value()) return *fixed;
+  if (index < static_cast<int>(context.input_routes_.size())) {
+    const internal::InputRoute& route = context.input_routes_[index];
+    if (route.source != nullptr) return route.source->EvalCacheSlot(*route.context, route.slot);
+  }
   if (context.parent_ != nullptr) {
     return context.parent_->system_->DoEvalSubsystemInput(*context.parent_, context.index_in_parent_, index);
   }
