@@ -29,7 +29,7 @@ DockingScenario::DockingScenario() {
   const auto [lower, upper] = SampledPolicy::SeedActionBounds();
   action_lower = lower;
   action_upper = upper;
-  integrator.integrator = IntegratorScheme::kCvodeBdf;
+  integrator.integrator = IntegratorScheme::kDopri5;
   integrator.rtol = 1e-6;
   integrator.atol = 1e-8;
   integrator.max_step = 0.05;

@@ -112,7 +112,7 @@ TEST_CASE("The default scenario is the seed paper's") {
   CHECK(s.action_lower[8] == -0.15);
   CHECK(s.reference == "paper");
   CHECK(s.initial_state.isZero(0.0));
-  CHECK(s.integrator.integrator == IntegratorScheme::kCvodeBdf);
+  CHECK(s.integrator.integrator == IntegratorScheme::kDopri5);
   CHECK(s.integrator.rtol == 1e-6);
   CHECK(s.integrator.atol == 1e-8);
   CHECK(s.integrator.max_step == 0.05);
@@ -138,7 +138,7 @@ TEST_CASE("DockingScenarioToYaml reads back identically") {
     CHECK_THAT(yaml, Contains("lambda: 0.8  #"));
     CHECK_THAT(yaml, Contains("horizon: 60.0  #"));
     CHECK_THAT(yaml, Contains("rtol: 1.0e-06  #"));
-    CHECK_THAT(yaml, Contains("scheme: cvode-bdf  #"));
+    CHECK_THAT(yaml, Contains("scheme: dopri5  #"));
     CheckEqual(ParseDockingScenario(yaml), DockingScenario());
   }
   SECTION("every field changed") {

@@ -101,7 +101,7 @@ TEST_CASE("DockingRewardSignals: the integrated intervention rate is the step's 
   b.Connect(signals->get_intervention_rate_output_port(), penalty->get_input_port(0));
   b.ExportOutput(penalty->get_output_port(0), "penalty");
   const std::unique_ptr<Diagram> diagram = b.Build();
-  for (auto scheme : {IntegratorScheme::kRk4, IntegratorScheme::kCvodeBdf}) {
+  for (auto scheme : {IntegratorScheme::kRk4, IntegratorScheme::kCvodeBdf, IntegratorScheme::kDopri5}) {
     SimulatorConfig config;
     config.integrator = scheme;
     config.fixed_step = 1e-3;

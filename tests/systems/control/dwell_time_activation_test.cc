@@ -66,7 +66,8 @@ Setup Make() {
 }
 
 TEST_CASE("alpha(t) matches a brute-force evaluation of the definition") {
-  for (auto scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4}) {
+  for (auto scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4,
+                      IntegratorScheme::kDopri5}) {
     INFO(to_string(scheme));
     Setup s = Make();
     SimulatorConfig config;

@@ -205,7 +205,7 @@ TEST_CASE("FunnelController: the e2 witness stops a simulation at the exit time"
   // t* = 2 sqrt(2) - 2 (while |e1| = t*/2 < 1).
   const double t_exit = 2.0 * std::sqrt(2.0) - 2.0;
   for (IntegratorScheme scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams,
-                                  IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4}) {
+                                  IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4, IntegratorScheme::kDopri5}) {
     INFO(to_string(scheme));
     DiagramBuilder b("ramp");
     auto* one = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Ones(1), "one");
@@ -313,7 +313,7 @@ Loop MakeLoop(bool wrong_sign, double r0, double r_inf, double c) {
 
 TEST_CASE("FunnelController: a double integrator stays inside a shrinking funnel") {
   const double r0 = 2.0, r_inf = 0.05, c = 2.0;
-  const IntegratorScheme scheme = GENERATE(IntegratorScheme::kCvodeBdf, IntegratorScheme::kArkodeErk);
+  const IntegratorScheme scheme = GENERATE(IntegratorScheme::kCvodeBdf, IntegratorScheme::kArkodeErk, IntegratorScheme::kDopri5);
   INFO(to_string(scheme));
   Loop loop = MakeLoop(false, r0, r_inf, c);
   SimulatorConfig config;

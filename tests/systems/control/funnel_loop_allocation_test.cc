@@ -81,7 +81,7 @@ TEST_CASE("The guarded loop allocates no heap memory per step or per event") {
 
   const auto diagram = MakeGuardedLoop();
   for (auto scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams, IntegratorScheme::kArkodeErk,
-                      IntegratorScheme::kRk4}) {
+                      IntegratorScheme::kRk4, IntegratorScheme::kDopri5}) {
     INFO(to_string(scheme));
     SimulatorConfig config;
     config.integrator = scheme;

@@ -52,7 +52,8 @@ double Clip(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi 
 
 TEST_CASE("SampledPolicy: samples at exactly t_k = k period, holds the clipped action in between") {
   const double period = 0.3, lower = 0.2, upper = 1.0, t_end = 2.0;
-  for (IntegratorScheme scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4}) {
+  for (IntegratorScheme scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4,
+                                    IntegratorScheme::kDopri5}) {
     INFO(to_string(scheme));
     auto echo = std::make_shared<EchoPolicy>();
     DiagramBuilder b("sampled");

@@ -53,7 +53,7 @@ TEST_CASE("Clock in a simulated diagram reads scale * t at the end, and integrat
   b.ExportOutput(clock->get_time_output_port(), "time");
   b.ExportOutput(area->get_output_port(0), "area");
   const std::unique_ptr<Diagram> diagram = b.Build();
-  for (auto scheme : {IntegratorScheme::kRk4, IntegratorScheme::kArkodeErk}) {
+  for (auto scheme : {IntegratorScheme::kRk4, IntegratorScheme::kArkodeErk, IntegratorScheme::kDopri5}) {
     SimulatorConfig config;
     config.integrator = scheme;
     config.fixed_step = 0.01;
