@@ -7,11 +7,13 @@
 //
 // - Step size: Hairer and Wanner's DOPRI5 controller (error per unit step in the
 //   RMS norm of atol + rtol max(|x0|, |x1|), PI control with beta = 0.04).
-// - Witnesses: the guards are sampled at the middle and the end of every step (the
-//   middle from the dense output), so no excursion of a guard that lasts longer
-//   than half a step goes unseen; a sign change is located by the Illinois method on
-//   the dense output (order 4) to 100 ulps of t and reported at the first point
-//   past the crossing. The end sample shares the step's last evaluation.
+// - Witnesses: the guards are sampled at the stages c = 3/10 and 4/5 and at the end
+//   of every step, all at states the step evaluates anyway (a sign change at a
+//   stage is confirmed on the dense output), so no excursion of a guard that lasts
+//   longer than half a step goes unseen unless it is smaller than the stage's error
+//   (when a stage's guards cannot be evaluated, the dense output's middle is used);
+//   a crossing is located by the Illinois method on the dense output (order 4) to
+//   100 ulps of t and reported at the first point past it.
 // - Restarts: a restart where the method stopped, from the state it reached (an
 //   event that changed only discrete state or inputs, e.g. a policy sample), keeps
 //   the step size and costs one evaluation; any other restart estimates the first
@@ -20,6 +22,7 @@
 //   min_step the block's exception leaves with the method's verdict appended.
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -59,7 +62,7 @@ class Dopri5Solver final : public OdeSolver {
  public:
   Dopri5Solver(OdeProblem* problem, const OdeSolverSettings& settings)
       : problem_(problem), settings_(settings), n_(problem->size()), ng_(problem->num_guards()), y_(n_), y1_(n_),
-        tmp_(n_), err_(n_), g0_(ng_), g1_(ng_), ga_(ng_), gb_(ng_), gm_(ng_), crossings_(ng_, 0) {
+        tmp_(n_), err_(n_), g0_(ng_), g1_(ng_), ga_(ng_), gb_(ng_), gm_(ng_), gp_(ng_), gs3_(ng_), gs4_(ng_), crossings_(ng_, 0) {
     for (auto& k : k_) k.resize(n_);
     for (auto& r : dense_) r.resize(n_);
   }
@@ -87,7 +90,7 @@ class Dopri5Solver final : public OdeSolver {
     if (pending_) return FinishPendingStep(t_stop, x);
     AcceptOneStep(t_stop);
     std::fill(crossings_.begin(), crossings_.end(), 0);
-    if (ng_ > 0 && SearchCrossing(t0_)) return LocateRoot(x);
+    if (ng_ > 0 && (stage_hints_ ? SearchStepCrossing() : SearchCrossing(t0_))) return LocateRoot(x);
     return Finish(t_stop, x);
   }
 
@@ -147,8 +150,10 @@ class Dopri5Solver final : public OdeSolver {
     Evaluate(t + c2 * h, tmp_, &k[1]);
     tmp_ = y_ + h * (a31 * k[0] + a32 * k[1]);
     Evaluate(t + c3 * h, tmp_, &k[2]);
+    StageGuards(t + c3 * h, &gs3_);
     tmp_ = y_ + h * (a41 * k[0] + a42 * k[1] + a43 * k[2]);
     Evaluate(t + c4 * h, tmp_, &k[3]);
+    StageGuards(t + c4 * h, &gs4_);
     tmp_ = y_ + h * (a51 * k[0] + a52 * k[1] + a53 * k[2] + a54 * k[3]);
     Evaluate(t + c5 * h, tmp_, &k[4]);
     tmp_ = y_ + h * (a61 * k[0] + a62 * k[1] + a63 * k[2] + a64 * k[3] + a65 * k[4]);
@@ -157,6 +162,18 @@ class Dopri5Solver final : public OdeSolver {
     Evaluate(t + h, y1_, &k[6]);  // last: the context is left at the step's end
     err_ = h * (e1 * k[0] + e3 * k[2] + e4 * k[3] + e5 * k[4] + e6 * k[5] + e7 * k[6]);
     return Norm(err_, y_, y1_);
+  }
+
+  // The guards at a stage's state (tmp_), where the context is already evaluated:
+  // hints of a crossing inside the step, almost free. A guard that cannot be
+  // evaluated there (a stage may lie where the solution never goes) voids the hints.
+  void StageGuards(double t, Eigen::VectorXd* g) {
+    if (ng_ == 0) return;
+    try {
+      problem_->Guards(t, tmp_.data(), g->data());
+    } catch (const std::exception&) {
+      stage_hints_ = false;
+    }
   }
 
   // Takes one accepted step toward t_stop (never past it): y1_ at t1_, dense output.
@@ -169,6 +186,7 @@ class Dopri5Solver final : public OdeSolver {
       if (to_stop) h = remaining;
       if (h < settings_.min_step && !to_stop) Fail("the step fell below min_step", nullptr);
       double err = 0.0;
+      stage_hints_ = true;
       try {
         err = TrialStep(h);
       } catch (RecoverableEvaluationError& e) {
@@ -229,6 +247,36 @@ class Dopri5Solver final : public OdeSolver {
   void GuardsAt(double t, Eigen::VectorXd* g) {
     DenseAt((t - t0_) / h_used_, tmp_);
     problem_->Guards(t, tmp_.data(), g->data());
+  }
+
+  // Whether a guard crosses in the last step, given g0_ at its start. The guards at
+  // the stages c = 3/10 and 4/5 (approximations of the solution there) are hints: a
+  // sign change they show is checked on the dense output at that time. With the
+  // exact end, samples at most half a step apart: an excursion of a guard longer
+  // than that is seen unless it is smaller than the stage's error. On a crossing,
+  // [ta_, tb_] brackets the first one.
+  bool SearchStepCrossing() {
+    double tp = t0_;
+    gp_ = g0_;
+    const double stage_times[2] = {t0_ + c3 * h_used_, t0_ + c4 * h_used_};
+    const Eigen::VectorXd* stage_guards[2] = {&gs3_, &gs4_};
+    for (int s = 0; s < 2; ++s) {
+      if (!AnyCrossing(gp_, *stage_guards[s])) continue;
+      GuardsAt(stage_times[s], &gm_);
+      if (AnyCrossing(gp_, gm_)) {
+        Bracket(tp, gp_, stage_times[s], gm_);
+        return true;
+      }
+      tp = stage_times[s];
+      gp_ = gm_;
+    }
+    problem_->Guards(t1_, y1_.data(), g1_.data());  // shares the last stage's evaluation
+    if (AnyCrossing(gp_, g1_)) {
+      Bracket(tp, gp_, t1_, g1_);
+      return true;
+    }
+    g0_ = g1_;
+    return false;
   }
 
   // Whether a guard crosses in (ta, t1_] of the last step, given g0_ at ta: the
@@ -370,7 +418,8 @@ class Dopri5Solver final : public OdeSolver {
   Eigen::VectorXd y_, y1_, tmp_, err_;
   Eigen::VectorXd k_[7];
   Eigen::VectorXd dense_[5];
-  Eigen::VectorXd g0_, g1_, ga_, gb_, gm_;
+  Eigen::VectorXd g0_, g1_, ga_, gb_, gm_, gp_, gs3_, gs4_;
+  bool stage_hints_ = false;  // gs3_ and gs4_ hold the last trial step's stage guards
   double ta_ = 0.0, tb_ = 0.0;  // bracket of a crossing
   std::vector<int> crossings_;
   OdeSolverCounters counters_;

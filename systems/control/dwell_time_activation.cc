@@ -76,10 +76,16 @@ DwellTimeActivation::DwellTimeActivation(double lambda, double dwell_time, int h
   empty.onsets.reserve(64);
   empty.releases.reserve(64);
   interventions_ = DeclareAbstractState(empty);
+  // M at the context's state, shared by alpha and both witnesses. Recording the
+  // sample at t (the per-step publish) leaves M(t) as it was, so the cached value
+  // stays right although the history is scratch, not state.
+  window_maximum_ = DeclareCacheEntry("window_maximum", 1, [this](const Context& c, Eigen::Ref<Eigen::VectorXd> m) {
+    m[0] = WindowMaximum(c);
+  });
   DeclareVectorOutputPort(
       "alpha", 1,
       [this](const Context& c, Eigen::Ref<Eigen::VectorXd> alpha) {
-        alpha[0] = std::max(0.0, WindowMaximum(c) - lambda_);
+        alpha[0] = std::max(0.0, EvalCacheEntry(c, window_maximum_)[0] - lambda_);
       },
       OutputDependencies::AllInputs());
   // Record the past after every accepted step (and at initialisation).
@@ -94,7 +100,7 @@ DwellTimeActivation::DwellTimeActivation(double lambda, double dwell_time, int h
     }
     h.Record(c.get_time(), value, dwell_time_);
   });
-  auto guard = [this](const Context& c) { return WindowMaximum(c) - lambda_; };
+  auto guard = [this](const Context& c) { return EvalCacheEntry(c, window_maximum_)[0] - lambda_; };
   DeclareWitnessFunction("activation_onset", WitnessDirection::kNegativeToPositive, guard, [this](Context* c) {
     c->get_mutable_abstract_state<Interventions>(interventions_).onsets.push_back(c->get_time());
   });

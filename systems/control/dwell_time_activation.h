@@ -81,6 +81,7 @@ class DwellTimeActivation final : public LeafSystem {
   double dwell_time_;
   int history_;
   int interventions_;
+  int window_maximum_;  // cache entry: M at the context's state
 };
 
 }  // namespace safedock

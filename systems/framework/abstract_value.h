@@ -51,15 +51,17 @@ class Value final : public AbstractValue {
   T value_;
 };
 
+// Value<T> is final, so comparing the dynamic type is the whole check (and a
+// fraction of a dynamic_cast's cost: scratch values are read on every evaluation).
 template <class T>
 const T& AbstractValue::get_value() const {
-  if (const auto* v = dynamic_cast<const Value<T>*>(this)) return v->get();
+  if (typeid(*this) == typeid(Value<T>)) return static_cast<const Value<T>*>(this)->get();
   ThrowBadCast(typeid(T));
 }
 
 template <class T>
 T& AbstractValue::get_mutable_value() {
-  if (auto* v = dynamic_cast<Value<T>*>(this)) return v->get_mutable();
+  if (typeid(*this) == typeid(Value<T>)) return static_cast<Value<T>*>(this)->get_mutable();
   ThrowBadCast(typeid(T));
 }
 
