@@ -243,3 +243,38 @@ TEST_CASE("A periodic log is sampled from the dense output at its exact times, w
 
 }  // namespace
 }  // namespace safedock
+
+namespace safedock {
+namespace {
+
+// A clock x' = 1 whose witness |x - 0.49| - 0.02 is negative on (0.47, 0.51) only.
+struct ShortDip final : LeafSystem {
+  ShortDip() : LeafSystem("short_dip") {
+    DeclareContinuousState(1);
+    crossings_ = DeclareAbstractState(std::vector<double>{});
+    DeclareWitnessFunction(
+        "dip", WitnessDirection::kCrossesZero,
+        [](const Context& c) { return std::abs(c.get_continuous_state_vector()[0] - 0.49) - 0.02; },
+        [this](Context* c) { c->get_mutable_abstract_state<std::vector<double>>(crossings_).push_back(c->get_time()); });
+  }
+  void DoCalcTimeDerivatives(const Context&, Eigen::Ref<Eigen::VectorXd> xdot) const override { xdot[0] = 1.0; }
+  int crossings_;
+};
+
+TEST_CASE("DOPRI5 sees a witness excursion shorter than its step but longer than half of it") {
+  ShortDip dip;
+  SimulatorConfig config;
+  config.integrator = IntegratorScheme::kDopri5;
+  // Steps of 0.05 s end at ..., 0.4656, 0.5156, ...: the 40 ms dip lies inside one
+  // step, whose ends both have g > 0.
+  config.max_step = 0.05;
+  Simulator sim(dip, nullptr, config);
+  sim.AdvanceTo(1.0);
+  const auto& crossings = sim.get_context().get_abstract_state<std::vector<double>>(dip.crossings_);
+  REQUIRE(crossings.size() == 2);
+  CHECK(crossings[0] == Approx(0.47).margin(1e-10));
+  CHECK(crossings[1] == Approx(0.51).margin(1e-10));
+}
+
+}  // namespace
+}  // namespace safedock
