@@ -7,12 +7,14 @@ option(SAFEDOCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SAFEDOCK_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SAFEDOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SAFEDOCK_BUILD_APPS "Build the safedock command" ON)
-# Eigen's products use AVX2/FMA only when the compiler may emit them: the PPO
-# update runs 2x faster with -march=native (docs/performance.md). Off by default:
-# it changes Eigen's ABI (the alignment of its heap blocks), so every program that
-# links the library must be built the same way; targets linking
-# safedock::safedock inherit the flag.
-option(SAFEDOCK_NATIVE_ARCH "Compile for the building machine's CPU (-march=native)" OFF)
+# The dense kernels of the networks are compiled for several instruction sets and
+# chosen at run time (learning/nn/dense_kernels.h), so the default build is fast
+# and no build flag changes the library's ABI.
+if(SAFEDOCK_NATIVE_ARCH)
+  message(FATAL_ERROR "SAFEDOCK_NATIVE_ARCH was removed: the network kernels choose AVX2/AVX-512 at run time, "
+                      "so the default build is as fast and programs linking safedock need no flags.")
+endif()
+unset(SAFEDOCK_NATIVE_ARCH CACHE)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,19 +31,6 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
-set(SAFEDOCK_ARCH_FLAGS)
-if(SAFEDOCK_NATIVE_ARCH)
-  set(SAFEDOCK_ARCH_FLAGS -march=native)
-  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
-     AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    # GCC 12's AVX-512 intrinsics raise false -Wmaybe-uninitialized warnings inside
-    # Eigen (GCC bug 105593), and its AVX code false -Warray-bounds warnings when a
-    # fixed-size vector is copied into a dynamic one: keep AVX2 + FMA, silence the latter.
-    list(APPEND SAFEDOCK_ARCH_FLAGS -mno-avx512f)
-    add_compile_options(-Wno-array-bounds)
-  endif()
-  add_compile_options(${SAFEDOCK_ARCH_FLAGS})
-endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string`
   # (GCC bug 105329, fixed in GCC 13).
@@ -72,6 +61,11 @@ if(SAFEDOCK_BUILD_PLANNING)
   add_subdirectory(planning)
 endif()
 
+set(SAFEDOCK_KERNEL_OBJECT_FILES)
+foreach(kernels IN LISTS SAFEDOCK_KERNEL_OBJECTS)
+  list(APPEND SAFEDOCK_KERNEL_OBJECT_FILES $<TARGET_OBJECTS:${kernels}>)
+endforeach()
+
 # The public library: one shared object so that users link only Eigen besides it;
 # SUNDIALS, Boost.Graph, Ipopt and OMPL stay private.
 add_library(safedock SHARED
@@ -79,12 +73,12 @@ add_library(safedock SHARED
   $<TARGET_OBJECTS:safedock_systems>
   $<TARGET_OBJECTS:safedock_diagrams>
   $<TARGET_OBJECTS:safedock_learning>
+  ${SAFEDOCK_KERNEL_OBJECT_FILES}
   $<$<BOOL:${SAFEDOCK_BUILD_PLANNING}>:$<TARGET_OBJECTS:safedock_planning>>)
 add_library(safedock::safedock ALIAS safedock)
 target_include_directories(safedock PUBLIC
   $<BUILD_INTERFACE:${SAFEDOCK_BUILD_INCLUDE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_options(safedock INTERFACE ${SAFEDOCK_ARCH_FLAGS})
 target_link_libraries(safedock PUBLIC Eigen3::Eigen PRIVATE safedock_private_deps $<$<BOOL:${SAFEDOCK_BUILD_PLANNING}>:safedock_planning_deps>)
 set_target_properties(safedock PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 

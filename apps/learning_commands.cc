@@ -308,6 +308,7 @@ int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long ste
   rl::VectorEnvironment envs(factory, 4, threads);
   rl::VectorRolloutCollector collector(envs, 1024, seed);
   rl::PpoTrainer trainer(c, 3, 1);
+  trainer.updater().set_num_threads(threads);
   rl::VectorEnvironment eval_envs(factory, 10, threads);
   fs::create_directories(out_dir);
   std::string csv = "iteration,steps,train_return,eval_return_mean,eval_return_std\n";

@@ -1,23 +1,36 @@
-// Environment steps per second of the docking task (60 s episodes, funnel on and
-// off, 1 and 2 threads) and of Pendulum-v1, and one PPO update of the default
-// configuration (4020 samples, 30 epochs of 128-sample minibatches, [256, 256]).
-// Run: build/bench/learning_bench  (items_per_second = environment steps per second)
+// The learning side of training throughput, for the default docking configuration:
+// - BM_DockingCollect: one iteration's collection (67 environments x one 60 s
+//   episode = 4020 steps; funnel on/off, 1 and 2 threads), and Pendulum-v1's;
+// - BM_PpoUpdate: one PPO update (4020 samples, 30 epochs of 128-sample minibatches,
+//   [256, 256] tanh policy and value networks, float), 1 and 2 threads;
+// - BM_Iteration: one whole training iteration (collect, GAE, update), 2 threads;
+// - BM_Gemm: the update's dominant product (256x256 by 256x128, float) in each
+//   kernel set this CPU runs.
+// Run: build/bench/learning_bench  (items_per_second = environment steps or samples
+// per second; SAFEDOCK_SIMD=generic|x86-64-v3|x86-64-v4 forces a kernel set)
 #include <benchmark/benchmark.h>
 
 #include <random>
+#include <string>
+#include <vector>
 
 #include "safedock/learning/env/vector_environment.h"
 #include "safedock/learning/envs/docking_environment.h"
 #include "safedock/learning/envs/pendulum_environment.h"
+#include "safedock/learning/nn/dense_kernels.h"
 #include "safedock/learning/rl/actor_critic.h"
 #include "safedock/learning/rl/gae.h"
+#include "safedock/learning/rl/ppo_trainer.h"
 #include "safedock/learning/rl/ppo_update.h"
 #include "safedock/learning/rl/rollout_collector.h"
 
 namespace safedock::rl {
 namespace {
 
-// One iteration's collection: 8 environments x one 60-step episode each, with an
+constexpr int kEnvironments = 67;  // the default training config: 67 x 60 = 4020 steps
+constexpr int kSteps = 60;
+
+// One iteration's collection: 67 environments x one 60-step episode each, with an
 // untrained (random-like) Gaussian policy.
 void BM_DockingCollect(benchmark::State& state) {
   DockingScenario scenario;
@@ -25,19 +38,24 @@ void BM_DockingCollect(benchmark::State& state) {
   scenario.log_period = 0.0;
   auto task = DockingTask::Make(scenario, DockingObservation::kFull);
   const int threads = static_cast<int>(state.range(1));
-  VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, 8, threads);
-  VectorRolloutCollector collector(envs, 60, 1);
+  VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, kEnvironments, threads);
+  VectorRolloutCollector collector(envs, kSteps, 1);
   std::mt19937_64 rng(2);
   ActorCritic model(37, 9, ActorCriticConfig{}, rng);
   Rollout rollout;
   std::uint64_t iteration = 0;
   for (auto _ : state) collector.Collect(model, ++iteration, &rollout);
-  state.SetItemsProcessed(state.iterations() * 8 * 60);
+  state.SetItemsProcessed(state.iterations() * kEnvironments * kSteps);
   state.SetLabel(std::string(scenario.funnel_enabled ? "funnel on" : "funnel off") + ", " + std::to_string(threads) +
                  " thread(s)");
 }
-BENCHMARK(BM_DockingCollect)->Args({1, 1})->Args({1, 2})->Args({0, 1})->Args({0, 2})->UseRealTime()->Unit(
-    benchmark::kMillisecond);
+BENCHMARK(BM_DockingCollect)
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_PendulumCollect(benchmark::State& state) {
   auto diagram = PendulumEnvironment::MakeDiagram();
@@ -53,34 +71,82 @@ void BM_PendulumCollect(benchmark::State& state) {
 }
 BENCHMARK(BM_PendulumCollect)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-// One PpoUpdater::Update on a 4020-sample docking batch (67 x 60), RLlib/seed defaults.
-void BM_PpoUpdate(benchmark::State& state) {
+// A 4020-sample docking batch (67 x 60) with its GAE advantages and returns.
+Rollout DockingBatch(const ActorCritic& model) {
   DockingScenario scenario;
   scenario.log_period = 0.0;
   auto task = DockingTask::Make(scenario, DockingObservation::kFull);
-  VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, 67, 2);
-  VectorRolloutCollector collector(envs, 60, 1);
-  std::mt19937_64 rng(2);
-  ActorCritic model(37, 9, ActorCriticConfig{}, rng);
+  VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, kEnvironments, 2);
+  VectorRolloutCollector collector(envs, kSteps, 1);
+  ActorCritic copy = model;
   Rollout rollout;
-  collector.Collect(model, 1, &rollout);
+  collector.Collect(copy, 1, &rollout);
   const GaeResult gae = ComputeGae(rollout.transitions, 0.9, 1.0);
   for (Eigen::Index j = 0; j < rollout.size(); ++j) {
     rollout.batch.advantages[j] = gae.advantages[static_cast<std::size_t>(j)];
     rollout.batch.returns[j] = gae.returns[static_cast<std::size_t>(j)];
   }
+  return rollout;
+}
+
+// One PpoUpdater::Update on the default batch, RLlib/seed defaults; arg = threads.
+void BM_PpoUpdate(benchmark::State& state) {
+  std::mt19937_64 rng(2);
+  const ActorCritic model(37, 9, ActorCriticConfig{}, rng);
+  const Rollout rollout = DockingBatch(model);
   const PpoUpdateConfig config;
   for (auto _ : state) {
     state.PauseTiming();
     ActorCritic nets = model;
     PpoUpdater updater(nets.policy(), nets.value(), config);
+    updater.set_num_threads(static_cast<int>(state.range(0)));
     std::mt19937_64 shuffle(3);
     state.ResumeTiming();
     benchmark::DoNotOptimize(updater.Update(nets.policy(), nets.value(), rollout.batch, shuffle));
   }
   state.SetItemsProcessed(state.iterations() * rollout.size());
+  state.SetLabel(std::string(nn::ActiveDenseKernels().name) + ", " + std::to_string(state.range(0)) + " thread(s)");
 }
-BENCHMARK(BM_PpoUpdate)->Unit(benchmark::kSecond)->Iterations(3);
+BENCHMARK(BM_PpoUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+
+// One whole training iteration of the default configuration (funnel on/off), as
+// `safedock train` runs it: collect 4020 steps, GAE, update; 2 threads.
+void BM_Iteration(benchmark::State& state) {
+  DockingScenario scenario;
+  scenario.funnel_enabled = state.range(0) != 0;
+  scenario.log_period = 0.0;
+  auto task = DockingTask::Make(scenario, DockingObservation::kFull);
+  VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, kEnvironments, 2);
+  VectorRolloutCollector collector(envs, kSteps, 1);
+  PpoTrainerConfig config;
+  PpoTrainer trainer(config, 37, 9);
+  trainer.updater().set_num_threads(2);
+  for (auto _ : state) benchmark::DoNotOptimize(trainer.RunIteration(collector));
+  state.SetItemsProcessed(state.iterations() * kEnvironments * kSteps);
+  state.SetLabel(scenario.funnel_enabled ? "funnel on" : "funnel off");
+}
+BENCHMARK(BM_Iteration)->Arg(1)->Arg(0)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+
+// C = W X for W 256x256, X 256x128 (float) in kernel set `range(0)` of those this
+// CPU runs; items = floating-point operations (2 m n k per product).
+void BM_Gemm(benchmark::State& state) {
+  const std::vector<const nn::DenseKernels*> sets = nn::AvailableDenseKernels();
+  if (state.range(0) >= static_cast<long>(sets.size())) {
+    state.SkipWithError("kernel set not available on this CPU");
+    return;
+  }
+  const nn::DenseKernels& k = *sets[static_cast<std::size_t>(state.range(0))];
+  const int m = 256, n = 128, d = 256;
+  std::vector<float> w(static_cast<std::size_t>(m) * d, 0.01f), x(static_cast<std::size_t>(d) * n, 0.02f),
+      c(static_cast<std::size_t>(m) * n);
+  for (auto _ : state) {
+    k.f32.gemm(false, false, m, n, d, w.data(), m, x.data(), d, 0.0f, c.data(), m);
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.SetItemsProcessed(state.iterations() * 2L * m * n * d);
+  state.SetLabel(k.name);
+}
+BENCHMARK(BM_Gemm)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace safedock::rl

@@ -77,6 +77,7 @@ DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string
   collector_ = std::make_unique<VectorRolloutCollector>(*envs_, config_.steps_per_environment,
                                                         DeriveSeed({config_.ppo.seed, 0xC011EC7ULL}));
   trainer_ = std::make_unique<PpoTrainer>(config_.ppo, envs_->observation_size(), envs_->action_size());
+  trainer_->updater().set_num_threads(threads);
   progress_csv_ = std::string(ProgressHeader()) + "\n";
   evaluation_csv_ = std::string(EvaluationHeader()) + "\n";
 }

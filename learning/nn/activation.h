@@ -8,10 +8,9 @@
 
 #include <Eigen/Core>
 
-namespace safedock::nn {
+#include "safedock/learning/nn/activation_kind.h"
 
-/// Element-wise nonlinearity of a hidden layer.
-enum class Activation { kIdentity, kTanh, kRelu };
+namespace safedock::nn {
 
 /// "identity", "tanh" or "relu" (the names used by the serialized formats).
 inline std::string ActivationName(Activation act) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "safedock/learning/nn/dense_kernels.h"
 #include "safedock/learning/nn/text_io.h"
 
 namespace safedock::nn {
@@ -23,59 +24,72 @@ void CheckOptions(const AdamOptions& o) {
 
 }  // namespace
 
-Adam::Adam(int num_parameters, AdamOptions options) : options_(options) {
+template <typename T>
+Adam<T>::Adam(int num_parameters, AdamOptions options) : options_(options) {
   if (num_parameters < 0) throw std::invalid_argument("Adam: negative parameter count");
   CheckOptions(options_);
-  m_ = Eigen::VectorXd::Zero(num_parameters);
-  v_ = Eigen::VectorXd::Zero(num_parameters);
-  clipped_ = Eigen::VectorXd::Zero(num_parameters);
+  m_ = Vector::Zero(num_parameters);
+  v_ = Vector::Zero(num_parameters);
+  clipped_ = Vector::Zero(num_parameters);
 }
 
-void Adam::set_learning_rate(double lr) {
+template <typename T>
+void Adam<T>::set_learning_rate(double lr) {
   AdamOptions o = options_;
   o.learning_rate = lr;
   CheckOptions(o);
   options_ = o;
 }
 
-double Adam::ClipByGlobalNorm(Eigen::Ref<Eigen::VectorXd> g, double max_norm) {
-  const double norm = g.norm();
-  if (max_norm > 0.0 && norm > max_norm) g *= max_norm / norm;
+template <typename T>
+double Adam<T>::ClipByGlobalNorm(Eigen::Ref<Vector> g, double max_norm) {
+  const double norm = g.template cast<double>().norm();
+  if (max_norm > 0.0 && norm > max_norm) g *= static_cast<T>(max_norm / norm);
   return norm;
 }
 
-double Adam::Step(Eigen::Ref<Eigen::VectorXd> params, const Eigen::Ref<const Eigen::VectorXd>& grad) {
+template <typename T>
+double Adam<T>::Step(Eigen::Ref<Vector> params, const Eigen::Ref<const Vector>& grad) {
   if (params.size() != m_.size() || grad.size() != m_.size()) {
     throw std::invalid_argument("Adam::Step: expected " + std::to_string(m_.size()) + " parameters and gradients, got " +
                                 std::to_string(params.size()) + " and " + std::to_string(grad.size()));
   }
-  clipped_ = grad;
-  const double norm = ClipByGlobalNorm(clipped_, options_.max_grad_norm);
+  const T* g = grad.data();
+  double norm = 0.0;
+  if (options_.max_grad_norm > 0.0) {
+    clipped_ = grad;
+    norm = ClipByGlobalNorm(clipped_, options_.max_grad_norm);
+    g = clipped_.data();
+  } else {
+    norm = grad.template cast<double>().norm();
+  }
   ++step_;
   const double t = static_cast<double>(step_);
-  const double bias1 = 1.0 - std::pow(options_.beta1, t);
-  const double bias2 = 1.0 - std::pow(options_.beta2, t);
-  m_ = options_.beta1 * m_ + (1.0 - options_.beta1) * clipped_;
-  v_ = options_.beta2 * v_ + (1.0 - options_.beta2) * clipped_.cwiseProduct(clipped_);
-  const double step_size = options_.learning_rate / bias1;
-  const double sqrt_bias2 = std::sqrt(bias2);
-  params.array() -= step_size * m_.array() / (v_.array().sqrt() / sqrt_bias2 + options_.epsilon);
+  AdamCoefficients c;
+  c.beta1 = options_.beta1;
+  c.beta2 = options_.beta2;
+  c.step_size = options_.learning_rate / (1.0 - std::pow(options_.beta1, t));
+  c.sqrt_bias2 = std::sqrt(1.0 - std::pow(options_.beta2, t));
+  c.epsilon = options_.epsilon;
+  ActiveDenseKernels().For<T>().adam_step(static_cast<int>(m_.size()), params.data(), g, m_.data(), v_.data(), c);
   return norm;
 }
 
-void Adam::SetState(const Eigen::VectorXd& m, const Eigen::VectorXd& v, std::int64_t step) {
+template <typename T>
+void Adam<T>::SetState(const Vector& m, const Vector& v, std::int64_t step) {
   if (m.size() != m_.size() || v.size() != v_.size()) {
     throw std::invalid_argument("Adam::SetState: moments have " + std::to_string(m.size()) + " and " +
                                 std::to_string(v.size()) + " entries, expected " + std::to_string(m_.size()));
   }
   if (step < 0) throw std::invalid_argument("Adam::SetState: negative step count");
-  if ((v.array() < 0.0).any()) throw std::invalid_argument("Adam::SetState: negative second moment");
+  if ((v.array() < T(0)).any()) throw std::invalid_argument("Adam::SetState: negative second moment");
   m_ = m;
   v_ = v;
   step_ = step;
 }
 
-void Adam::Write(std::ostream& os) const {
+template <typename T>
+void Adam<T>::Write(std::ostream& os) const {
   os << "safedock-adam " << kAdamFormatVersion << "\n";
   const auto write = [&os](const char* key, double x) {
     os << key << ' ';
@@ -91,19 +105,20 @@ void Adam::Write(std::ostream& os) const {
   os << "parameters " << m_.size() << "\n";
   os << "m\n";
   for (Eigen::Index i = 0; i < m_.size(); ++i) {
-    detail::WriteExactDouble(os, m_[i]);
+    detail::WriteExactDouble(os, static_cast<double>(m_[i]));
     os << '\n';
   }
   os << "v\n";
   for (Eigen::Index i = 0; i < v_.size(); ++i) {
-    detail::WriteExactDouble(os, v_[i]);
+    detail::WriteExactDouble(os, static_cast<double>(v_[i]));
     os << '\n';
   }
   os << "end\n";
   if (!os) throw std::runtime_error("Adam::Write: stream error");
 }
 
-Adam Adam::Read(std::istream& is) {
+template <typename T>
+Adam<T> Adam<T>::Read(std::istream& is) {
   detail::TokenReader in(is, "Adam");
   in.Expect("safedock-adam");
   const std::int64_t version = in.NextInteger("version");
@@ -134,12 +149,15 @@ Adam Adam::Read(std::istream& is) {
   in.NextDoubles("second moment", v);
   in.ExpectEnd();
   try {
-    Adam adam(static_cast<int>(n), o);
-    adam.SetState(m, v, step);
+    Adam<T> adam(static_cast<int>(n), o);
+    adam.SetState(m.cast<T>(), v.cast<T>(), step);
     return adam;
   } catch (const std::invalid_argument& e) {
     in.Fail(e.what());
   }
 }
+
+template class Adam<float>;
+template class Adam<double>;
 
 }  // namespace safedock::nn

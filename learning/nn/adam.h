@@ -31,8 +31,13 @@ struct AdamOptions {
 ///
 /// The state (m, v, t) is exposed for checkpointing and written by Write.
 /// Step allocates nothing (it keeps a workspace for the clipped gradient).
+/// T is the parameters' scalar (float for training; the moments are kept in T, as
+/// PyTorch does); the step runs in the kernels chosen for this CPU.
+template <typename T>
 class Adam {
  public:
+  using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+
   /// For `num_parameters` >= 0 parameters; m = v = 0, t = 0. Throws
   /// std::invalid_argument for a negative count or out-of-range options
   /// (lr < 0, betas outside [0, 1), eps < 0).
@@ -45,33 +50,37 @@ class Adam {
 
   /// One update of `params` with gradient `grad` (both num_parameters()). Returns the
   /// gradient's global L2 norm BEFORE clipping. `grad` itself is not modified.
-  double Step(Eigen::Ref<Eigen::VectorXd> params, const Eigen::Ref<const Eigen::VectorXd>& grad);
+  double Step(Eigen::Ref<Vector> params, const Eigen::Ref<const Vector>& grad);
 
   /// Scales `g` in place to norm `max_norm` if its norm exceeds it (factor
-  /// max_norm / norm, no epsilon: the clipped norm is max_norm up to rounding);
+  /// max_norm / norm, no epsilon: the clipped norm is max_norm up to rounding; the
+  /// norm is summed in double);
   /// a gradient within the bound (or max_norm <= 0) is unchanged. Returns the
   /// norm before clipping.
-  static double ClipByGlobalNorm(Eigen::Ref<Eigen::VectorXd> g, double max_norm);
+  static double ClipByGlobalNorm(Eigen::Ref<Vector> g, double max_norm);
 
-  const Eigen::VectorXd& first_moment() const { return m_; }
-  const Eigen::VectorXd& second_moment() const { return v_; }
+  const Vector& first_moment() const { return m_; }
+  const Vector& second_moment() const { return v_; }
   std::int64_t step_count() const { return step_; }
   /// Restores a state (sizes must be num_parameters(), v >= 0, step >= 0).
-  void SetState(const Eigen::VectorXd& m, const Eigen::VectorXd& v, std::int64_t step);
+  void SetState(const Vector& m, const Vector& v, std::int64_t step);
 
   /// Writes options and state as text (format "safedock-adam 1", exact hexadecimal
   /// doubles, like Mlp::Write).
   void Write(std::ostream& os) const;
-  /// Reads what Write wrote; throws std::runtime_error naming the problem, with
+  /// Reads what Write wrote (numbers rounded to T); throws std::runtime_error naming the problem, with
   /// "truncated" for a stream that ends early.
   static Adam Read(std::istream& is);
 
  private:
   AdamOptions options_;
-  Eigen::VectorXd m_;
-  Eigen::VectorXd v_;
-  Eigen::VectorXd clipped_;  // workspace
+  Vector m_;
+  Vector v_;
+  Vector clipped_;  // workspace
   std::int64_t step_ = 0;
 };
+
+extern template class Adam<float>;
+extern template class Adam<double>;
 
 }  // namespace safedock::nn

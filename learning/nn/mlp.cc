@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "safedock/learning/nn/dense_kernels.h"
 #include "safedock/learning/nn/text_io.h"
 
 namespace safedock::nn {
@@ -15,7 +16,8 @@ constexpr int kMlpFormatVersion = 1;
 
 }  // namespace
 
-Mlp::Mlp(std::vector<int> sizes, Activation hidden_activation)
+template <typename T>
+Mlp<T>::Mlp(std::vector<int> sizes, Activation hidden_activation)
     : sizes_(std::move(sizes)), hidden_activation_(hidden_activation) {
   if (sizes_.size() < 2) throw std::invalid_argument("Mlp: needs at least two sizes (input and output)");
   for (int s : sizes_) {
@@ -27,23 +29,27 @@ Mlp::Mlp(std::vector<int> sizes, Activation hidden_activation)
   grads_.resize(layers_.size());
 }
 
-int Mlp::num_parameters() const {
+template <typename T>
+int Mlp<T>::num_parameters() const {
   int n = 0;
-  for (const Dense& layer : layers_) n += layer.num_parameters();
+  for (const Dense<T>& layer : layers_) n += layer.num_parameters();
   return n;
 }
 
-void Mlp::InitOrthogonal(std::mt19937_64& rng, double hidden_gain, double output_gain) {
+template <typename T>
+void Mlp<T>::InitOrthogonal(std::mt19937_64& rng, double hidden_gain, double output_gain) {
   for (std::size_t l = 0; l < layers_.size(); ++l) {
     layers_[l].InitOrthogonal(l + 1 == layers_.size() ? output_gain : hidden_gain, rng);
   }
 }
 
-void Mlp::InitXavierUniform(std::mt19937_64& rng, double gain) {
-  for (Dense& layer : layers_) layer.InitXavierUniform(gain, rng);
+template <typename T>
+void Mlp<T>::InitXavierUniform(std::mt19937_64& rng, double gain) {
+  for (Dense<T>& layer : layers_) layer.InitXavierUniform(gain, rng);
 }
 
-const Eigen::MatrixXd& Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXd>& x) {
+template <typename T>
+const typename Mlp<T>::Matrix& Mlp<T>::Forward(const Eigen::Ref<const Matrix>& x) {
   if (x.rows() != in_dim()) {
     throw std::invalid_argument("Mlp::Forward: input has " + std::to_string(x.rows()) + " rows, expected " +
                                 std::to_string(in_dim()));
@@ -51,16 +57,27 @@ const Eigen::MatrixXd& Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXd>& x) 
   const Eigen::Index n = x.cols();
   activations_[0] = x;  // reallocates only when the batch size changes
   for (std::size_t l = 0; l < layers_.size(); ++l) {
-    Eigen::MatrixXd& out = activations_[l + 1];
+    Matrix& out = activations_[l + 1];
     if (out.rows() != sizes_[l + 1] || out.cols() != n) out.resize(sizes_[l + 1], n);
-    layers_[l].Forward(activations_[l], out);
-    if (l + 1 < layers_.size()) ActivationForward(hidden_activation_, out, out);
+    layers_[l].Forward(activations_[l], out, l + 1 < layers_.size() ? hidden_activation_ : Activation::kIdentity);
   }
   has_forward_ = true;
   return activations_.back();
 }
 
-const Eigen::MatrixXd& Mlp::Backward(const Eigen::Ref<const Eigen::MatrixXd>& dy) {
+template <typename T>
+const typename Mlp<T>::Matrix& Mlp<T>::Backward(const Eigen::Ref<const Matrix>& dy) {
+  BackwardLayers(dy, /*input_gradient=*/true);
+  return grads_[0];
+}
+
+template <typename T>
+void Mlp<T>::AccumulateGradients(const Eigen::Ref<const Matrix>& dy) {
+  BackwardLayers(dy, /*input_gradient=*/false);
+}
+
+template <typename T>
+void Mlp<T>::BackwardLayers(const Eigen::Ref<const Matrix>& dy, bool input_gradient) {
   if (!has_forward_) throw std::logic_error("Mlp::Backward: no Forward before it");
   const Eigen::Index n = activations_[0].cols();
   if (dy.rows() != out_dim() || dy.cols() != n) {
@@ -68,29 +85,38 @@ const Eigen::MatrixXd& Mlp::Backward(const Eigen::Ref<const Eigen::MatrixXd>& dy
                                 std::to_string(dy.cols()) + ", expected " + std::to_string(out_dim()) + "x" +
                                 std::to_string(n));
   }
+  const DenseKernelSet<T>& kernels = ActiveDenseKernels().For<T>();
   for (std::size_t k = layers_.size(); k-- > 0;) {
-    Eigen::MatrixXd& dx = grads_[k];
-    if (dx.rows() != sizes_[k] || dx.cols() != n) dx.resize(sizes_[k], n);
-    if (k + 1 == layers_.size()) {
-      layers_[k].Backward(activations_[k], dy, dx);
-    } else {
+    const bool last = k + 1 == layers_.size();
+    if (!last) {
       // grads_[k + 1] holds dL/d(output of layer k's activation); turn it into
       // dL/d(pre-activation) in place.
-      ActivationBackward(hidden_activation_, activations_[k + 1], grads_[k + 1], grads_[k + 1]);
-      layers_[k].Backward(activations_[k], grads_[k + 1], dx);
+      Matrix& d = grads_[k + 1];
+      kernels.activation_backward(hidden_activation_, static_cast<int>(d.rows()), static_cast<int>(n),
+                                  activations_[k + 1].data(), static_cast<int>(d.rows()), d.data(),
+                                  static_cast<int>(d.rows()));
     }
+    const Eigen::Ref<const Matrix> dz = last ? dy : Eigen::Ref<const Matrix>(grads_[k + 1]);
+    if (k == 0 && !input_gradient) {
+      layers_[k].AccumulateGradients(activations_[k], dz);
+      continue;
+    }
+    Matrix& dx = grads_[k];
+    if (dx.rows() != sizes_[k] || dx.cols() != n) dx.resize(sizes_[k], n);
+    layers_[k].Backward(activations_[k], dz, dx);
   }
-  return grads_[0];
 }
 
-void Mlp::ZeroGrad() {
-  for (Dense& layer : layers_) layer.ZeroGrad();
+template <typename T>
+void Mlp<T>::ZeroGrad() {
+  for (Dense<T>& layer : layers_) layer.ZeroGrad();
 }
 
-void Mlp::GetParameters(Eigen::VectorXd* out) const {
+template <typename T>
+void Mlp<T>::GetParameters(Vector* out) const {
   out->resize(num_parameters());
   Eigen::Index at = 0;
-  for (const Dense& layer : layers_) {
+  for (const Dense<T>& layer : layers_) {
     const Eigen::Index w = layer.weight().size();
     out->segment(at, w) = layer.weight().reshaped();
     at += w;
@@ -99,13 +125,14 @@ void Mlp::GetParameters(Eigen::VectorXd* out) const {
   }
 }
 
-void Mlp::SetParameters(const Eigen::VectorXd& flat) {
+template <typename T>
+void Mlp<T>::SetParameters(const Vector& flat) {
   if (flat.size() != num_parameters()) {
     throw std::invalid_argument("Mlp::SetParameters: got " + std::to_string(flat.size()) + " values, expected " +
                                 std::to_string(num_parameters()));
   }
   Eigen::Index at = 0;
-  for (Dense& layer : layers_) {
+  for (Dense<T>& layer : layers_) {
     const Eigen::Index w = layer.weight().size();
     layer.weight().reshaped() = flat.segment(at, w);
     at += w;
@@ -114,10 +141,11 @@ void Mlp::SetParameters(const Eigen::VectorXd& flat) {
   }
 }
 
-void Mlp::GetGradients(Eigen::VectorXd* out) const {
+template <typename T>
+void Mlp<T>::GetGradients(Vector* out) const {
   out->resize(num_parameters());
   Eigen::Index at = 0;
-  for (const Dense& layer : layers_) {
+  for (const Dense<T>& layer : layers_) {
     const Eigen::Index w = layer.weight_grad().size();
     out->segment(at, w) = layer.weight_grad().reshaped();
     at += w;
@@ -126,13 +154,14 @@ void Mlp::GetGradients(Eigen::VectorXd* out) const {
   }
 }
 
-void Mlp::SetGradients(const Eigen::VectorXd& flat) {
+template <typename T>
+void Mlp<T>::SetGradients(const Vector& flat) {
   if (flat.size() != num_parameters()) {
     throw std::invalid_argument("Mlp::SetGradients: got " + std::to_string(flat.size()) + " values, expected " +
                                 std::to_string(num_parameters()));
   }
   Eigen::Index at = 0;
-  for (Dense& layer : layers_) {
+  for (Dense<T>& layer : layers_) {
     const Eigen::Index w = layer.weight_grad().size();
     layer.weight_grad().reshaped() = flat.segment(at, w);
     at += w;
@@ -141,24 +170,26 @@ void Mlp::SetGradients(const Eigen::VectorXd& flat) {
   }
 }
 
-void Mlp::Write(std::ostream& os) const {
+template <typename T>
+void Mlp<T>::Write(std::ostream& os) const {
   os << "safedock-mlp " << kMlpFormatVersion << "\n";
   os << "activation " << ActivationName(hidden_activation_) << "\n";
   os << "sizes " << sizes_.size();
   for (int s : sizes_) os << ' ' << s;
   os << "\n";
-  Eigen::VectorXd flat;
+  Vector flat;
   GetParameters(&flat);
   os << "parameters " << flat.size() << "\n";
   for (Eigen::Index i = 0; i < flat.size(); ++i) {
-    detail::WriteExactDouble(os, flat[i]);
+    detail::WriteExactDouble(os, static_cast<double>(flat[i]));
     os << '\n';
   }
   os << "end\n";
   if (!os) throw std::runtime_error("Mlp::Write: stream error");
 }
 
-Mlp Mlp::Read(std::istream& is) {
+template <typename T>
+Mlp<T> Mlp<T>::Read(std::istream& is) {
   detail::TokenReader in(is, "Mlp");
   in.Expect("safedock-mlp");
   const std::int64_t version = in.NextInteger("version");
@@ -183,7 +214,7 @@ Mlp Mlp::Read(std::istream& is) {
     if (s <= 0 || s > (1 << 24)) in.Fail("bad layer size " + std::to_string(s));
     sizes.push_back(static_cast<int>(s));
   }
-  Mlp mlp(std::move(sizes), act);
+  Mlp<T> mlp(std::move(sizes), act);
   in.Expect("parameters");
   const std::int64_t n = in.NextInteger("parameter count");
   if (n != mlp.num_parameters()) {
@@ -193,8 +224,11 @@ Mlp Mlp::Read(std::istream& is) {
   Eigen::VectorXd flat(n);
   in.NextDoubles("parameter", flat);
   in.ExpectEnd();
-  mlp.SetParameters(flat);
+  mlp.SetParameters(flat.cast<T>());
   return mlp;
 }
+
+template class Mlp<float>;
+template class Mlp<double>;
 
 }  // namespace safedock::nn

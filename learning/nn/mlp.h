@@ -13,7 +13,8 @@
 
 namespace safedock::nn {
 
-/// A multilayer perceptron: sizes {in, h1, ..., out} give sizes.size() - 1 Dense
+/// A multilayer perceptron in float (training, inference) or double (exact
+/// gradient checks): sizes {in, h1, ..., out} give sizes.size() - 1 Dense
 /// layers; every hidden layer is followed by the hidden activation, the output layer
 /// is linear.
 ///
@@ -25,8 +26,12 @@ namespace safedock::nn {
 ///
 /// Flat parameter order (GetParameters, SetParameters, GetGradients): layer by layer
 /// from the input, each layer's W in column-major order, then its b.
+template <typename T>
 class Mlp {
  public:
+  using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+
   /// At least two sizes, all positive. Parameters start at zero; call an Init*.
   Mlp(std::vector<int> sizes, Activation hidden_activation);
 
@@ -35,8 +40,8 @@ class Mlp {
   int out_dim() const { return sizes_.back(); }
   Activation hidden_activation() const { return hidden_activation_; }
   int num_layers() const { return static_cast<int>(layers_.size()); }
-  const Dense& layer(int i) const { return layers_.at(static_cast<std::size_t>(i)); }
-  Dense& layer(int i) { return layers_.at(static_cast<std::size_t>(i)); }
+  const Dense<T>& layer(int i) const { return layers_.at(static_cast<std::size_t>(i)); }
+  Dense<T>& layer(int i) { return layers_.at(static_cast<std::size_t>(i)); }
   int num_parameters() const;
 
   /// Orthogonal init (Dense::InitOrthogonal) of every layer from `rng`, input layer
@@ -50,24 +55,28 @@ class Mlp {
 
   /// The output (out x n) for a batch x (in x n). The reference stays valid until the
   /// next Forward; the activations are kept for Backward.
-  const Eigen::MatrixXd& Forward(const Eigen::Ref<const Eigen::MatrixXd>& x);
+  const Matrix& Forward(const Eigen::Ref<const Matrix>& x);
 
   /// Given dL/dY (out x n, n as in the last Forward), accumulates all parameter
   /// gradients and returns dL/dX (in x n), valid until the next Backward. Throws
   /// std::logic_error without a preceding Forward, std::invalid_argument on shapes.
-  const Eigen::MatrixXd& Backward(const Eigen::Ref<const Eigen::MatrixXd>& dy);
+  const Matrix& Backward(const Eigen::Ref<const Matrix>& dy);
+
+  /// As Backward, but without dL/dX (the first layer's input gradient is not
+  /// computed): what training needs.
+  void AccumulateGradients(const Eigen::Ref<const Matrix>& dy);
 
   /// All gradients = 0.
   void ZeroGrad();
 
   /// The parameters as one vector (resized to num_parameters()).
-  void GetParameters(Eigen::VectorXd* out) const;
+  void GetParameters(Vector* out) const;
   /// Sets the parameters from one vector of num_parameters() entries.
-  void SetParameters(const Eigen::VectorXd& flat);
+  void SetParameters(const Vector& flat);
   /// The accumulated gradients as one vector, in the parameters' order.
-  void GetGradients(Eigen::VectorXd* out) const;
+  void GetGradients(Vector* out) const;
   /// Sets the gradients from one vector (e.g. after averaging them across processes).
-  void SetGradients(const Eigen::VectorXd& flat);
+  void SetGradients(const Vector& flat);
 
   /// Writes sizes, activation and parameters (not gradients) as text:
   ///   safedock-mlp <version=1>
@@ -78,7 +87,7 @@ class Mlp {
   ///   end
   void Write(std::ostream& os) const;
 
-  /// Reads what Write wrote. Throws std::runtime_error naming the problem for a wrong
+  /// Reads what Write wrote (numbers are rounded to T). Throws std::runtime_error naming the problem for a wrong
   /// header or version, bad sizes or numbers, and "truncated" for a stream that ends
   /// early.
   static Mlp Read(std::istream& is);
@@ -86,12 +95,17 @@ class Mlp {
  private:
   std::vector<int> sizes_;
   Activation hidden_activation_;
-  std::vector<Dense> layers_;
+  std::vector<Dense<T>> layers_;
   // activations_[0] is the input, activations_[l + 1] the output of layer l (after
   // its activation for hidden layers). grads_[l] is dL/d activations_[l].
-  std::vector<Eigen::MatrixXd> activations_;
-  std::vector<Eigen::MatrixXd> grads_;
+  std::vector<Matrix> activations_;
+  std::vector<Matrix> grads_;
   bool has_forward_ = false;
+
+  void BackwardLayers(const Eigen::Ref<const Matrix>& dy, bool input_gradient);
 };
+
+extern template class Mlp<float>;
+extern template class Mlp<double>;
 
 }  // namespace safedock::nn

@@ -34,7 +34,7 @@ ActorCritic::ActorCritic(int observation_size, int action_size, const ActorCriti
   value_.InitOrthogonal(rng, std::sqrt(2.0), 1.0);
 }
 
-ActorCritic::ActorCritic(ActorCriticConfig config, nn::Mlp policy, nn::Mlp value, RunningMeanStd normalizer)
+ActorCritic::ActorCritic(ActorCriticConfig config, Network policy, Network value, RunningMeanStd normalizer)
     : config_(std::move(config)), policy_(std::move(policy)), value_(std::move(value)), normalizer_(std::move(normalizer)) {}
 
 void ActorCritic::Preprocess(const Eigen::Ref<const Eigen::MatrixXd>& raw, Eigen::MatrixXd* input) const {
@@ -52,14 +52,14 @@ void ActorCritic::Preprocess(const Eigen::Ref<const Eigen::MatrixXd>& raw, Eigen
 
 void ActorCritic::Distribution(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::MatrixXd* mean,
                                Eigen::MatrixXd* log_std) {
-  const Eigen::MatrixXd& out = policy_.Forward(input);
+  const Network::Matrix& out = policy_.Forward(input.cast<float>());
   const int d = action_size();
-  *mean = out.topRows(d);
-  *log_std = out.bottomRows(d);
+  *mean = out.topRows(d).cast<double>();
+  *log_std = out.bottomRows(d).cast<double>();
 }
 
 void ActorCritic::Values(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::VectorXd* values) {
-  *values = value_.Forward(input).row(0).transpose();
+  *values = value_.Forward(input.cast<float>()).row(0).transpose().cast<double>();
 }
 
 void ActorCritic::Write(std::ostream& os) const {
@@ -79,8 +79,8 @@ ActorCritic ActorCritic::Read(std::istream& is) {
   in.Expect("normalize_observations");
   const auto normalize = in.NextInteger("normalize_observations");
   if (normalize != 0 && normalize != 1) in.Fail("normalize_observations must be 0 or 1");
-  nn::Mlp policy = nn::Mlp::Read(is);
-  nn::Mlp value = nn::Mlp::Read(is);
+  Network policy = Network::Read(is);
+  Network value = Network::Read(is);
   RunningMeanStd normalizer = RunningMeanStd::Read(is);
   in.ExpectEnd();
   if (policy.out_dim() % 2 != 0 || value.out_dim() != 1 || policy.in_dim() != value.in_dim() ||

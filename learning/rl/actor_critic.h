@@ -24,9 +24,12 @@ struct ActorCriticConfig {
 /// A diagonal-Gaussian policy with a state-dependent log-std (policy Mlp d_obs ->
 /// 2 d_act: mean rows, then log-std rows) and a separate value Mlp d_obs -> 1, both
 /// fed the (optionally normalised) observation. Actions live in [-1, 1]-normalised
-/// space (the environment clips and scales them).
+/// space (the environment clips and scales them). The networks are float; the
+/// interface is double (inputs are rounded to float, outputs widened).
 class ActorCritic {
  public:
+  using Network = nn::Mlp<float>;
+
   /// Networks for `observation_size` -> `action_size`, orthogonally initialised from
   /// `rng` (hidden gain sqrt 2, policy head 0.01, value head 1; biases 0).
   ActorCritic(int observation_size, int action_size, const ActorCriticConfig& config, std::mt19937_64& rng);
@@ -34,10 +37,10 @@ class ActorCritic {
   int observation_size() const { return policy_.in_dim(); }
   int action_size() const { return policy_.out_dim() / 2; }
   const ActorCriticConfig& config() const { return config_; }
-  nn::Mlp& policy() { return policy_; }
-  const nn::Mlp& policy() const { return policy_; }
-  nn::Mlp& value() { return value_; }
-  const nn::Mlp& value() const { return value_; }
+  Network& policy() { return policy_; }
+  const Network& policy() const { return policy_; }
+  Network& value() { return value_; }
+  const Network& value() const { return value_; }
   /// The observation statistics (used only if config().normalize_observations).
   RunningMeanStd& normalizer() { return normalizer_; }
   const RunningMeanStd& normalizer() const { return normalizer_; }
@@ -56,10 +59,10 @@ class ActorCritic {
   static ActorCritic Read(std::istream& is);
 
  private:
-  ActorCritic(ActorCriticConfig config, nn::Mlp policy, nn::Mlp value, RunningMeanStd normalizer);
+  ActorCritic(ActorCriticConfig config, Network policy, Network value, RunningMeanStd normalizer);
   ActorCriticConfig config_;
-  nn::Mlp policy_;
-  nn::Mlp value_;
+  Network policy_;
+  Network value_;
   RunningMeanStd normalizer_;
 };
 

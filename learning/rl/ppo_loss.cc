@@ -6,7 +6,6 @@
 #include <string>
 
 #include "safedock/learning/nn/check_shape.h"
-
 #include "safedock/learning/nn/diagonal_gaussian.h"
 
 namespace safedock::rl {
@@ -25,12 +24,9 @@ void CheckConfig(const PpoLossConfig& c) {
   if (!(c.entropy_coeff >= 0.0)) throw std::invalid_argument("ComputePpoLoss: entropy_coeff must be >= 0");
 }
 
-}  // namespace
-
-PpoLossResult ComputePpoLoss(nn::Mlp& policy, nn::Mlp& value, const PpoBatch& batch, const PpoLossConfig& config) {
-  CheckConfig(config);
+// The batch's own consistency; the networks are checked by each half.
+void CheckBatch(const PpoBatch& batch) {
   const Eigen::Index n = batch.observations.cols();
-  const Eigen::Index d_obs = batch.observations.rows();
   const Eigen::Index d_act = batch.actions.rows();
   if (n == 0) throw std::invalid_argument("ComputePpoLoss: empty batch");
   if (d_act == 0) throw std::invalid_argument("ComputePpoLoss: zero action dimension");
@@ -40,12 +36,47 @@ PpoLossResult ComputePpoLoss(nn::Mlp& policy, nn::Mlp& value, const PpoBatch& ba
   CheckShape("old_log_std", batch.old_log_std.rows(), batch.old_log_std.cols(), d_act, n);
   CheckShape("advantages", batch.advantages.rows(), 1, n, 1);
   CheckShape("returns", batch.returns.rows(), 1, n, 1);
-  CheckShape("policy (out x in)", policy.out_dim(), policy.in_dim(), 2 * d_act, d_obs);
-  CheckShape("value (out x in)", value.out_dim(), value.in_dim(), 1, d_obs);
+}
 
-  // Forward. The two networks keep separate workspaces, so both outputs stay valid.
-  const Eigen::MatrixXd& pi_out = policy.Forward(batch.observations);
-  const Eigen::MatrixXd& v_out = value.Forward(batch.observations);
+template <typename T>
+void CheckPolicy(const nn::Mlp<T>& policy, const PpoBatch& batch) {
+  CheckShape("policy (out x in)", policy.out_dim(), policy.in_dim(), 2 * batch.actions.rows(),
+             batch.observations.rows());
+}
+
+template <typename T>
+void CheckValue(const nn::Mlp<T>& value, const PpoBatch& batch) {
+  CheckShape("value (out x in)", value.out_dim(), value.in_dim(), 1, batch.observations.rows());
+}
+
+// The clipped surrogate of sample t and d surrogate / d logp_new: ratio A on the
+// unclipped branch (selected at ties, which include every ratio inside the clip
+// range), 0 on the clipped one.
+struct Surrogate {
+  double value;
+  double dlogp;
+  bool outside_clip;
+};
+
+Surrogate ClippedSurrogate(double logp, double old_logp, double advantage, double eps) {
+  const double ratio = std::exp(logp - old_logp);
+  const double unclipped = ratio * advantage;
+  const double clipped = std::clamp(ratio, 1.0 - eps, 1.0 + eps) * advantage;
+  const bool outside = std::abs(ratio - 1.0) > eps;
+  if (unclipped <= clipped) return {unclipped, unclipped, outside};
+  return {clipped, 0.0, outside};
+}
+
+}  // namespace
+
+template <typename T>
+PpoLossResult ComputePolicyLoss(nn::Mlp<T>& policy, const PpoBatch& batch, const PpoLossConfig& config) {
+  CheckConfig(config);
+  CheckBatch(batch);
+  CheckPolicy(policy, batch);
+  const Eigen::Index n = batch.observations.cols();
+  const Eigen::Index d_act = batch.actions.rows();
+  const Eigen::MatrixXd pi_out = policy.Forward(batch.observations.cast<T>()).template cast<double>();
   const auto mean = pi_out.topRows(d_act);
   const auto log_std = pi_out.bottomRows(d_act);
 
@@ -56,34 +87,13 @@ PpoLossResult ComputePpoLoss(nn::Mlp& policy, nn::Mlp& value, const PpoBatch& ba
   nn::DiagonalGaussian::LogProbGradients(mean, log_std, batch.actions, &dlogp_dmean, &dlogp_dlog_std);
 
   const double inv_n = 1.0 / static_cast<double>(n);
-  const double eps = config.clip_param;
-  Eigen::MatrixXd d_pi(2 * d_act, n);  // d total / d policy output
-  Eigen::MatrixXd d_v(1, n);           // d total / d value output
+  typename nn::Mlp<T>::Matrix d_pi(2 * d_act, n);  // d total / d policy output
   PpoLossResult r;
   int clipped_count = 0;
   for (Eigen::Index t = 0; t < n; ++t) {
-    const double a = batch.advantages(t);
-    const double ratio = std::exp(logp(t) - batch.old_logp(t));
-    const double unclipped = ratio * a;
-    const double clipped = std::clamp(ratio, 1.0 - eps, 1.0 + eps) * a;
-    if (std::abs(ratio - 1.0) > eps) ++clipped_count;
-    // d surrogate / d logp_new: ratio A on the unclipped branch (selected at ties,
-    // which include every ratio inside the clip range), 0 on the clipped one.
-    double dsurr_dlogp = 0.0;
-    if (unclipped <= clipped) {
-      r.surrogate += unclipped;
-      dsurr_dlogp = unclipped;
-    } else {
-      r.surrogate += clipped;
-    }
-
-    const double err = v_out(0, t) - batch.returns(t);
-    const double sq = err * err;
-    // RLlib: vf_loss = clamp((V - R)^2, 0, vf_clip_param); no gradient once capped.
-    const double vl = std::min(sq, config.vf_clip_param);
-    r.value_loss += vl;
-    d_v(0, t) = sq < config.vf_clip_param ? inv_n * config.vf_loss_coeff * 2.0 * err : 0.0;
-
+    const Surrogate s = ClippedSurrogate(logp(t), batch.old_logp(t), batch.advantages(t), config.clip_param);
+    r.surrogate += s.value;
+    if (s.outside_clip) ++clipped_count;
     for (Eigen::Index i = 0; i < d_act; ++i) {
       // KL(old || new) per dimension = ls_n - ls_o + (s_o^2 + (mu_o - mu_n)^2) / (2 s_n^2) - 1/2:
       //   d/d mu_n = (mu_n - mu_o) / s_n^2,  d/d ls_n = 1 - (s_o^2 + (mu_o - mu_n)^2) / s_n^2.
@@ -93,24 +103,64 @@ PpoLossResult ComputePpoLoss(nn::Mlp& policy, nn::Mlp& value, const PpoBatch& ba
       const double var_old = std::exp(2.0 * batch.old_log_std(i, t));
       const double dkl_dmean = diff * inv_var_new;
       const double dkl_dlog_std = 1.0 - (var_old + diff * diff) * inv_var_new;
-      d_pi(i, t) = inv_n * (-dsurr_dlogp * dlogp_dmean(i, t) + config.kl_coeff * dkl_dmean);
-      d_pi(d_act + i, t) = inv_n * (-dsurr_dlogp * dlogp_dlog_std(i, t) + config.kl_coeff * dkl_dlog_std -
-                                    config.entropy_coeff);
+      d_pi(i, t) = static_cast<T>(inv_n * (-s.dlogp * dlogp_dmean(i, t) + config.kl_coeff * dkl_dmean));
+      d_pi(d_act + i, t) = static_cast<T>(
+          inv_n * (-s.dlogp * dlogp_dlog_std(i, t) + config.kl_coeff * dkl_dlog_std - config.entropy_coeff));
     }
   }
   r.surrogate *= inv_n;
-  r.value_loss *= inv_n;
   r.kl = kl.mean();
   r.entropy = entropy.mean();
   r.clip_fraction = static_cast<double>(clipped_count) * inv_n;
-  r.total = -r.surrogate + config.kl_coeff * r.kl + config.vf_loss_coeff * r.value_loss -
-            config.entropy_coeff * r.entropy;
-
+  r.total = -r.surrogate + config.kl_coeff * r.kl - config.entropy_coeff * r.entropy;
   policy.ZeroGrad();
-  value.ZeroGrad();
-  policy.Backward(d_pi);
-  value.Backward(d_v);
+  policy.AccumulateGradients(d_pi);
   return r;
 }
+
+template <typename T>
+PpoLossResult ComputeValueLoss(nn::Mlp<T>& value, const PpoBatch& batch, const PpoLossConfig& config) {
+  CheckConfig(config);
+  CheckBatch(batch);
+  CheckValue(value, batch);
+  const Eigen::Index n = batch.observations.cols();
+  const auto& v_out = value.Forward(batch.observations.cast<T>());
+  const double inv_n = 1.0 / static_cast<double>(n);
+  typename nn::Mlp<T>::Matrix d_v(1, n);  // d total / d value output
+  PpoLossResult r;
+  for (Eigen::Index t = 0; t < n; ++t) {
+    const double err = static_cast<double>(v_out(0, t)) - batch.returns(t);
+    const double sq = err * err;
+    // RLlib: vf_loss = clamp((V - R)^2, 0, vf_clip_param); no gradient once capped.
+    r.value_loss += std::min(sq, config.vf_clip_param);
+    d_v(0, t) = static_cast<T>(sq < config.vf_clip_param ? inv_n * config.vf_loss_coeff * 2.0 * err : 0.0);
+  }
+  r.value_loss *= inv_n;
+  r.total = config.vf_loss_coeff * r.value_loss;
+  value.ZeroGrad();
+  value.AccumulateGradients(d_v);
+  return r;
+}
+
+template <typename T>
+PpoLossResult ComputePpoLoss(nn::Mlp<T>& policy, nn::Mlp<T>& value, const PpoBatch& batch,
+                             const PpoLossConfig& config) {
+  CheckConfig(config);
+  CheckBatch(batch);
+  CheckPolicy(policy, batch);
+  CheckValue(value, batch);
+  PpoLossResult r = ComputePolicyLoss(policy, batch, config);
+  const PpoLossResult v = ComputeValueLoss(value, batch, config);
+  r.value_loss = v.value_loss;
+  r.total += v.total;
+  return r;
+}
+
+template PpoLossResult ComputePpoLoss(nn::Mlp<float>&, nn::Mlp<float>&, const PpoBatch&, const PpoLossConfig&);
+template PpoLossResult ComputePpoLoss(nn::Mlp<double>&, nn::Mlp<double>&, const PpoBatch&, const PpoLossConfig&);
+template PpoLossResult ComputePolicyLoss(nn::Mlp<float>&, const PpoBatch&, const PpoLossConfig&);
+template PpoLossResult ComputePolicyLoss(nn::Mlp<double>&, const PpoBatch&, const PpoLossConfig&);
+template PpoLossResult ComputeValueLoss(nn::Mlp<float>&, const PpoBatch&, const PpoLossConfig&);
+template PpoLossResult ComputeValueLoss(nn::Mlp<double>&, const PpoBatch&, const PpoLossConfig&);
 
 }  // namespace safedock::rl

@@ -56,13 +56,28 @@ struct PpoLossResult {
 /// OpenAI baselines' max((V - R)^2, (V_old + clip(V - V_old) - R)^2)); a sample whose
 /// squared error exceeds vf_clip_param contributes a constant and no gradient.
 ///
-/// Runs Forward on both networks, then ZEROES both networks' gradients and runs
-/// Backward, so that afterwards their accumulated gradients are exactly
+/// T is the networks' scalar (float for training, double for gradient checks); the
+/// loss terms are evaluated in double either way. Runs Forward on both networks, then
+/// ZEROES both networks' gradients and runs Backward, so that afterwards their accumulated gradients are exactly
 /// d total / d parameters (the gradient of the active branch where min/clip are not
 /// differentiable: zero for a sample whose clipped surrogate is selected with the
 /// ratio outside the clip range; at exact ties the unclipped branch). Throws
 /// std::invalid_argument for inconsistent shapes, an empty batch or out-of-range
 /// coefficients.
-PpoLossResult ComputePpoLoss(nn::Mlp& policy, nn::Mlp& value, const PpoBatch& batch, const PpoLossConfig& config);
+template <typename T>
+PpoLossResult ComputePpoLoss(nn::Mlp<T>& policy, nn::Mlp<T>& value, const PpoBatch& batch,
+                             const PpoLossConfig& config);
+
+/// The policy half of ComputePpoLoss: fills surrogate, kl, entropy and
+/// clip_fraction (value_loss = 0, total = -surrogate + kl_coeff kl - entropy_coeff
+/// entropy) and leaves exactly its gradient in `policy` (zeroed first). The two
+/// halves touch disjoint networks, so they may run on two threads at once.
+template <typename T>
+PpoLossResult ComputePolicyLoss(nn::Mlp<T>& policy, const PpoBatch& batch, const PpoLossConfig& config);
+
+/// The value half of ComputePpoLoss: fills value_loss (total = vf_loss_coeff
+/// value_loss) and leaves exactly its gradient in `value` (zeroed first).
+template <typename T>
+PpoLossResult ComputeValueLoss(nn::Mlp<T>& value, const PpoBatch& batch, const PpoLossConfig& config);
 
 }  // namespace safedock::rl

@@ -154,7 +154,7 @@ void PpoTrainer::RestoreFromCheckpoint(const Checkpoint& checkpoint) {
   auto read_adam = [&](const char* name, int expected) {
     std::istringstream is(checkpoint.Get(name));
     try {
-      nn::Adam adam = nn::Adam::Read(is);
+      nn::Adam<float> adam = nn::Adam<float>::Read(is);
       if (adam.first_moment().size() != expected) throw std::runtime_error("parameter count does not match the network");
       return adam;
     } catch (const std::runtime_error& e) {
@@ -162,8 +162,8 @@ void PpoTrainer::RestoreFromCheckpoint(const Checkpoint& checkpoint) {
     }
     throw std::logic_error("unreachable");
   };
-  nn::Adam policy_adam = read_adam("policy_adam", model_.policy().num_parameters());
-  nn::Adam value_adam = read_adam("value_adam", model_.value().num_parameters());
+  nn::Adam<float> policy_adam = read_adam("policy_adam", model_.policy().num_parameters());
+  nn::Adam<float> value_adam = read_adam("value_adam", model_.value().num_parameters());
   model_ = std::move(model);
   updater_.policy_adam() = std::move(policy_adam);
   updater_.value_adam() = std::move(value_adam);

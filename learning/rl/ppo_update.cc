@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "safedock/common/thread_pool.h"
+
 namespace safedock::rl {
 namespace {
 
@@ -59,11 +61,24 @@ void Accumulate(const PpoLossResult& r, PpoUpdateStats* s) {
 
 }  // namespace
 
-PpoUpdater::PpoUpdater(const nn::Mlp& policy, const nn::Mlp& value, const PpoUpdateConfig& config)
+PpoUpdater::PpoUpdater(const Network& policy, const Network& value, const PpoUpdateConfig& config)
     : config_(CheckConfig(config)),
       policy_adam_(policy.num_parameters(), Options(config)),
       value_adam_(value.num_parameters(), Options(config)),
       kl_coeff_(config.loss.kl_coeff) {}
+
+PpoUpdater::~PpoUpdater() = default;
+PpoUpdater::PpoUpdater(PpoUpdater&&) noexcept = default;
+PpoUpdater& PpoUpdater::operator=(PpoUpdater&&) noexcept = default;
+
+void PpoUpdater::set_num_threads(int num_threads) {
+  if (num_threads < 1) {
+    throw std::invalid_argument("PpoUpdater: num_threads must be >= 1, got " + std::to_string(num_threads));
+  }
+  pool_ = num_threads >= 2 ? std::make_unique<ThreadPool>(2) : nullptr;
+}
+
+int PpoUpdater::num_threads() const { return pool_ ? pool_->num_threads() : 1; }
 
 void PpoUpdater::set_kl_coeff(double kl_coeff) {
   if (!(kl_coeff >= 0.0)) throw std::invalid_argument("PpoUpdater::set_kl_coeff: must be >= 0");
@@ -85,7 +100,70 @@ void PpoUpdater::Gather(const PpoBatch& batch, const std::vector<Eigen::Index>& 
   }
 }
 
-PpoUpdateStats PpoUpdater::Update(nn::Mlp& policy, nn::Mlp& value, const PpoBatch& batch, std::mt19937_64& rng) {
+void PpoUpdater::StandardizeAdvantages(const PpoBatch& batch) {
+  // Over the whole train batch (RLlib: standardized()).
+  const Eigen::Index n = batch.advantages.size();
+  advantages_ = batch.advantages;
+  if (!config_.standardize_advantages) return;
+  // Two passes, each averaged over all processes' equal shares: the mean, then the
+  // population variance about it.
+  Eigen::VectorXd moment = Eigen::VectorXd::Constant(1, advantages_.mean());
+  if (reducer_ != nullptr) reducer_->Average(moment);
+  advantages_.array() -= moment[0];
+  moment[0] = advantages_.squaredNorm() / static_cast<double>(n);
+  if (reducer_ != nullptr) reducer_->Average(moment);
+  advantages_ /= std::max(std::sqrt(moment[0]), 1e-8);
+}
+
+// One SGD step on a minibatch: each network's loss half, gradient and Adam step.
+// With a reducer the gradients are averaged across processes first, in a fixed
+// order (policy, then value) on the calling thread.
+void PpoUpdater::Step(Network& policy, Network& value, const PpoBatch& minibatch, const PpoLossConfig& loss,
+                      PpoUpdateStats* stats) {
+  PpoLossResult policy_result, value_result;
+  const bool step_inside = reducer_ == nullptr;
+  const auto half = [&](int which) {
+    if (which == 0) {
+      policy_result = ComputePolicyLoss(policy, minibatch, loss);
+      policy.GetGradients(&policy_grad_);
+      if (step_inside) {
+        policy_adam_.Step(policy_params_, policy_grad_);
+        policy.SetParameters(policy_params_);
+      }
+    } else {
+      value_result = ComputeValueLoss(value, minibatch, loss);
+      value.GetGradients(&value_grad_);
+      if (step_inside) {
+        value_adam_.Step(value_params_, value_grad_);
+        value.SetParameters(value_params_);
+      }
+    }
+  };
+  if (pool_) {
+    pool_->ParallelFor(2, half);
+  } else {
+    half(0);
+    half(1);
+  }
+  if (!step_inside) {
+    for (Network::Vector* grad : {&policy_grad_, &value_grad_}) {
+      reduce_ = grad->cast<double>();
+      reducer_->Average(reduce_);
+      *grad = reduce_.cast<float>();
+    }
+    policy_adam_.Step(policy_params_, policy_grad_);
+    value_adam_.Step(value_params_, value_grad_);
+    policy.SetParameters(policy_params_);
+    value.SetParameters(value_params_);
+  }
+  PpoLossResult r = policy_result;
+  r.value_loss = value_result.value_loss;
+  r.total += value_result.total;
+  Accumulate(r, stats);
+  ++stats->minibatches;
+}
+
+PpoUpdateStats PpoUpdater::Update(Network& policy, Network& value, const PpoBatch& batch, std::mt19937_64& rng) {
   if (policy.num_parameters() != policy_adam_.num_parameters()) {
     throw std::invalid_argument("PpoUpdater::Update: policy has " + std::to_string(policy.num_parameters()) +
                                 " parameters, the Adam " + std::to_string(policy_adam_.num_parameters()));
@@ -105,19 +183,7 @@ PpoUpdateStats PpoUpdater::Update(nn::Mlp& policy, nn::Mlp& value, const PpoBatc
   PpoLossConfig loss = config_.loss;
   loss.kl_coeff = kl_coeff_;
   ComputePpoLoss(policy, value, batch, loss);
-
-  // Advantage standardization over the whole train batch (RLlib: standardized()).
-  advantages_ = batch.advantages;
-  if (config_.standardize_advantages) {
-    // Two passes, each averaged over all processes' equal shares: the mean, then the
-    // population variance about it.
-    Eigen::VectorXd moment = Eigen::VectorXd::Constant(1, advantages_.mean());
-    if (reducer_ != nullptr) reducer_->Average(moment);
-    advantages_.array() -= moment[0];
-    moment[0] = advantages_.squaredNorm() / static_cast<double>(n);
-    if (reducer_ != nullptr) reducer_->Average(moment);
-    advantages_ /= std::max(std::sqrt(moment[0]), 1e-8);
-  }
+  StandardizeAdvantages(batch);
 
   const Eigen::Index mb = std::min<Eigen::Index>(config_.minibatch_size, n);
   const Eigen::Index tail = n % mb;
@@ -138,18 +204,7 @@ PpoUpdateStats PpoUpdater::Update(nn::Mlp& policy, nn::Mlp& value, const PpoBatc
     for (Eigen::Index begin = 0; begin < n; begin += mb) {
       PpoBatch* b = n - begin >= mb ? &minibatch_ : &tail_;
       Gather(batch, indices_, static_cast<std::size_t>(begin), b);
-      Accumulate(ComputePpoLoss(policy, value, *b, loss), &stats);
-      policy.GetGradients(&policy_grad_);
-      value.GetGradients(&value_grad_);
-      if (reducer_ != nullptr) {
-        reducer_->Average(policy_grad_);
-        reducer_->Average(value_grad_);
-      }
-      policy_adam_.Step(policy_params_, policy_grad_);
-      value_adam_.Step(value_params_, value_grad_);
-      policy.SetParameters(policy_params_);
-      value.SetParameters(value_params_);
-      ++stats.minibatches;
+      Step(policy, value, *b, loss, &stats);
     }
   }
   const double inv = 1.0 / static_cast<double>(stats.minibatches);

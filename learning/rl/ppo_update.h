@@ -4,6 +4,7 @@
 /// collected batch, with RLlib's adaptive KL coefficient and advantage standardization.
 
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -13,6 +14,10 @@
 #include "safedock/learning/nn/mlp.h"
 #include "safedock/learning/rl/batch_reducer.h"
 #include "safedock/learning/rl/ppo_loss.h"
+
+namespace safedock {
+class ThreadPool;
+}  // namespace safedock
 
 namespace safedock::rl {
 
@@ -45,13 +50,22 @@ struct PpoUpdateStats {
 };
 
 /// Holds the optimizer state of a PPO learner: one Adam per network and the current
-/// KL coefficient (all three belong in a checkpoint).
+/// KL coefficient (all three belong in a checkpoint). The networks are float; the
+/// policy and the value network are separate, so with two threads each minibatch
+/// step runs the policy's loss, gradient and Adam step on one thread and the value
+/// network's on the other. No sum is split between threads, so the result is
+/// bit-identical for any thread count.
 class PpoUpdater {
  public:
+  using Network = nn::Mlp<float>;
+
   /// Adams sized for `policy` and `value`, with config.learning_rate and
   /// config.max_grad_norm; kl_coeff = config.loss.kl_coeff. Throws
   /// std::invalid_argument for an out-of-range config.
-  PpoUpdater(const nn::Mlp& policy, const nn::Mlp& value, const PpoUpdateConfig& config);
+  PpoUpdater(const Network& policy, const Network& value, const PpoUpdateConfig& config);
+  ~PpoUpdater();
+  PpoUpdater(PpoUpdater&&) noexcept;
+  PpoUpdater& operator=(PpoUpdater&&) noexcept;
 
   /// One PPO update of `policy` and `value` on `batch` (the "old" entries recorded by
   /// the behaviour policy). For each of num_epochs: shuffle the sample indices
@@ -62,7 +76,13 @@ class PpoUpdater {
   /// under the updated policy adapts kl_coeff (RLlib): kl > 2 kl_target -> x1.5,
   /// kl < kl_target / 2 -> x0.5. Throws std::invalid_argument if the networks'
   /// parameter counts differ from the Adams' or the batch is inconsistent.
-  PpoUpdateStats Update(nn::Mlp& policy, nn::Mlp& value, const PpoBatch& batch, std::mt19937_64& rng);
+  PpoUpdateStats Update(Network& policy, Network& value, const PpoBatch& batch, std::mt19937_64& rng);
+
+  /// Runs the two networks' halves of each step on `num_threads` threads (1 or 2;
+  /// more are not used). Does not change any result. Throws std::invalid_argument for
+  /// num_threads < 1.
+  void set_num_threads(int num_threads);
+  int num_threads() const;
 
   const PpoUpdateConfig& config() const { return config_; }
   double kl_coeff() const { return kl_coeff_; }
@@ -71,17 +91,20 @@ class PpoUpdater {
   /// Shares the update with other processes through `reducer` (not owned; null:
   /// this process alone). Every process must then pass batches of the same size.
   void set_reducer(const BatchReducer* reducer) { reducer_ = reducer; }
-  nn::Adam& policy_adam() { return policy_adam_; }
-  const nn::Adam& policy_adam() const { return policy_adam_; }
-  nn::Adam& value_adam() { return value_adam_; }
-  const nn::Adam& value_adam() const { return value_adam_; }
+  nn::Adam<float>& policy_adam() { return policy_adam_; }
+  const nn::Adam<float>& policy_adam() const { return policy_adam_; }
+  nn::Adam<float>& value_adam() { return value_adam_; }
+  const nn::Adam<float>& value_adam() const { return value_adam_; }
 
  private:
   void Gather(const PpoBatch& batch, const std::vector<Eigen::Index>& idx, std::size_t begin, PpoBatch* mb) const;
+  void Step(Network& policy, Network& value, const PpoBatch& minibatch, const PpoLossConfig& loss,
+            PpoUpdateStats* stats);
+  void StandardizeAdvantages(const PpoBatch& batch);
 
   PpoUpdateConfig config_;
-  nn::Adam policy_adam_;
-  nn::Adam value_adam_;
+  nn::Adam<float> policy_adam_;
+  nn::Adam<float> value_adam_;
   double kl_coeff_;
   const BatchReducer* reducer_ = nullptr;
   // Workspace, kept between updates.
@@ -89,7 +112,9 @@ class PpoUpdater {
   Eigen::VectorXd advantages_;  // standardized (or copied) advantages of the batch
   PpoBatch minibatch_;          // minibatch_size samples
   PpoBatch tail_;               // the last, partial minibatch
-  Eigen::VectorXd policy_params_, value_params_, policy_grad_, value_grad_;
+  Network::Vector policy_params_, value_params_, policy_grad_, value_grad_;
+  Eigen::VectorXd reduce_;  // a gradient in double for the reducer
+  std::unique_ptr<ThreadPool> pool_;
 };
 
 }  // namespace safedock::rl

@@ -13,7 +13,7 @@ namespace {
 TEST_CASE("Adam's first step from m = v = 0 moves each parameter by -lr g / (|g| + eps)") {
   AdamOptions o;
   o.learning_rate = 0.01;
-  Adam adam(4, o);
+  Adam<double> adam(4, o);
   Eigen::VectorXd p(4), g(4);
   p << 1.0, -2.0, 0.5, 3.0;
   g << 0.3, -4.0, 1e-3, 0.0;
@@ -35,7 +35,7 @@ TEST_CASE("Adam's first step from m = v = 0 moves each parameter by -lr g / (|g|
 TEST_CASE("Adam's second step follows the bias-corrected formula") {
   AdamOptions o;
   o.learning_rate = 0.1;
-  Adam adam(1, o);
+  Adam<double> adam(1, o);
   Eigen::VectorXd p(1);
   p << 0.0;
   Eigen::VectorXd g1(1), g2(1);
@@ -58,7 +58,7 @@ TEST_CASE("Adam minimizes a convex quadratic") {
   const Eigen::Vector3d target(1.0, -2.0, 0.5);
   AdamOptions o;
   o.learning_rate = 0.05;
-  Adam adam(3, o);
+  Adam<double> adam(3, o);
   Eigen::VectorXd p = Eigen::VectorXd::Zero(3);
   for (int i = 0; i < 3000; ++i) {
     const Eigen::VectorXd g = a * (p - target);
@@ -72,14 +72,14 @@ TEST_CASE("Global-norm clipping scales large gradients to max_norm and leaves sm
   // loads on a heap vector of 3 doubles here.
   const Eigen::Vector3d g(3.0, -4.0, 12.0);  // norm 13
   Eigen::Vector3d clipped = g;
-  CHECK(Adam::ClipByGlobalNorm(clipped, 2.0) == 13.0);
+  CHECK(Adam<double>::ClipByGlobalNorm(clipped, 2.0) == 13.0);
   CHECK(clipped.norm() == Approx(2.0).epsilon(1e-15));
   CHECK(clipped.isApprox(g * (2.0 / 13.0), 1e-15));
   Eigen::Vector3d small = g;
-  CHECK(Adam::ClipByGlobalNorm(small, 20.0) == 13.0);
+  CHECK(Adam<double>::ClipByGlobalNorm(small, 20.0) == 13.0);
   CHECK(small == g);
   Eigen::Vector3d off = g;
-  Adam::ClipByGlobalNorm(off, 0.0);  // disabled
+  Adam<double>::ClipByGlobalNorm(off, 0.0);  // disabled
   CHECK(off == g);
 
   SECTION("Step clips before the update and reports the pre-clip norm") {
@@ -88,7 +88,7 @@ TEST_CASE("Global-norm clipping scales large gradients to max_norm and leaves sm
     clip.max_grad_norm = 2.0;
     AdamOptions plain = clip;
     plain.max_grad_norm = 0.0;
-    Adam clipping(3, clip), reference(3, plain);
+    Adam<double> clipping(3, clip), reference(3, plain);
     Eigen::VectorXd p1 = Eigen::VectorXd::Ones(3), p2 = p1;
     const Eigen::Vector3d g_before = g;
     for (int step = 0; step < 3; ++step) {
@@ -102,11 +102,11 @@ TEST_CASE("Global-norm clipping scales large gradients to max_norm and leaves sm
 }
 
 TEST_CASE("Adam checks sizes and options") {
-  CHECK_THROWS_AS(Adam(-1), std::invalid_argument);
+  CHECK_THROWS_AS(Adam<double>(-1), std::invalid_argument);
   AdamOptions bad;
   bad.beta1 = 1.0;
-  CHECK_THROWS_AS(Adam(2, bad), std::invalid_argument);
-  Adam adam(2);
+  CHECK_THROWS_AS(Adam<double>(2, bad), std::invalid_argument);
+  Adam<double> adam(2);
   Eigen::VectorXd p = Eigen::VectorXd::Zero(3);
   CHECK_THROWS_AS(adam.Step(p, p), std::invalid_argument);
   CHECK_THROWS_AS(adam.set_learning_rate(-1.0), std::invalid_argument);
@@ -116,7 +116,7 @@ TEST_CASE("Adam serialization round trips bitwise and the restored optimizer con
   AdamOptions o;
   o.learning_rate = 1.0 / 3.0;
   o.max_grad_norm = 0.7;
-  Adam adam(3, o);
+  Adam<double> adam(3, o);
   Eigen::VectorXd p(3), g(3);
   p << 0.1, 0.2, 0.3;
   g << 1.0, -0.5, 0.25;
@@ -127,7 +127,7 @@ TEST_CASE("Adam serialization round trips bitwise and the restored optimizer con
   std::stringstream ss;
   adam.Write(ss);
   const std::string text = ss.str();
-  Adam back = Adam::Read(ss);
+  Adam<double> back = Adam<double>::Read(ss);
   CHECK(back.step_count() == 5);
   CHECK(back.options().learning_rate == o.learning_rate);
   CHECK(back.options().max_grad_norm == o.max_grad_norm);
@@ -141,7 +141,7 @@ TEST_CASE("Adam serialization round trips bitwise and the restored optimizer con
   for (std::size_t cut : {std::size_t{5}, text.size() / 2, text.size() - 2}) {
     CAPTURE(cut);
     std::istringstream truncated(text.substr(0, cut));
-    CHECK_THROWS_WITH(Adam::Read(truncated), Catch::Contains("Adam::Read: truncated"));
+    CHECK_THROWS_WITH(Adam<double>::Read(truncated), Catch::Contains("Adam::Read: truncated"));
   }
 }
 

@@ -22,7 +22,7 @@ Eigen::MatrixXd RandomMatrix(Eigen::Index rows, Eigen::Index cols, std::mt19937_
 }
 
 TEST_CASE("Dense forward is W x + b per column") {
-  Dense d(3, 2);
+  Dense<double> d(3, 2);
   d.weight() << 1, 2, 3, 4, 5, 6;
   d.bias() << 0.5, -1;
   Eigen::MatrixXd x(3, 2);
@@ -35,18 +35,18 @@ TEST_CASE("Dense forward is W x + b per column") {
   CHECK(d.num_parameters() == 8);
   Eigen::MatrixXd wrong(3, 2);
   CHECK_THROWS_WITH(d.Forward(x, wrong), Catch::Contains("Forward output is 3x2, expected 2x2"));
-  CHECK_THROWS_AS(Dense(0, 2), std::invalid_argument);
+  CHECK_THROWS_AS(Dense<double>(0, 2), std::invalid_argument);
 }
 
 TEST_CASE("Dense backward matches central differences of sum(c .* Y)") {
   std::mt19937_64 rng(7);
-  Dense d(4, 3);
+  Dense<double> d(4, 3);
   d.InitXavierUniform(1.0, rng);
   d.bias() = RandomMatrix(3, 1, rng);
   const Eigen::MatrixXd x = RandomMatrix(4, 5, rng);
   const Eigen::MatrixXd c = RandomMatrix(3, 5, rng);
   Eigen::MatrixXd y(3, 5), dx(4, 5);
-  const auto loss = [&](const Dense& layer, const Eigen::MatrixXd& input) {
+  const auto loss = [&](const Dense<double>& layer, const Eigen::MatrixXd& input) {
     layer.Forward(input, y);
     return (c.array() * y.array()).sum();
   };
@@ -54,13 +54,13 @@ TEST_CASE("Dense backward matches central differences of sum(c .* Y)") {
   const double h = 1e-5;
   double worst = 0.0;
   for (Eigen::Index i = 0; i < d.weight().size(); ++i) {
-    Dense p = d, m = d;
+    Dense<double> p = d, m = d;
     p.weight()(i) += h;
     m.weight()(i) -= h;
     worst = std::max(worst, RelativeError(d.weight_grad()(i), (loss(p, x) - loss(m, x)) / (2 * h)));
   }
   for (Eigen::Index i = 0; i < d.bias().size(); ++i) {
-    Dense p = d, m = d;
+    Dense<double> p = d, m = d;
     p.bias()(i) += h;
     m.bias()(i) -= h;
     worst = std::max(worst, RelativeError(d.bias_grad()(i), (loss(p, x) - loss(m, x)) / (2 * h)));
@@ -87,7 +87,7 @@ TEST_CASE("Dense backward matches central differences of sum(c .* Y)") {
 
 TEST_CASE("Dense forward and backward write into blocks of larger matrices") {
   std::mt19937_64 rng(3);
-  Dense d(2, 3);
+  Dense<double> d(2, 3);
   d.InitOrthogonal(1.0, rng);
   const Eigen::MatrixXd x = RandomMatrix(2, 4, rng);
   Eigen::MatrixXd big = Eigen::MatrixXd::Zero(5, 6);
@@ -102,7 +102,7 @@ TEST_CASE("Orthogonal init gives orthonormal columns (tall) or rows (wide) times
   const double gain = std::sqrt(2.0);
   for (const auto& [in, out] : {std::pair{3, 7}, std::pair{5, 5}, std::pair{8, 2}}) {
     std::mt19937_64 rng(11);
-    Dense d(in, out);
+    Dense<double> d(in, out);
     d.InitOrthogonal(gain, rng);
     const Eigen::MatrixXd& w = d.weight();
     const Eigen::MatrixXd gram = out >= in ? Eigen::MatrixXd(w.transpose() * w) : Eigen::MatrixXd(w * w.transpose());
@@ -114,7 +114,7 @@ TEST_CASE("Orthogonal init gives orthonormal columns (tall) or rows (wide) times
 
 TEST_CASE("Xavier-uniform init respects its bounds and spreads over them") {
   std::mt19937_64 rng(5);
-  Dense d(64, 32);
+  Dense<double> d(64, 32);
   d.InitXavierUniform(2.0, rng);
   const double bound = 2.0 * std::sqrt(6.0 / 96.0);
   CHECK(d.weight().cwiseAbs().maxCoeff() <= bound);
@@ -129,7 +129,7 @@ TEST_CASE("Initialization is deterministic in the seed") {
   for (int orthogonal = 0; orthogonal < 2; ++orthogonal) {
     const auto init = [orthogonal](std::uint64_t seed) {
       std::mt19937_64 rng(seed);
-      Dense d(6, 4);
+      Dense<double> d(6, 4);
       if (orthogonal) {
         d.InitOrthogonal(1.0, rng);
       } else {

@@ -23,8 +23,8 @@ Eigen::MatrixXd RandomMatrix(Eigen::Index rows, Eigen::Index cols, std::mt19937_
 }
 
 /// The smallest |pre-activation| of the hidden layers, recomputed layer by layer
-/// with Dense::Forward (independently of Mlp's workspace).
-double SmallestHiddenPreActivation(const Mlp& mlp, const Eigen::MatrixXd& x) {
+/// with Dense<double>::Forward (independently of Mlp<double>'s workspace).
+double SmallestHiddenPreActivation(const Mlp<double>& mlp, const Eigen::MatrixXd& x) {
   double smallest = INFINITY;
   Eigen::MatrixXd a = x;
   for (int l = 0; l + 1 < mlp.num_layers(); ++l) {
@@ -40,7 +40,7 @@ TEST_CASE("Mlp backward matches central differences of sum(c .* Y) for every par
   for (Activation act : {Activation::kTanh, Activation::kRelu}) {
     CAPTURE(ActivationName(act));
     std::mt19937_64 rng(2024);
-    Mlp mlp({3, 5, 4, 2}, act);
+    Mlp<double> mlp({3, 5, 4, 2}, act);
     mlp.InitXavierUniform(rng);
     for (int l = 0; l < mlp.num_layers(); ++l) mlp.layer(l).bias() = 0.3 * RandomMatrix(mlp.layer(l).out_dim(), 1, rng);
     const Eigen::MatrixXd x = RandomMatrix(3, 6, rng);
@@ -56,7 +56,7 @@ TEST_CASE("Mlp backward matches central differences of sum(c .* Y) for every par
     REQUIRE(grad.size() == mlp.num_parameters());
     REQUIRE(mlp.num_parameters() == (3 * 5 + 5) + (5 * 4 + 4) + (4 * 2 + 2));
 
-    Mlp probe = mlp;
+    Mlp<double> probe = mlp;
     const auto loss = [&](const Eigen::VectorXd& params, const Eigen::MatrixXd& input) {
       probe.SetParameters(params);
       return (c.array() * probe.Forward(input).array()).sum();
@@ -91,7 +91,7 @@ TEST_CASE("Mlp backward matches central differences of sum(c .* Y) for every par
 
 TEST_CASE("Mlp forward equals the composition of its layers") {
   std::mt19937_64 rng(9);
-  Mlp mlp({2, 8, 3}, Activation::kTanh);
+  Mlp<double> mlp({2, 8, 3}, Activation::kTanh);
   mlp.InitOrthogonal(rng, std::sqrt(2.0), 0.01);
   const Eigen::MatrixXd x = RandomMatrix(2, 4, rng);
   const Eigen::MatrixXd expected =
@@ -105,9 +105,9 @@ TEST_CASE("Mlp forward equals the composition of its layers") {
 }
 
 TEST_CASE("Mlp checks its sizes and the call order") {
-  CHECK_THROWS_AS(Mlp({4}, Activation::kTanh), std::invalid_argument);
-  CHECK_THROWS_AS(Mlp({4, 0, 2}, Activation::kTanh), std::invalid_argument);
-  Mlp mlp({3, 4, 2}, Activation::kRelu);
+  CHECK_THROWS_AS(Mlp<double>({4}, Activation::kTanh), std::invalid_argument);
+  CHECK_THROWS_AS(Mlp<double>({4, 0, 2}, Activation::kTanh), std::invalid_argument);
+  Mlp<double> mlp({3, 4, 2}, Activation::kRelu);
   CHECK_THROWS_AS(mlp.Backward(Eigen::MatrixXd::Zero(2, 1)), std::logic_error);
   CHECK_THROWS_AS(mlp.Forward(Eigen::MatrixXd::Zero(2, 1)), std::invalid_argument);
   mlp.Forward(Eigen::MatrixXd::Zero(3, 5));
@@ -118,7 +118,7 @@ TEST_CASE("Mlp checks its sizes and the call order") {
 TEST_CASE("Mlp initialization is deterministic in the seed") {
   const auto params = [](std::uint64_t seed, bool orthogonal) {
     std::mt19937_64 rng(seed);
-    Mlp mlp({4, 16, 16, 2}, Activation::kTanh);
+    Mlp<double> mlp({4, 16, 16, 2}, Activation::kTanh);
     if (orthogonal) {
       mlp.InitOrthogonal(rng, std::sqrt(2.0), 1.0);
     } else {
@@ -135,7 +135,7 @@ TEST_CASE("Mlp initialization is deterministic in the seed") {
 }
 
 TEST_CASE("Mlp flat parameters round trip in layer order (W column-major, then b)") {
-  Mlp mlp({2, 3, 1}, Activation::kTanh);
+  Mlp<double> mlp({2, 3, 1}, Activation::kTanh);
   Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(mlp.num_parameters(), 1, mlp.num_parameters());
   mlp.SetParameters(theta);
   CHECK(mlp.layer(0).weight()(1, 0) == 2);  // column-major
@@ -153,14 +153,14 @@ TEST_CASE("Mlp flat parameters round trip in layer order (W column-major, then b
 
 TEST_CASE("Mlp serialization round trips bitwise and refuses truncated streams") {
   std::mt19937_64 rng(77);
-  Mlp mlp({5, 7, 3}, Activation::kRelu);
+  Mlp<double> mlp({5, 7, 3}, Activation::kRelu);
   mlp.InitOrthogonal(rng, std::sqrt(2.0), 0.01);
   mlp.layer(0).bias()(2) = 1.0 / 3.0;
   mlp.layer(1).bias()(0) = -0x1.fffffffffffffp-1022;  // an extreme exponent
   std::stringstream ss;
   mlp.Write(ss);
   const std::string text = ss.str();
-  const Mlp back = Mlp::Read(ss);
+  const Mlp<double> back = Mlp<double>::Read(ss);
   CHECK(back.sizes() == mlp.sizes());
   CHECK(back.hidden_activation() == Activation::kRelu);
   Eigen::VectorXd a, b;
@@ -172,14 +172,14 @@ TEST_CASE("Mlp serialization round trips bitwise and refuses truncated streams")
   for (std::size_t cut : {std::size_t{0}, std::size_t{10}, text.size() / 2, text.size() - 3, text.size() - 2}) {
     CAPTURE(cut);
     std::istringstream truncated(text.substr(0, cut));
-    CHECK_THROWS_WITH(Mlp::Read(truncated), Catch::Contains("Mlp::Read: truncated"));
+    CHECK_THROWS_WITH(Mlp<double>::Read(truncated), Catch::Contains("Mlp::Read: truncated"));
   }
   std::string wrong_version = text;
   wrong_version.replace(wrong_version.find(" 1\n"), 3, " 9\n");
   std::istringstream wv(wrong_version);
-  CHECK_THROWS_WITH(Mlp::Read(wv), Catch::Contains("unsupported format version 9"));
+  CHECK_THROWS_WITH(Mlp<double>::Read(wv), Catch::Contains("unsupported format version 9"));
   std::istringstream garbage("hello world\n");
-  CHECK_THROWS_WITH(Mlp::Read(garbage), Catch::Contains("expected 'safedock-mlp'"));
+  CHECK_THROWS_WITH(Mlp<double>::Read(garbage), Catch::Contains("expected 'safedock-mlp'"));
 }
 
 }  // namespace

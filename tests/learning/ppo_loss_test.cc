@@ -20,10 +20,10 @@ constexpr int kAct = 2;
 constexpr int kN = 7;
 const double kLog2Pi = std::log(2.0 * std::numbers::pi);
 
-// An independent forward pass of a one-hidden-layer tanh Mlp, from its weights.
-Eigen::MatrixXd ForwardByHand(const nn::Mlp& net, const Eigen::MatrixXd& x) {
-  const nn::Dense& l0 = net.layer(0);
-  const nn::Dense& l1 = net.layer(1);
+// An independent forward pass of a one-hidden-layer tanh Mlp<double>, from its weights.
+Eigen::MatrixXd ForwardByHand(const nn::Mlp<double>& net, const Eigen::MatrixXd& x) {
+  const nn::Dense<double>& l0 = net.layer(0);
+  const nn::Dense<double>& l1 = net.layer(1);
   Eigen::MatrixXd y(l1.out_dim(), x.cols());
   for (Eigen::Index t = 0; t < x.cols(); ++t) {
     std::vector<double> h(static_cast<size_t>(l0.out_dim()));
@@ -61,7 +61,7 @@ struct Reference {
 };
 
 // The loss terms written out sample by sample with std::exp / std::log.
-Reference EvaluateByHand(const nn::Mlp& policy, const nn::Mlp& value, const PpoBatch& b, const PpoLossConfig& c) {
+Reference EvaluateByHand(const nn::Mlp<double>& policy, const nn::Mlp<double>& value, const PpoBatch& b, const PpoLossConfig& c) {
   const Eigen::MatrixXd out = ForwardByHand(policy, b.observations);  // rows: mean, then log-std
   const Eigen::MatrixXd v = ForwardByHand(value, b.observations);
   Reference ref;
@@ -100,8 +100,8 @@ Reference EvaluateByHand(const nn::Mlp& policy, const nn::Mlp& value, const PpoB
 }
 
 struct Problem {
-  nn::Mlp policy{{kObs, 5, 2 * kAct}, nn::Activation::kTanh};
-  nn::Mlp value{{kObs, 5, 1}, nn::Activation::kTanh};
+  nn::Mlp<double> policy{{kObs, 5, 2 * kAct}, nn::Activation::kTanh};
+  nn::Mlp<double> value{{kObs, 5, 1}, nn::Activation::kTanh};
   PpoBatch batch;
 };
 
@@ -113,7 +113,7 @@ Problem MakeProblem(std::uint64_t seed) {
   p.policy.InitXavierUniform(rng, 1.0);
   p.value.InitXavierUniform(rng, 1.0);
   // Non-zero biases so every parameter is exercised.
-  for (nn::Mlp* net : {&p.policy, &p.value}) {
+  for (nn::Mlp<double>* net : {&p.policy, &p.value}) {
     for (int l = 0; l < net->num_layers(); ++l) {
       for (Eigen::Index i = 0; i < net->layer(l).bias().size(); ++i) net->layer(l).bias()(i) = 0.3 * nn::StandardNormal(rng);
     }
@@ -205,7 +205,7 @@ TEST_CASE("PPO loss gradient of every parameter matches central differences") {
   const double h = 1e-6;
   double max_rel = 0.0;
   int checked = 0, zero_grads = 0;
-  for (nn::Mlp* net : {&p.policy, &p.value}) {
+  for (nn::Mlp<double>* net : {&p.policy, &p.value}) {
     const bool is_policy = net == &p.policy;
     const Eigen::VectorXd& theta = is_policy ? theta_pi : theta_v;
     const Eigen::VectorXd& g = is_policy ? g_pi : g_v;
@@ -257,7 +257,7 @@ TEST_CASE("PPO loss rejects bad shapes and coefficients") {
   bad = p.batch;
   bad.old_log_std.resize(kAct, 1);
   CHECK_THROWS_AS(ComputePpoLoss(p.policy, p.value, bad, kConfig), std::invalid_argument);
-  nn::Mlp wrong_policy({kObs, 5, kAct}, nn::Activation::kTanh);
+  nn::Mlp<double> wrong_policy({kObs, 5, kAct}, nn::Activation::kTanh);
   CHECK_THROWS_AS(ComputePpoLoss(wrong_policy, p.value, p.batch, kConfig), std::invalid_argument);
   PpoLossConfig c = kConfig;
   c.vf_clip_param = 0.0;

@@ -55,7 +55,7 @@ struct SmallRun {
 };
 
 void RequireSameLearner(PpoTrainer& a, PpoTrainer& b) {
-  Eigen::VectorXd pa, pb;
+  Eigen::VectorXf pa, pb;
   a.model().policy().GetParameters(&pa);
   b.model().policy().GetParameters(&pb);
   REQUIRE(pa == pb);

@@ -19,8 +19,8 @@ namespace safedock::rl {
 namespace {
 
 struct Nets {
-  nn::Mlp policy{{1, 16, 2}, nn::Activation::kTanh};
-  nn::Mlp value{{1, 16, 1}, nn::Activation::kTanh};
+  nn::Mlp<float> policy{{1, 16, 2}, nn::Activation::kTanh};
+  nn::Mlp<float> value{{1, 16, 1}, nn::Activation::kTanh};
   explicit Nets(std::uint64_t seed) {
     std::mt19937_64 rng(seed);
     policy.InitOrthogonal(rng, std::sqrt(2.0), 0.01);
@@ -31,11 +31,11 @@ struct Nets {
 // A contextual bandit: obs ~ U(-1, 1), a ~ pi_old(. | obs) with pi_old the current
 // policy; A = +1 where a > old mean, -1 below. Every sample's surrogate gradient then
 // pushes the mean up: A (a - mu) / s^2 > 0.
-PpoBatch MakeBanditBatch(nn::Mlp& policy, int n, std::mt19937_64& rng) {
+PpoBatch MakeBanditBatch(nn::Mlp<float>& policy, int n, std::mt19937_64& rng) {
   PpoBatch b;
   b.observations.resize(1, n);
   for (int t = 0; t < n; ++t) b.observations(0, t) = 2.0 * nn::UniformUnit(rng) - 1.0;
-  const Eigen::MatrixXd out = policy.Forward(b.observations);
+  const Eigen::MatrixXd out = policy.Forward(b.observations.cast<float>()).cast<double>();
   b.old_mean = out.topRows(1);
   b.old_log_std = out.bottomRows(1);
   b.actions = nn::DiagonalGaussian::Sample(b.old_mean, b.old_log_std, rng);
@@ -49,8 +49,8 @@ PpoBatch MakeBanditBatch(nn::Mlp& policy, int n, std::mt19937_64& rng) {
   return b;
 }
 
-Eigen::VectorXd Params(const nn::Mlp& net) {
-  Eigen::VectorXd p;
+Eigen::VectorXf Params(const nn::Mlp<float>& net) {
+  Eigen::VectorXf p;
   net.GetParameters(&p);
   return p;
 }
@@ -75,7 +75,7 @@ TEST_CASE("PpoUpdater moves the bandit policy's mean towards the positive advant
   const PpoUpdateStats stats = updater.Update(nets.policy, nets.value, batch, rng);
   CHECK(stats.minibatches == 4 * 8);
 
-  const Eigen::MatrixXd out = nets.policy.Forward(batch.observations);
+  const Eigen::MatrixXd out = nets.policy.Forward(batch.observations.cast<float>()).cast<double>();
   const double mean_change = (out.topRows(1) - batch.old_mean).mean();
   CHECK(mean_change > 0.0);
   const PpoLossResult after = ComputePpoLoss(nets.policy, nets.value, batch, config.loss);
@@ -110,7 +110,7 @@ TEST_CASE("PpoUpdater adapts kl_coeff as RLlib", "[ppo_update]") {
     PpoUpdateConfig config = SmallConfig();
     config.learning_rate = 0.0;  // parameters unchanged: KL = 0
     PpoUpdater updater(nets.policy, nets.value, config);
-    const Eigen::VectorXd p0 = Params(nets.policy);
+    const Eigen::VectorXf p0 = Params(nets.policy);
     const PpoUpdateStats stats = updater.Update(nets.policy, nets.value, batch, rng);
     CHECK(Params(nets.policy) == p0);
     REQUIRE(stats.final_kl < 0.5 * config.kl_target);
@@ -185,8 +185,10 @@ TEST_CASE("PpoUpdater with standardized advantages ignores their scale", "[ppo_u
   std::mt19937_64 ra(13), rb(13);
   ua.Update(a.policy, a.value, batch, ra);
   ub.Update(b.policy, b.value, scaled, rb);
-  const Eigen::VectorXd pa = Params(a.policy), pb = Params(b.policy);
-  CHECK((pa - pb).cwiseAbs().maxCoeff() <= 1e-12);
+  // The standardized advantages agree to ~1e-16 (double); the float gradients and
+  // steps may then differ in their last bits, ~1e-7 relative per step.
+  const Eigen::VectorXf pa = Params(a.policy), pb = Params(b.policy);
+  CHECK((pa - pb).cwiseAbs().maxCoeff() <= 1e-6f);
   CHECK(Params(a.value) == Params(b.value));  // the value loss does not see advantages
 
   // Without standardization the scale matters.
@@ -214,13 +216,13 @@ TEST_CASE("PpoUpdater rejects bad configurations and mismatched networks", "[ppo
 
   PpoUpdater updater(nets.policy, nets.value, PpoUpdateConfig{});
   CHECK(updater.kl_coeff() == 0.1);
-  nn::Mlp other({1, 8, 2}, nn::Activation::kTanh);
+  nn::Mlp<float> other({1, 8, 2}, nn::Activation::kTanh);
   std::mt19937_64 rng(1);
   const PpoBatch batch = MakeBanditBatch(nets.policy, 10, rng);
   CHECK_THROWS_AS(updater.Update(other, nets.value, batch, rng), std::invalid_argument);
   PpoBatch bad = batch;
   bad.returns.resize(3);
-  const Eigen::VectorXd p0 = Params(nets.policy);
+  const Eigen::VectorXf p0 = Params(nets.policy);
   CHECK_THROWS_AS(updater.Update(nets.policy, nets.value, bad, rng), std::invalid_argument);
   CHECK(Params(nets.policy) == p0);
   CHECK(updater.policy_adam().step_count() == 0);
@@ -313,7 +315,7 @@ TEST_CASE("PpoUpdater shared by two processes through a BatchReducer keeps them 
   std::mt19937_64 rng(200);  // different shuffles: the ranks still agree
   sa = ua.Update(a.policy, a.value, half(0), rng);
   other.join();
-  Eigen::VectorXd pa, pb;
+  Eigen::VectorXf pa, pb;
   a.policy.GetParameters(&pa);
   b.policy.GetParameters(&pb);
   CHECK(pa == pb);

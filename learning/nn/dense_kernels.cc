@@ -1,0 +1,77 @@
+#include "safedock/learning/nn/dense_kernels.h"
+
+#include <cstdlib>
+#include <stdexcept>
+
+namespace safedock::nn {
+namespace {
+
+struct Candidate {
+  const DenseKernels& (*table)();
+  bool (*supported)();
+};
+
+bool Always() { return true; }
+
+#if defined(SAFEDOCK_HAVE_KERNELS_X86_64_V3)
+bool HasV3() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("x86-64-v3") != 0;
+}
+#endif
+#if defined(SAFEDOCK_HAVE_KERNELS_X86_64_V4)
+bool HasV4() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("x86-64-v4") != 0;
+}
+#endif
+
+// Generic first, most capable last.
+std::vector<Candidate> Built() {
+  std::vector<Candidate> c{{&detail::DenseKernelsGeneric, &Always}};
+#if defined(SAFEDOCK_HAVE_KERNELS_X86_64_V3)
+  c.push_back({&detail::DenseKernelsX86_64V3, &HasV3});
+#endif
+#if defined(SAFEDOCK_HAVE_KERNELS_X86_64_V4)
+  c.push_back({&detail::DenseKernelsX86_64V4, &HasV4});
+#endif
+  return c;
+}
+
+const DenseKernels& Select() {
+  const std::vector<const DenseKernels*> available = AvailableDenseKernels();
+  const char* wanted = std::getenv("SAFEDOCK_SIMD");
+  if (wanted == nullptr || *wanted == '\0') return *available.back();
+  for (const DenseKernels* k : available) {
+    if (std::string(k->name) == wanted) return *k;
+  }
+  std::string built;
+  for (const std::string& name : BuiltDenseKernelNames()) built += (built.empty() ? "" : ", ") + name;
+  std::string runs;
+  for (const DenseKernels* k : available) runs += (runs.empty() ? "" : ", ") + std::string(k->name);
+  throw std::runtime_error("SAFEDOCK_SIMD=" + std::string(wanted) + ": not a kernel set this CPU runs (built: " +
+                           built + "; this CPU runs: " + runs + ")");
+}
+
+}  // namespace
+
+std::vector<const DenseKernels*> AvailableDenseKernels() {
+  std::vector<const DenseKernels*> out;
+  for (const Candidate& c : Built()) {
+    if (c.supported()) out.push_back(&c.table());
+  }
+  return out;
+}
+
+std::vector<std::string> BuiltDenseKernelNames() {
+  std::vector<std::string> out;
+  for (const Candidate& c : Built()) out.emplace_back(c.table().name);
+  return out;
+}
+
+const DenseKernels& ActiveDenseKernels() {
+  static const DenseKernels& active = Select();
+  return active;
+}
+
+}  // namespace safedock::nn
