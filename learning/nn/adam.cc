@@ -61,7 +61,7 @@ double Adam<T>::Step(Eigen::Ref<Vector> params, const Eigen::Ref<const Vector>& 
     norm = ClipByGlobalNorm(clipped_, options_.max_grad_norm);
     g = clipped_.data();
   } else {
-    norm = grad.template cast<double>().norm();
+    norm = static_cast<double>(grad.norm());  // in T: a diagnostic only
   }
   ++step_;
   const double t = static_cast<double>(step_);

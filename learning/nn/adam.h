@@ -49,7 +49,8 @@ class Adam {
   void set_learning_rate(double lr);
 
   /// One update of `params` with gradient `grad` (both num_parameters()). Returns the
-  /// gradient's global L2 norm BEFORE clipping. `grad` itself is not modified.
+  /// gradient's global L2 norm BEFORE clipping (summed in double when clipping, in T
+  /// otherwise). `grad` itself is not modified.
   double Step(Eigen::Ref<Vector> params, const Eigen::Ref<const Vector>& grad);
 
   /// Scales `g` in place to norm `max_norm` if its norm exceeds it (factor

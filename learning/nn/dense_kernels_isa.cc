@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
+#include <new>
 
 #include <Eigen/Core>
 
@@ -31,6 +33,50 @@ using ConstMatrixMap = Eigen::Map<const Matrix<T>, Eigen::Unaligned, Eigen::Oute
 template <typename T>
 using MatrixMap = Eigen::Map<Matrix<T>, Eigen::Unaligned, Eigen::OuterStride<>>;
 
+// The GEMM's packing buffers, kept per thread and grown as needed, so that a
+// product allocates nothing in steady state (Eigen's own blocking would allocate
+// and free them on every call above 128 KB).
+class PackingBuffer {
+ public:
+  PackingBuffer() = default;
+  PackingBuffer(const PackingBuffer&) = delete;
+  PackingBuffer& operator=(const PackingBuffer&) = delete;
+  ~PackingBuffer() { std::free(data_); }
+
+  void* Get(std::size_t bytes) {
+    if (bytes > capacity_) {
+      std::free(data_);
+      capacity_ = (bytes + kAlign - 1) / kAlign * kAlign;
+      data_ = std::aligned_alloc(kAlign, capacity_);
+      if (data_ == nullptr) throw std::bad_alloc();
+    }
+    return data_;
+  }
+
+ private:
+  static constexpr std::size_t kAlign = 64;  // a cache line; Eigen needs <= 64
+  void* data_ = nullptr;
+  std::size_t capacity_ = 0;
+};
+
+thread_local PackingBuffer tls_block_a;
+thread_local PackingBuffer tls_block_b;
+
+// Eigen's blocking sizes (kc depends on k and the cache sizes only) over the
+// thread's buffers.
+template <typename T>
+class ReusedBlocking : public Eigen::internal::level3_blocking<T, T> {
+ public:
+  ReusedBlocking(Eigen::Index m, Eigen::Index n, Eigen::Index k) {
+    this->m_mc = m;
+    this->m_nc = n;
+    this->m_kc = k;
+    Eigen::internal::computeProductBlockingSizes<T, T, 1, Eigen::Index>(this->m_kc, this->m_mc, this->m_nc, 1);
+    this->m_blockA = static_cast<T*>(tls_block_a.Get(sizeof(T) * static_cast<std::size_t>(this->m_mc * this->m_kc)));
+    this->m_blockB = static_cast<T*>(tls_block_b.Get(sizeof(T) * static_cast<std::size_t>(this->m_kc * this->m_nc)));
+  }
+};
+
 // C += op(A) op(B) through Eigen's packed GEMM (gebp) for every shape, vectors
 // included: packing copies the operands into aligned panels, so each entry's
 // summation order depends on the shapes only, never on where the arrays lie in
@@ -39,8 +85,7 @@ template <typename T, int LhsOrder, int RhsOrder>
 void PackedGemm(int m, int n, int k, const T* a, int lda, const T* b, int ldb, T* c, int ldc) {
   using Product = Eigen::internal::general_matrix_matrix_product<Eigen::Index, T, LhsOrder, false, T, RhsOrder, false,
                                                                  Eigen::ColMajor, 1>;
-  Eigen::internal::gemm_blocking_space<Eigen::ColMajor, T, T, Eigen::Dynamic, Eigen::Dynamic, Eigen::Dynamic> blocking(
-      m, n, k, 1, true);
+  ReusedBlocking<T> blocking(m, n, k);
   Product::run(m, n, k, a, lda, b, ldb, c, 1, ldc, T(1), blocking, nullptr);
 }
 

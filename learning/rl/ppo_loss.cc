@@ -143,12 +143,37 @@ PpoLossResult ComputeValueLoss(nn::Mlp<T>& value, const PpoBatch& batch, const P
 }
 
 template <typename T>
-PpoLossResult ComputePpoLoss(nn::Mlp<T>& policy, nn::Mlp<T>& value, const PpoBatch& batch,
-                             const PpoLossConfig& config) {
+void CheckPpoInputs(const nn::Mlp<T>& policy, const nn::Mlp<T>& value, const PpoBatch& batch,
+                    const PpoLossConfig& config) {
   CheckConfig(config);
   CheckBatch(batch);
   CheckPolicy(policy, batch);
   CheckValue(value, batch);
+}
+
+template <typename T>
+double MeanKl(nn::Mlp<T>& policy, const PpoBatch& batch, int chunk) {
+  CheckBatch(batch);
+  CheckPolicy(policy, batch);
+  if (chunk < 1) throw std::invalid_argument("MeanKl: chunk must be >= 1");
+  const Eigen::Index n = batch.observations.cols();
+  const Eigen::Index d_act = batch.actions.rows();
+  double sum = 0.0;
+  for (Eigen::Index begin = 0; begin < n; begin += chunk) {
+    const Eigen::Index m = std::min<Eigen::Index>(chunk, n - begin);
+    const Eigen::MatrixXd out =
+        policy.Forward(batch.observations.middleCols(begin, m).template cast<T>()).template cast<double>();
+    sum += nn::DiagonalGaussian::Kl(batch.old_mean.middleCols(begin, m), batch.old_log_std.middleCols(begin, m),
+                                    out.topRows(d_act), out.bottomRows(d_act))
+               .sum();
+  }
+  return sum / static_cast<double>(n);
+}
+
+template <typename T>
+PpoLossResult ComputePpoLoss(nn::Mlp<T>& policy, nn::Mlp<T>& value, const PpoBatch& batch,
+                             const PpoLossConfig& config) {
+  CheckPpoInputs(policy, value, batch, config);
   PpoLossResult r = ComputePolicyLoss(policy, batch, config);
   const PpoLossResult v = ComputeValueLoss(value, batch, config);
   r.value_loss = v.value_loss;
@@ -158,6 +183,10 @@ PpoLossResult ComputePpoLoss(nn::Mlp<T>& policy, nn::Mlp<T>& value, const PpoBat
 
 template PpoLossResult ComputePpoLoss(nn::Mlp<float>&, nn::Mlp<float>&, const PpoBatch&, const PpoLossConfig&);
 template PpoLossResult ComputePpoLoss(nn::Mlp<double>&, nn::Mlp<double>&, const PpoBatch&, const PpoLossConfig&);
+template void CheckPpoInputs(const nn::Mlp<float>&, const nn::Mlp<float>&, const PpoBatch&, const PpoLossConfig&);
+template void CheckPpoInputs(const nn::Mlp<double>&, const nn::Mlp<double>&, const PpoBatch&, const PpoLossConfig&);
+template double MeanKl(nn::Mlp<float>&, const PpoBatch&, int);
+template double MeanKl(nn::Mlp<double>&, const PpoBatch&, int);
 template PpoLossResult ComputePolicyLoss(nn::Mlp<float>&, const PpoBatch&, const PpoLossConfig&);
 template PpoLossResult ComputePolicyLoss(nn::Mlp<double>&, const PpoBatch&, const PpoLossConfig&);
 template PpoLossResult ComputeValueLoss(nn::Mlp<float>&, const PpoBatch&, const PpoLossConfig&);

@@ -68,6 +68,18 @@ template <typename T>
 PpoLossResult ComputePpoLoss(nn::Mlp<T>& policy, nn::Mlp<T>& value, const PpoBatch& batch,
                              const PpoLossConfig& config);
 
+/// Checks what ComputePpoLoss checks (config, batch shapes, network sizes) without
+/// evaluating anything; throws std::invalid_argument as it would.
+template <typename T>
+void CheckPpoInputs(const nn::Mlp<T>& policy, const nn::Mlp<T>& value, const PpoBatch& batch,
+                    const PpoLossConfig& config);
+
+/// The mean KL(old || new) over the batch, the policy evaluated forward only, `chunk`
+/// (>= 1) columns at a time (so a large batch never resizes the policy's workspace
+/// beyond a minibatch). Shapes as ComputePolicyLoss.
+template <typename T>
+double MeanKl(nn::Mlp<T>& policy, const PpoBatch& batch, int chunk);
+
 /// The policy half of ComputePpoLoss: fills surrogate, kl, entropy and
 /// clip_fraction (value_loss = 0, total = -surrogate + kl_coeff kl - entropy_coeff
 /// entropy) and leaves exactly its gradient in `policy` (zeroed first). The two

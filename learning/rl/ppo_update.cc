@@ -177,12 +177,12 @@ PpoUpdateStats PpoUpdater::Update(Network& policy, Network& value, const PpoBatc
   const Eigen::Index d_act = batch.actions.rows();
   if (n == 0) throw std::invalid_argument("PpoUpdater::Update: empty batch");
   if (batch.advantages.size() != n) throw std::invalid_argument("PpoUpdater::Update: advantages size != batch size");
-  // The remaining shapes are checked by ComputePpoLoss on the full batch below, before
-  // any update, so a bad batch leaves the networks and the optimizers untouched.
+  // The remaining shapes are checked by CheckPpoInputs below, before any update, so a
+  // bad batch leaves the networks and the optimizers untouched.
 
   PpoLossConfig loss = config_.loss;
   loss.kl_coeff = kl_coeff_;
-  ComputePpoLoss(policy, value, batch, loss);
+  CheckPpoInputs(policy, value, batch, loss);  // a bad batch changes nothing
   StandardizeAdvantages(batch);
 
   const Eigen::Index mb = std::min<Eigen::Index>(config_.minibatch_size, n);
@@ -216,8 +216,8 @@ PpoUpdateStats PpoUpdater::Update(Network& policy, Network& value, const PpoBatc
   stats.mean_clip_fraction *= inv;
 
   // The KL of the whole batch under the updated policy (it does not depend on the
-  // advantages, so the batch is used as given).
-  stats.final_kl = ComputePpoLoss(policy, value, batch, loss).kl;
+  // advantages, so the batch is used as given), a minibatch of columns at a time.
+  stats.final_kl = MeanKl(policy, batch, static_cast<int>(mb));
   if (reducer_ != nullptr) {
     Eigen::VectorXd kl = Eigen::VectorXd::Constant(1, stats.final_kl);
     reducer_->Average(kl);
