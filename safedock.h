@@ -24,6 +24,7 @@
 #include "safedock/learning/nn/activation.h"
 #include "safedock/learning/nn/adam.h"
 #include "safedock/learning/nn/dense.h"
+#include "safedock/learning/nn/dense_kernels.h"
 #include "safedock/learning/nn/diagonal_gaussian.h"
 #include "safedock/learning/nn/mlp.h"
 #include "safedock/learning/rl/actor_critic.h"

@@ -141,6 +141,31 @@ TEST_CASE("PpoUpdater adapts kl_coeff as RLlib", "[ppo_update]") {
   }
 }
 
+TEST_CASE("PpoUpdater gives the same bits on one and on two threads", "[ppo_update]") {
+  PpoUpdateConfig config = SmallConfig();
+  config.minibatch_size = 24;  // 100 = 4 * 24 + 4: a partial minibatch too
+  Nets a(31), b(31);
+  std::mt19937_64 batch_rng(32);
+  const PpoBatch batch = MakeBanditBatch(a.policy, 100, batch_rng);
+  PpoUpdater ua(a.policy, a.value, config), ub(b.policy, b.value, config);
+  ub.set_num_threads(2);
+  CHECK(ua.num_threads() == 1);
+  CHECK(ub.num_threads() == 2);
+  CHECK_THROWS_AS(ua.set_num_threads(0), std::invalid_argument);
+  std::mt19937_64 ra(33), rb(33);
+  for (int k = 0; k < 3; ++k) {
+    const PpoUpdateStats sa = ua.Update(a.policy, a.value, batch, ra);
+    const PpoUpdateStats sb = ub.Update(b.policy, b.value, batch, rb);
+    CHECK(sa.mean_total == sb.mean_total);
+    CHECK(sa.final_kl == sb.final_kl);
+  }
+  CHECK(Params(a.policy) == Params(b.policy));
+  CHECK(Params(a.value) == Params(b.value));
+  CHECK(ua.policy_adam().second_moment() == ub.policy_adam().second_moment());
+  CHECK(ua.value_adam().first_moment() == ub.value_adam().first_moment());
+  CHECK(Params(a.policy) != Params(Nets(31).policy));  // it did learn something
+}
+
 TEST_CASE("PpoUpdater is deterministic and counts its minibatches", "[ppo_update]") {
   PpoUpdateConfig config = SmallConfig();
   config.num_epochs = 3;
