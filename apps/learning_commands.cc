@@ -104,7 +104,7 @@ int RunEvaluate(const EvaluateOptions& options) {
   if (scenario.log_period <= 0.0) scenario.log_period = 0.1;
   std::istringstream model_text(checkpoint.Get("model"));
   rl::ActorCritic model = rl::ActorCritic::Read(model_text);
-  auto task = rl::DockingTask::Make(scenario, config.observation);
+  auto task = rl::DockingTask::Make(scenario, config.observation, config.exit_test);
   rl::VectorEnvironment envs([&](int) { return std::make_unique<rl::DockingEnvironment>(task); },
                              std::min(options.episodes, 10), options.threads);
   if (envs.observation_size() != model.observation_size()) {

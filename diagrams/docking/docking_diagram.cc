@@ -1,5 +1,6 @@
 #include "safedock/diagrams/docking/docking_diagram.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "safedock/diagrams/diagram_builder.h"
@@ -64,7 +65,7 @@ namespace {
 // The loop with the sampled `policy`, or (policy null) with input "u_rl" exported
 // and the learning outputs added.
 DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<const Policy> policy,
-                            DockingObservation observation) {
+                            DockingObservation observation, FunnelExitTest exit_test) {
   ValidateDockingScenario(scenario);
   const bool learning = policy == nullptr;
   DockingDiagram d;
@@ -128,7 +129,8 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
     d.funnel = funnel;
     d.activation = activation;
   } else {
-    auto* monitor = b.AddSystem<FunnelMonitor>(9, MakeScenarioFunnel(scenario), "funnel_monitor");
+    auto* monitor = b.AddSystem<FunnelMonitor>(9, MakeScenarioFunnel(scenario), "funnel_monitor",
+                                               exit_test == FunnelExitTest::kContinuousNorm);
     b.Connect(plant->GetOutputPort("y"), monitor->GetInputPort("y"));
     b.Connect(plant->GetOutputPort("y_dot"), monitor->GetInputPort("y_dot"));
     b.Connect(reference->GetOutputPort("y_ref"), monitor->GetInputPort("y_ref"));
@@ -207,11 +209,23 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
   if (!policy || policy->observation_size() != 18 || policy->action_size() != 9) {
     throw std::invalid_argument("MakeDockingDiagram: the policy must map the 18 plant states to 9 actions");
   }
-  return BuildDocking(scenario, std::move(policy), DockingObservation::kSeed);
+  return BuildDocking(scenario, std::move(policy), DockingObservation::kSeed, FunnelExitTest::kContinuousNorm);
 }
 
-DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation) {
-  return BuildDocking(scenario, nullptr, observation);
+DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation,
+                                          FunnelExitTest exit_test) {
+  return BuildDocking(scenario, nullptr, observation, exit_test);
+}
+
+const char* FunnelExitTestName(FunnelExitTest test) {
+  return test == FunnelExitTest::kSampledComponents ? "sampled" : "continuous";
+}
+
+int FirstComponentOutside(const Eigen::Ref<const Eigen::VectorXd>& e, double radius) {
+  for (Eigen::Index i = 0; i < e.size(); ++i) {
+    if (!(std::abs(e[i]) <= radius)) return static_cast<int>(i);
+  }
+  return -1;
 }
 
 }  // namespace safedock

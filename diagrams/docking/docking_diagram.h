@@ -31,6 +31,24 @@ enum class DockingObservation {
   kFull,  ///< default: the plant state, e = y - y_ref (9), e_dot (9) and t / T (1), 37
 };
 
+/// How a learning episode without the funnel controller decides that the error left
+/// the funnel (the pure-RL reward's penalty, the episode's end, the violation counts).
+enum class FunnelExitTest {
+  /// The seed's, the default: some component leaves its bound, |e_i(t_k)| > 1/phi(t_k),
+  /// tested at the policy's sampling instants t_k only. The monitor only watches.
+  kSampledComponents,
+  /// Stricter: the first instant the Euclidean norm reaches the radius,
+  /// |e(t)| = 1/phi(t), located between samples by the monitor's witness.
+  kContinuousNorm,
+};
+
+/// "sampled" or "continuous" (the names of the training config).
+const char* FunnelExitTestName(FunnelExitTest test);
+
+/// The first component i with |e_i| > radius, or -1 if every component lies within
+/// [-radius, radius] (the seed's component-wise test at one instant).
+int FirstComponentOutside(const Eigen::Ref<const Eigen::VectorXd>& e, double radius);
+
 /// The docking loop and typed handles to its blocks (owned by `diagram`).
 ///
 ///   reference ─ y_ref, y_ref_dot ─┐
@@ -84,6 +102,10 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
 /// Integrator; 0 with the funnel off). The sink `funnel_input_peak` records the
 /// running maximum of |alpha u_funnel| over accepted steps. The seed's per-step reward is
 /// tracking_reward(t_{k+1}) + running_reward(t_{k+1}) - running_reward(t_k).
-DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation);
+/// With the funnel off, `exit_test` kContinuousNorm lets the monitor stop the run at
+/// the exit (a FunnelViolation); kSampledComponents makes it watch only, and the
+/// environment tests the samples.
+DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation,
+                                          FunnelExitTest exit_test = FunnelExitTest::kSampledComponents);
 
 }  // namespace safedock

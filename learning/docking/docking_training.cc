@@ -70,9 +70,9 @@ DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string
   if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
   DockingScenario scenario = config_.scenario;
   scenario.log_period = 0.0;
-  task_ = DockingTask::Make(scenario, config_.observation);
+  task_ = DockingTask::Make(scenario, config_.observation, config_.exit_test);
   scenario.log_period = config_.scenario.log_period > 0.0 ? config_.scenario.log_period : 0.1;
-  logging_task_ = DockingTask::Make(scenario, config_.observation);
+  logging_task_ = DockingTask::Make(scenario, config_.observation, config_.exit_test);
   envs_ = MakeEnvironments(task_, config_.num_environments, threads);
   collector_ = std::make_unique<VectorRolloutCollector>(*envs_, config_.steps_per_environment,
                                                         DeriveSeed({config_.ppo.seed, 0xC011EC7ULL}));

@@ -135,6 +135,14 @@ DockingTrainingConfig ParseDockingTrainingConfig(const std::string& yaml, const 
          else if (v == "seed") c.observation = DockingObservation::kSeed;
          else Fail(source, line, key + " is '" + v + "', expected full (state, e, e_dot, t/T) or seed (state only)");
        }},
+      {"violation_test",
+       [&](const YAML::Node& n, const std::string& key, int line) {
+         const std::string v = n.IsScalar() ? n.Scalar() : "";
+         if (v == "sampled") c.exit_test = FunnelExitTest::kSampledComponents;
+         else if (v == "continuous") c.exit_test = FunnelExitTest::kContinuousNorm;
+         else Fail(source, line, key + " is '" + v + "', expected sampled (the seed's: each component at the "
+                                 "sampling instants) or continuous (the Euclidean norm, between samples too)");
+       }},
       {"iterations", as_int(&c.iterations)},
       {"num_environments", as_int(&c.num_environments)},
       {"steps_per_environment", as_int(&c.steps_per_environment)},
@@ -223,6 +231,8 @@ std::string DockingTrainingConfigToYaml(const DockingTrainingConfig& c) {
   else o << "# scenario: FILE      (default: the seed's scenario, `safedock config`)\n";
   o << "observation: " << (c.observation == DockingObservation::kFull ? "full" : "seed")
     << "   # full: state, e, e_dot, t/T (37); seed: state (18)\n";
+  o << "violation_test: " << FunnelExitTestName(c.exit_test)
+    << "   # funnel off: sampled (the seed's: |e_i| > 1/phi at the samples) or continuous (|e| = 1/phi, any time)\n";
   o << "iterations: " << c.iterations << "\n";
   o << "num_environments: " << c.num_environments << "\n";
   o << "steps_per_environment: " << c.steps_per_environment << "\n";

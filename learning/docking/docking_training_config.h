@@ -18,6 +18,8 @@ struct DockingTrainingConfig {
   std::string scenario_file;  ///< scenario YAML ("" = the built-in seed scenario)
   DockingScenario scenario;   ///< loaded from scenario_file (or the default)
   DockingObservation observation = DockingObservation::kFull;
+  /// How a funnel-off episode detects an exit (the seed's sampled component test by default).
+  FunnelExitTest exit_test = FunnelExitTest::kSampledComponents;
   PpoTrainerConfig ppo;
   int iterations = 100;             ///< PPO iterations of the run
   int num_environments = 67;        ///< environments stepped together (one rollout each per iteration)

@@ -6,6 +6,7 @@
 #include "safedock/diagrams/docking/docking_episode.h"
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/funnel_function.h"
+#include "safedock/systems/control/funnel_monitor.h"
 #include "safedock/systems/control/funnel_violation.h"
 #include "safedock/systems/primitives/integrator.h"
 #include "safedock/systems/primitives/running_maximum_sink.h"
@@ -39,11 +40,13 @@ std::shared_ptr<const Diagram> DiagramOf(const std::shared_ptr<const DockingTask
 
 }  // namespace
 
-std::shared_ptr<const DockingTask> DockingTask::Make(const DockingScenario& scenario, DockingObservation observation) {
+std::shared_ptr<const DockingTask> DockingTask::Make(const DockingScenario& scenario, DockingObservation observation,
+                                                     FunnelExitTest exit_test) {
   auto task = std::make_shared<DockingTask>();
   task->scenario = scenario;
   task->observation = observation;
-  task->docking = MakeLearningDockingDiagram(scenario, observation);
+  task->exit_test = exit_test;
+  task->docking = MakeLearningDockingDiagram(scenario, observation, exit_test);
   return task;
 }
 
@@ -61,15 +64,36 @@ void DockingEnvironment::SetInitialConditions(Context* context, std::uint64_t) {
   violated_ = false;
   violation_time_ = 0.0;
   violation_e1_ = 0.0;
+  violation_component_ = -1;
   violation_which_.clear();
+}
+
+void DockingEnvironment::EndAtExit(double time, double e_norm, double* reward) {
+  const DockingScenario& s = task_->scenario;
+  violated_ = true;
+  violation_time_ = time;
+  *reward = (1.0 - e_norm) / 10.0 - (s.horizon - time) / s.policy_period * (1.0 + e_norm / 10.0);
+}
+
+bool DockingEnvironment::IsTerminal(const Context& context, double* reward) {
+  const DockingDiagram& d = task_->docking;
+  if (d.monitor == nullptr || task_->exit_test != FunnelExitTest::kSampledComponents) return false;
+  const Eigen::VectorXd& e = d.monitor->GetOutputPort("e").Eval(d.diagram->GetSubsystemContext(*d.monitor, context));
+  const double t = context.get_time();
+  const double phi = d.monitor->funnel().phi(t);
+  const int outside = FirstComponentOutside(e, 1.0 / phi);
+  if (outside < 0) return false;
+  violation_component_ = outside;
+  violation_which_ = "component " + std::to_string(outside + 1);
+  violation_e1_ = phi * e.norm();
+  EndAtExit(t, e.norm(), reward);
+  return true;
 }
 
 bool DockingEnvironment::OnStepError(const std::exception& error, const Context&, double* reward) {
   const auto* v = dynamic_cast<const FunnelViolation*>(&error);
   if (v == nullptr) return false;
   const DockingScenario& s = task_->scenario;
-  violated_ = true;
-  violation_time_ = v->time();
   violation_which_ = std::string(v->which());
   // |e| at the exit: |e1| = phi |e| = 1 for an exit through the e1 boundary. An exit
   // through |e2| = 1 (only the funnel controller watches e2, and its theorem rules
@@ -77,7 +101,7 @@ bool DockingEnvironment::OnStepError(const std::exception& error, const Context&
   const double phi = MakeScenarioFunnel(s).phi(v->time());
   const double e_norm = v->which() == "e1" ? v->value() / phi : 1.0 / phi;
   violation_e1_ = v->which() == "e1" ? v->value() : 1.0;
-  *reward = (1.0 - e_norm) / 10.0 - (s.horizon - v->time()) / s.policy_period * (1.0 + e_norm / 10.0);
+  EndAtExit(v->time(), e_norm, reward);
   return true;
 }
 
@@ -105,7 +129,8 @@ EpisodeMetrics DockingEnvironment::GetEpisodeMetrics() const {
           {"max_e1", max_e1},
           {"max_e2", max_e2},
           {"peak_funnel_input", std::max(0.0, funnel_peak.maximum[0])},
-          {"intervention_cost", cost}};
+          {"intervention_cost", cost},
+          {"exit_component", static_cast<double>(violation_component_ + 1)}};
 }
 
 VectorLog DockingEnvironment::GetLog() const {

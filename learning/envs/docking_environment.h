@@ -18,10 +18,12 @@ namespace safedock::rl {
 struct DockingTask {
   DockingScenario scenario;
   DockingObservation observation = DockingObservation::kFull;
-  DockingDiagram docking;  ///< from MakeLearningDockingDiagram(scenario, observation)
+  FunnelExitTest exit_test = FunnelExitTest::kSampledComponents;  ///< matters with the funnel off
+  DockingDiagram docking;  ///< from MakeLearningDockingDiagram(scenario, observation, exit_test)
 
   /// Builds the diagram. Throws std::invalid_argument for an invalid scenario.
-  static std::shared_ptr<const DockingTask> Make(const DockingScenario& scenario, DockingObservation observation);
+  static std::shared_ptr<const DockingTask> Make(const DockingScenario& scenario, DockingObservation observation,
+                                                 FunnelExitTest exit_test = FunnelExitTest::kSampledComponents);
 };
 
 /// The seed's docking task: the learner's action (9, in [-1, 1]) is scaled to the
@@ -32,13 +34,18 @@ struct DockingTask {
 ///
 ///   funnel on:  r_k = (1 - |e(t_{k+1})|)/10 - integral_{t_k}^{t_{k+1}} alpha |u_funnel - u_RL| dt
 ///   funnel off: r_k = (1 - |e(t_{k+1})|)/10 while the error stays in the funnel; the step in which
-///               it leaves (|e(t)| = 1/phi(t), found exactly by the monitor's witness at t = t_x)
-///               ends the episode with r = (1 - |e(t_x)|)/10 - (T - t_x)/Delta h (1 + |e(t_x)|/10).
+///               it leaves ends the episode at t_x with
+///               r = (1 - |e(t_x)|)/10 - (T - t_x)/Delta h (1 + |e(t_x)|/10).
+///               The task's exit test says what "leaves" is: the seed's default
+///               (kSampledComponents) ends at the first sampling instant t_x = t_{k+1}
+///               with |e_i(t_x)| > 1/phi(t_x) for some component i; kContinuousNorm
+///               at the exact instant |e(t_x)| = 1/phi(t_x), found by the monitor's witness.
 ///
 /// The integral is the Integrator of the learning diagram (not a sum of samples).
 /// Episode metrics: "violated" (0/1), "end_time" [s], "interventions" (onsets of
 /// alpha > 0), "active_fraction", "max_e1", "max_e2" (|e1| = phi|e|, |e2|),
-/// "peak_funnel_input" (max |alpha u_funnel|), "intervention_cost" (the integral).
+/// "peak_funnel_input" (max |alpha u_funnel|), "intervention_cost" (the integral),
+/// "exit_component" (1-9: the first component outside at a sampled exit; 0 otherwise).
 class DockingEnvironment final : public DiagramEnvironment {
  public:
   /// Over `task` (not null, shared).
@@ -50,6 +57,9 @@ class DockingEnvironment final : public DiagramEnvironment {
   /// Whether the current episode left the funnel, and where.
   bool violated() const { return violated_; }
   double violation_time() const { return violation_time_; }
+  /// The first component outside the funnel at the exit (the sampled test; -1 for
+  /// the continuous test or no exit).
+  int violation_component() const { return violation_component_; }
   /// The current episode's trajectory log (DockingDiagram::LogColumns() every
   /// scenario.log_period; empty if that is 0).
   VectorLog GetLog() const;
@@ -59,11 +69,14 @@ class DockingEnvironment final : public DiagramEnvironment {
  private:
   void SetInitialConditions(Context* context, std::uint64_t seed) override;
   bool OnStepError(const std::exception& error, const Context& context, double* reward) override;
+  bool IsTerminal(const Context& context, double* reward) override;
+  void EndAtExit(double time, double e_norm, double* reward);
 
   std::shared_ptr<const DockingTask> task_;
   bool violated_ = false;
   double violation_time_ = 0.0;
   double violation_e1_ = 0.0;
+  int violation_component_ = -1;
   std::string violation_which_;
 };
 

@@ -6,8 +6,8 @@
 
 namespace safedock {
 
-FunnelMonitor::FunnelMonitor(int m, FunnelFunction phi, std::string name)
-    : LeafSystem(std::move(name)), phi_(std::move(phi)), m_(m) {
+FunnelMonitor::FunnelMonitor(int m, FunnelFunction phi, std::string name, bool stop_at_exit)
+    : LeafSystem(std::move(name)), phi_(std::move(phi)), stop_at_exit_(stop_at_exit), m_(m) {
   if (m < 1) throw std::invalid_argument("FunnelMonitor: output size must be >= 1, got " + std::to_string(m));
   const InputPort& y = DeclareVectorInputPort("y", m);
   const InputPort& y_dot = DeclareVectorInputPort("y_dot", m);
@@ -28,6 +28,9 @@ FunnelMonitor::FunnelMonitor(int m, FunnelFunction phi, std::string name)
       "e2_norm", 1,
       [this](const Context& c, Eigen::Ref<Eigen::VectorXd> v) { v[0] = EvalCacheEntry(c, signals_)[m_ + 1]; },
       OutputDependencies::AllInputs());
+  (void)y_dot;
+  (void)y_ref_dot;
+  if (!stop_at_exit_) return;
   DeclareWitnessFunction(
       "funnel_e1", WitnessDirection::kPositiveToNegative,
       [this, &y, &y_ref](const Context& c) { return 1.0 - phi_.phi(c.get_time()) * (y.Eval(c) - y_ref.Eval(c)).norm(); },
@@ -35,15 +38,18 @@ FunnelMonitor::FunnelMonitor(int m, FunnelFunction phi, std::string name)
         const double e1 = phi_.phi(c->get_time()) * (y.Eval(*c) - y_ref.Eval(*c)).norm();
         throw FunnelViolation(GetSystemPathname(), c->get_time(), "e1", e1);
       });
-  (void)y_dot;
-  (void)y_ref_dot;
 }
 
 void FunnelMonitor::CalcSignals(const Context& c, Eigen::Ref<Eigen::VectorXd> s) const {
   const double phi = phi_.phi(c.get_time());
   s.head(m_) = get_input_port(0).Eval(c) - get_input_port(2).Eval(c);
   const double e1 = phi * s.head(m_).norm();
-  if (e1 >= 1.0) throw FunnelViolation(GetSystemPathname(), c.get_time(), "e1", e1);
+  if (e1 >= 1.0) {
+    if (stop_at_exit_) throw FunnelViolation(GetSystemPathname(), c.get_time(), "e1", e1);
+    s[m_] = e1;
+    s[m_ + 1] = 0.0;  // e2 is defined inside the funnel only
+    return;
+  }
   // e2 = phi e_dot + e1 / (1 - |e1|^2), with e1 = phi e.
   const double gain = 1.0 / (1.0 - e1 * e1);
   const Eigen::VectorXd& y_dot = get_input_port(1).Eval(c);

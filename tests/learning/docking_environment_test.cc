@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include <catch2/catch.hpp>
 
@@ -87,11 +88,81 @@ TEST_CASE("Funnel on: the reward is the tracking term minus the integral of alph
   CHECK(Metric(m, "peak_funnel_input") > 0.0);
 }
 
-TEST_CASE("Funnel off: leaving the funnel ends the episode with the seed's penalty") {
+TEST_CASE("The seed's component-wise test: every component within the radius, boundary included") {
+  const double r = 0.25;
+  // Inside every component's bound, far outside the Euclidean ball (|e| = 3 * 0.9 r).
+  const Eigen::VectorXd corner = Eigen::VectorXd::Constant(9, 0.9 * r);
+  CHECK(FirstComponentOutside(corner, r) == -1);
+  CHECK(corner.norm() > r);
+  // One component just outside: outside under both tests (|e| >= |e_i| > r).
+  Eigen::VectorXd one = Eigen::VectorXd::Zero(9);
+  one[4] = -1.0001 * r;
+  CHECK(FirstComponentOutside(one, r) == 4);
+  CHECK(one.norm() > r);
+  // The boundary itself is inside (-1/phi <= e_i <= 1/phi); NaN is outside.
+  one[4] = r;
+  CHECK(FirstComponentOutside(one, r) == -1);
+  one[7] = std::nan("");
+  CHECK(FirstComponentOutside(one, r) == 7);
+  CHECK(std::string(FunnelExitTestName(FunnelExitTest::kSampledComponents)) == "sampled");
+  CHECK(std::string(FunnelExitTestName(FunnelExitTest::kContinuousNorm)) == "continuous");
+}
+
+TEST_CASE("Funnel off, the seed's test: the first sample with a component outside ends the episode") {
+  DockingScenario scenario;
+  scenario.funnel_enabled = false;
+  scenario.log_period = 0.0;
+  const FunnelFunction funnel = MakeScenarioFunnel(scenario);
+  const Eigen::VectorXd action = Eigen::VectorXd::Constant(9, 1.0);
+  // The continuous test's exit time for the same actions, as a bound below.
+  auto continuous = DockingTask::Make(scenario, DockingObservation::kFull, FunnelExitTest::kContinuousNorm);
+  DockingEnvironment reference(continuous);
+  Eigen::VectorXd obs(37);
+  reference.Reset(0, obs);
+  while (!reference.Step(action, obs).done()) {
+  }
+  REQUIRE(reference.violated());
+
+  auto sampled = DockingTask::Make(scenario, DockingObservation::kFull);
+  REQUIRE(sampled->exit_test == FunnelExitTest::kSampledComponents);
+  DockingEnvironment env(sampled);
+  env.Reset(0, obs);
+  StepResult r;
+  int steps = 0;
+  for (;;) {
+    r = env.Step(action, obs);
+    ++steps;
+    const double t = steps * scenario.policy_period;
+    const Eigen::VectorXd e = obs.segment(18, 9);  // the observation's e = y - y_ref at t
+    const double radius = funnel.radius(t);
+    if (r.done()) {
+      REQUIRE(r.terminated);
+      REQUIRE(steps < 60);
+      REQUIRE(FirstComponentOutside(e, radius) >= 0);
+      CHECK(env.violation_component() == FirstComponentOutside(e, radius));
+      CHECK(env.violation_time() == Approx(t).margin(1e-12));
+      CHECK(r.reward ==
+            Approx((1.0 - e.norm()) / 10.0 - (60.0 - t) / 1.0 * (1.0 + e.norm() / 10.0)).epsilon(1e-12));
+      break;
+    }
+    // Every earlier sample: each component within its bound, the tracking reward.
+    REQUIRE(FirstComponentOutside(e, radius) == -1);
+    CHECK(r.reward == Approx((1.0 - e.norm()) / 10.0).margin(1e-12));
+  }
+  // No sample before the continuous exit can fail the component test (|e_i| <= |e|).
+  CHECK(env.violation_time() >= reference.violation_time());
+  INFO("continuous exit " << reference.violation_time() << " s, sampled exit " << env.violation_time() << " s");
+  const EpisodeMetrics m = env.GetEpisodeMetrics();
+  CHECK(Metric(m, "violated") == 1.0);
+  CHECK(Metric(m, "exit_component") == env.violation_component() + 1);
+  CHECK(Metric(m, "end_time") == env.violation_time());
+}
+
+TEST_CASE("Funnel off, continuous test: leaving the funnel ends the episode with the seed's penalty") {
   DockingScenario scenario;
   scenario.funnel_enabled = false;
   scenario.log_period = 1e-3;
-  auto task = DockingTask::Make(scenario, DockingObservation::kSeed);
+  auto task = DockingTask::Make(scenario, DockingObservation::kSeed, FunnelExitTest::kContinuousNorm);
   DockingEnvironment env(task);
   REQUIRE(env.observation_size() == 18);
   Eigen::VectorXd obs(18);
