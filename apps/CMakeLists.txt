@@ -10,7 +10,8 @@ add_executable(safedock_cli
   high_gain_command.cc
   simulate_command.cc
   plan_command.cc
-  learning_commands.cc)
+  learning_commands.cc
+  experiment_command.cc)
 set_target_properties(safedock_cli PROPERTIES OUTPUT_NAME safedock RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(safedock_cli PRIVATE safedock::safedock CLI11::CLI11)
 if(SAFEDOCK_BUILD_PLANNING)

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "safedock/learning/docking/docking_training_config.h"
+
 namespace safedock::apps {
 
 /// Options shared by train and experiment.
@@ -17,6 +19,7 @@ struct TrainOptions {
   std::string out_dir = "results/train";
   std::string resume;                  ///< checkpoint to continue from
   int threads = 2;
+  int seeds = 1;                       ///< experiment: training seeds per arm (seed, seed + 1, ...)
 };
 
 /// Options of `safedock evaluate`.
@@ -32,8 +35,24 @@ struct EvaluateOptions {
 int RunTrain(const TrainOptions& options);
 /// Runs the checkpoint's policy for `episodes` episodes; writes episode CSVs and summary.json.
 int RunEvaluate(const EvaluateOptions& options);
-/// Trains with and without the funnel from the same seed and writes DIR/report.md with figures.
+/// Trains with and without the funnel from the same seeds and writes DIR/report.md with figures
+/// (apps/experiment_command.cc).
 int RunExperiment(const TrainOptions& options);
+
+/// Shared by the learning commands.
+namespace detail {
+/// Prints one line and flushes.
+void Print(const std::string& line);
+/// `v` with `digits` decimals.
+std::string Fixed(double v, int digits);
+/// Throws std::invalid_argument for threads < 1.
+void CheckThreads(int threads);
+/// The training config of `options` (file, --funnel, --iterations, --seed), validated.
+rl::DockingTrainingConfig ConfigFrom(const TrainOptions& options);
+/// Trains (or resumes) one run into `out_dir`, progress lines prefixed by `label`.
+int TrainOne(const rl::DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume,
+             int threads, const std::string& label);
+}  // namespace detail
 /// Trains PPO on Pendulum-v1 for `steps` steps and compares with rl-baselines3-zoo's published result.
 int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long steps, int threads);
 

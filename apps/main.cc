@@ -83,7 +83,10 @@ int main(int argc, char** argv) {
       "experiment", "Train with and without the funnel from the same seed; write DIR/report.md with the seed's figures");
   experiment->add_option("--config", experiment_options.config, "Training config YAML (default: the seed's settings)");
   experiment->add_option("--iterations", experiment_options.iterations, "PPO iterations per run (overrides the config)");
-  experiment->add_option("--seed", experiment_options.seed, "Seed (overrides the config)");
+  experiment->add_option("--seed", experiment_options.seed, "First training seed (overrides the config)");
+  experiment->add_option("--seeds", experiment_options.seeds,
+                         "Training seeds per arm: seed, seed + 1, ... (figures show mean and min-max band)")
+      ->capture_default_str();
   experiment_options.out_dir = "results/experiment";
   experiment->add_option("--out", experiment_options.out_dir, "Folder for the results")->capture_default_str();
   experiment->add_option("--threads", experiment_options.threads, "Threads stepping the environments")

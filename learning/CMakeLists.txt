@@ -22,7 +22,8 @@ safedock_object_library(safedock_learning
   envs/pendulum_environment.cc
   envs/docking_environment.cc
   docking/docking_training_config.cc
-  docking/docking_training.cc)
+  docking/docking_training.cc
+  docking/seed_claims.cc)
 
 # The dense kernels, compiled once per instruction set (nn/dense_kernels.h). Each
 # object gets its -march level and a private name for Eigen's namespace, so that

@@ -61,7 +61,12 @@ const char* DockingTrainingRun::ProgressHeader() {
 }
 
 const char* DockingTrainingRun::EvaluationHeader() {
-  return "iteration,episodes,mean_return,violations,interventions,interventions_per_episode,peak_funnel_input,max_e1";
+  return "iteration,episodes,mean_return,violations,interventions,interventions_per_episode,peak_funnel_input,max_e1,"
+         "mean_end_time";
+}
+
+const char* DockingTrainingRun::EvaluationEpisodesHeader() {
+  return "iteration,episode,end_time,violated,exit_component";
 }
 
 DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string out_dir, int threads)
@@ -80,6 +85,7 @@ DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string
   trainer_->updater().set_num_threads(threads);
   progress_csv_ = std::string(ProgressHeader()) + "\n";
   evaluation_csv_ = std::string(EvaluationHeader()) + "\n";
+  episodes_csv_ = std::string(EvaluationEpisodesHeader()) + "\n";
 }
 
 DockingTrainingRun::~DockingTrainingRun() = default;
@@ -110,6 +116,8 @@ void DockingTrainingRun::Resume(const std::string& checkpoint_path) {
   trainer_->RestoreFromCheckpoint(checkpoint);
   progress_csv_ = checkpoint.Get("progress");
   evaluation_csv_ = checkpoint.Get("evaluation");
+  episodes_csv_ = checkpoint.Has("evaluation_episodes") ? checkpoint.Get("evaluation_episodes")
+                                                        : std::string(EvaluationEpisodesHeader()) + "\n";
   evaluations_.clear();
   std::istringstream rows(evaluation_csv_);
   std::string line;
@@ -159,8 +167,14 @@ DockingEvaluation DockingTrainingRun::Evaluate(bool with_trajectories, std::stri
   DockingEvaluation ev;
   ev.iteration = trainer_->iteration();
   ev.episodes = static_cast<int>(records.size());
-  for (const auto& r : records) {
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const EpisodeRecord& r = records[k];
     ev.mean_return += r.episode_return / static_cast<double>(records.size());
+    ev.mean_end_time += MetricOf(r.metrics, "end_time") / static_cast<double>(records.size());
+    ev.episode_rows += std::to_string(ev.iteration) + "," + std::to_string(k) + "," +
+                       FormatDouble(MetricOf(r.metrics, "end_time")) + "," +
+                       (MetricOf(r.metrics, "violated") > 0.5 ? "1" : "0") + "," +
+                       FormatDouble(MetricOf(r.metrics, "exit_component")) + "\n";
     ev.violations += MetricOf(r.metrics, "violated") > 0.5 ? 1 : 0;
     ev.interventions += MetricOf(r.metrics, "interventions");
     ev.peak_funnel_input = std::max(ev.peak_funnel_input, MetricOf(r.metrics, "peak_funnel_input"));
@@ -188,12 +202,14 @@ void DockingTrainingRun::WriteCheckpoint(const std::string& path) const {
   checkpoint.Add("scenario", DockingScenarioToYaml(config_.scenario));
   checkpoint.Add("progress", progress_csv_);
   checkpoint.Add("evaluation", evaluation_csv_);
+  checkpoint.Add("evaluation_episodes", episodes_csv_);
   checkpoint.Save(path);
 }
 
 void DockingTrainingRun::WriteTables() const {
   WriteFileAtomically(out_dir_ + "/progress.csv", progress_csv_);
   WriteFileAtomically(out_dir_ + "/evaluation.csv", evaluation_csv_);
+  WriteFileAtomically(out_dir_ + "/evaluation_episodes.csv", episodes_csv_);
 }
 
 void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log) {
@@ -208,8 +224,10 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log)
     std::ostringstream row;
     row << ev.iteration << "," << ev.episodes << "," << FormatDouble(ev.mean_return) << "," << ev.violations << ","
         << FormatDouble(ev.interventions) << "," << FormatDouble(ev.interventions / ev.episodes) << ","
-        << FormatDouble(ev.peak_funnel_input) << "," << FormatDouble(ev.max_e1) << "\n";
+        << FormatDouble(ev.peak_funnel_input) << "," << FormatDouble(ev.max_e1) << ","
+        << FormatDouble(ev.mean_end_time) << "\n";
     evaluation_csv_ += row.str();
+    episodes_csv_ += ev.episode_rows;
     if (with_trajectories) WriteFileAtomically(out_dir_ + "/" + psi1_file, psi1);
     std::ostringstream line;
     line << "evaluation after " << ev.iteration << " iterations: " << ev.episodes << " episodes, mean return "

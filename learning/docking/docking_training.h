@@ -27,6 +27,10 @@ struct DockingEvaluation {
   double interventions = 0.0;   ///< funnel interventions (alpha onsets), summed over the episodes
   double peak_funnel_input = 0.0;  ///< max over episodes of max_t |alpha u_funnel|
   double max_e1 = 0.0;          ///< max over episodes of max_t phi |e|
+  double mean_end_time = 0.0;   ///< mean episode length [s]: the survival time without the funnel
+  /// Per episode: end time [s], violated (0/1), exit component (1-9, 0 for none or a
+  /// continuous-test exit), as rows "iteration,episode,end_time,violated,exit_component".
+  std::string episode_rows;
 };
 
 /// A training run writing into `out_dir`:
@@ -34,6 +38,7 @@ struct DockingEvaluation {
 ///   scenario.yaml      the scenario it trains on
 ///   progress.csv       one row per iteration (training episodes' means, PPO statistics, timing)
 ///   evaluation.csv     one row per evaluation (before training, every evaluate_every, at the end)
+///   evaluation_episodes.csv  one row per evaluation episode: end time, violated, exit component
 ///   psi1_before.csv, psi1_after.csv   t, psi1_ref, funnel radius, psi1 of every evaluation episode
 ///                      (a second run of the same seeds with the 0.1 s log)
 ///   checkpoints/iteration_NNNNNN.ckpt every checkpoint_every iterations and at the end;
@@ -66,6 +71,8 @@ class DockingTrainingRun {
   static const char* ProgressHeader();
   /// The evaluation.csv header.
   static const char* EvaluationHeader();
+  /// The evaluation_episodes.csv header.
+  static const char* EvaluationEpisodesHeader();
 
  private:
   void WriteCheckpoint(const std::string& path) const;
@@ -81,6 +88,7 @@ class DockingTrainingRun {
   std::unique_ptr<PpoTrainer> trainer_;
   std::string progress_csv_;
   std::string evaluation_csv_;
+  std::string episodes_csv_;
   std::vector<DockingEvaluation> evaluations_;
 };
 

@@ -21,7 +21,7 @@ struct DockingTrainingConfig {
   /// How a funnel-off episode detects an exit (the seed's sampled component test by default).
   FunnelExitTest exit_test = FunnelExitTest::kSampledComponents;
   PpoTrainerConfig ppo;
-  int iterations = 100;             ///< PPO iterations of the run
+  int iterations = 500;             ///< PPO iterations of the run (the seed's figures run to ~500)
   int num_environments = 67;        ///< environments stepped together (one rollout each per iteration)
   int steps_per_environment = 60;   ///< steps of each per iteration
   int evaluate_every = 10;          ///< iterations between evaluations (0: only before and after)

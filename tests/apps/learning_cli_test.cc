@@ -118,13 +118,50 @@ TEST_CASE("experiment: both runs and a report with the seed's figures") {
   REQUIRE(r.exit_code == 0);
   const std::string report = Read(dir / "exp/report.md");
   for (const char* figure : {"fig2b_return.png", "fig3a_violations.png", "fig3b_interventions.png",
-                             "fig4a_psi1_before.png", "fig4b_psi1_after.png", "peak_funnel_input.png"}) {
+                             "fig4a_psi1_before.png", "fig4b_psi1_after.png", "survival.png",
+                             "funnel_off_exit_times.png"}) {
     CHECK(fs::file_size(dir / "exp" / figure) > 1000);
     CHECK(report.find(figure) != std::string::npos);
   }
-  CHECK(report.find("zero violations with the funnel") != std::string::npos);
-  CHECK(report.find("**holds**") != std::string::npos);  // at least the funnel's guarantee
+  CHECK(report.find("with the funnel, no episode leaves it") != std::string::npos);
+  CHECK(report.find("Funnel-exit test without the funnel: **sampled**") != std::string::npos);
+  // Two iterations of the seed's ~500 decide nothing but a violation with the funnel.
+  CHECK(report.find("**inconclusive**") != std::string::npos);
+  CHECK(report.find("2 of the seed's ~500 iterations") != std::string::npos);
+  CHECK(report.find("**holds**") == std::string::npos);
   CHECK(fs::exists(dir / "exp/funnel_off/progress.csv"));
+  CHECK(fs::exists(dir / "exp/funnel_off/evaluation_episodes.csv"));
+  CHECK(fs::exists(dir / "exp/series_evaluation.csv"));
+
+  // The same folder with other settings is refused before anything runs.
+  const Run other = RunCli("experiment --config " + (dir / "tiny.yaml").string() + " --seeds 2 --out " +
+                           (dir / "exp").string());
+  CHECK(other.exit_code != 0);
+  CHECK(other.output.find("other settings") != std::string::npos);
+  CHECK(!fs::exists(dir / "exp/seed_7"));
+  // A folder that is not an experiment's is refused too.
+  const Run not_ours = RunCli("experiment --config " + (dir / "tiny.yaml").string() + " --out " +
+                              (dir / "exp/funnel_on").string());
+  CHECK(not_ours.exit_code != 0);
+  CHECK(not_ours.output.find("not an experiment folder") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("experiment --seeds 2: a folder per seed, figures with a band, a table per seed") {
+  const fs::path dir = Scratch();
+  Write(dir / "tiny.yaml", std::string(kTinyConfig) + "violation_test: continuous\n");
+  const Run r = RunCli("experiment --config " + (dir / "tiny.yaml").string() + " --iterations 1 --seeds 2 --out " +
+                       (dir / "exp").string());
+  REQUIRE(r.exit_code == 0);
+  CHECK(fs::exists(dir / "exp/seed_7/funnel_on/progress.csv"));
+  CHECK(fs::exists(dir / "exp/seed_8/funnel_off/progress.csv"));
+  const std::string report = Read(dir / "exp/report.md");
+  CHECK(report.find("2 training seed(s) per arm (7, 8)") != std::string::npos);
+  CHECK(report.find("Funnel-exit test without the funnel: **continuous**") != std::string::npos);
+  CHECK(report.find("| 8 | ") != std::string::npos);  // the per-seed table
+  // The band CSV: mean, min and max over the seeds.
+  const std::string series = Read(dir / "exp/series_return.csv");
+  CHECK(series.rfind("iteration,on_return_mean,on_return_min,on_return_max,off_return_mean", 0) == 0);
   fs::remove_all(dir);
 }
 

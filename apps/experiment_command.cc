@@ -1,0 +1,404 @@
+// `safedock experiment`: the seed's protocol, PPO trained with and without the funnel
+// controller from the same seeds, judged by rl::CheckSeedClaims on the whole series.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gnuplot.h"
+#include "learning_commands.h"
+#include "safedock/common/atomic_file.h"
+#include "safedock/common/csv.h"
+#include "safedock/learning/docking/docking_training.h"
+#include "safedock/learning/docking/seed_claims.h"
+
+namespace safedock::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using detail::Fixed;
+using detail::Print;
+using rl::DockingTrainingConfig;
+
+// One run's tables (progress.csv, evaluation.csv, evaluation_episodes.csv).
+struct ArmData {
+  std::string dir;
+  NumericCsv progress, evaluation, episodes;
+};
+
+struct SeedRun {
+  std::uint64_t seed = 0;
+  ArmData on, off;
+};
+
+const std::vector<double>& Column(const NumericCsv& t, const std::string& name, const std::string& path,
+                                  std::vector<double>* storage) {
+  const auto it = std::find(t.header.begin(), t.header.end(), name);
+  if (it == t.header.end()) throw std::runtime_error(path + ": no column '" + name + "'");
+  const auto c = static_cast<std::size_t>(it - t.header.begin());
+  storage->clear();
+  for (const auto& row : t.rows) storage->push_back(row[c]);
+  return *storage;
+}
+
+std::vector<double> Col(const NumericCsv& t, const std::string& name, const std::string& path) {
+  std::vector<double> v;
+  Column(t, name, path, &v);
+  return v;
+}
+
+ArmData ReadArm(const std::string& dir) {
+  ArmData a;
+  a.dir = dir;
+  a.progress = ReadNumericCsv(dir + "/progress.csv");
+  a.evaluation = ReadNumericCsv(dir + "/evaluation.csv");
+  a.episodes = ReadNumericCsv(dir + "/evaluation_episodes.csv");
+  return a;
+}
+
+rl::ArmSeries ToSeries(const ArmData& a) {
+  rl::ArmSeries s;
+  const std::string p = a.dir + "/progress.csv", e = a.dir + "/evaluation.csv";
+  s.mean_return = Col(a.progress, "mean_return", p);
+  s.training_violations = Col(a.progress, "violations", p);
+  for (double it : Col(a.evaluation, "iteration", e)) s.evaluation_iteration.push_back(static_cast<int>(it));
+  s.evaluation_violations = Col(a.evaluation, "violations", e);
+  s.evaluation_interventions = Col(a.evaluation, "interventions", e);
+  return s;
+}
+
+// Element-wise mean of equally long series (the shortest length wins).
+std::vector<double> Mean(const std::vector<std::vector<double>>& xs) {
+  std::size_t n = xs.front().size();
+  for (const auto& x : xs) n = std::min(n, x.size());
+  std::vector<double> m(n, 0.0);
+  for (const auto& x : xs) {
+    for (std::size_t i = 0; i < n; ++i) m[i] += x[i] / static_cast<double>(xs.size());
+  }
+  return m;
+}
+
+// The mean over the seeds of each arm's series (one seed: that seed's series).
+rl::ExperimentSeries MeanSeries(const std::vector<rl::ExperimentSeries>& per_seed) {
+  rl::ExperimentSeries m = per_seed.front();
+  const auto mean_of = [&](auto arm, auto field) {
+    std::vector<std::vector<double>> xs;
+    for (const auto& s : per_seed) xs.push_back(s.*arm.*field);
+    return Mean(xs);
+  };
+  using A = rl::ArmSeries;
+  using E = rl::ExperimentSeries;
+  for (auto arm : {&E::funnel_on, &E::funnel_off}) {
+    A& out = m.*arm;
+    out.mean_return = mean_of(arm, &A::mean_return);
+    out.training_violations = mean_of(arm, &A::training_violations);
+    out.evaluation_violations = mean_of(arm, &A::evaluation_violations);
+    out.evaluation_interventions = mean_of(arm, &A::evaluation_interventions);
+    out.evaluation_iteration.resize(out.evaluation_violations.size());
+  }
+  return m;
+}
+
+// x, then mean, min and max over the seeds of each series: one CSV for a band figure.
+std::string BandCsv(const std::string& x_name, const std::vector<double>& x,
+                    const std::vector<std::pair<std::string, std::vector<std::vector<double>>>>& series) {
+  std::ostringstream o;
+  o << x_name;
+  for (const auto& [name, _] : series) o << "," << name << "_mean," << name << "_min," << name << "_max";
+  o << "\n";
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    o << FormatDouble(x[i]);
+    for (const auto& [_, runs] : series) {
+      double sum = 0.0, lo = INFINITY, hi = -INFINITY;
+      for (const auto& r : runs) {
+        const double v = i < r.size() ? r[i] : NAN;
+        sum += v;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      o << "," << FormatDouble(sum / static_cast<double>(runs.size())) << "," << FormatDouble(lo) << ","
+        << FormatDouble(hi);
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+// A gnuplot figure of the mean (line) and min-max band of each named series in
+// `csv` (written by BandCsv; series k occupies columns 2 + 3k .. 4 + 3k).
+void BandFigure(const std::string& png, const std::string& csv, const std::vector<std::string>& titles,
+                const std::string& title, const std::string& xlabel, const std::string& ylabel, bool band) {
+  static const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c"};
+  std::string plot = "set terminal pngcairo size 1000,550\nset output " + GnuplotQuote(png) +
+                     "\nset datafile separator ','\nset grid\nset key top left\nset xlabel '" + xlabel +
+                     "'\nset ylabel '" + ylabel + "'\nset title '" + title + "'\nplot ";
+  for (std::size_t k = 0; k < titles.size(); ++k) {
+    const std::string mean = std::to_string(2 + 3 * k), lo = std::to_string(3 + 3 * k), hi = std::to_string(4 + 3 * k);
+    const std::string color = kColors[k % 3];
+    if (k > 0) plot += ", ";
+    if (band) {
+      plot += GnuplotQuote(csv) + " using 1:" + lo + ":" + hi + " with filledcurves fc rgb '" + color +
+              "' fs transparent solid 0.2 noborder notitle, ";
+    }
+    plot += GnuplotQuote(csv) + " using 1:" + mean + " with linespoints lw 2 pt 7 ps 0.4 lc rgb '" + color +
+            "' title '" + titles[k] + (band ? " (mean, min-max band)" : "") + "'";
+  }
+  RunGnuplot(plot + "\n", title);
+}
+
+// The experiment's settings as text: what must match for two runs to share a folder.
+std::string SettingsText(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds) {
+  DockingTrainingConfig c = on;
+  c.ppo.seed = 0;
+  std::string text = rl::DockingTrainingConfigToYaml(c) + "seeds:";
+  for (std::uint64_t s : seeds) text += " " + std::to_string(s);
+  return text + "\n";
+}
+
+// Refuses to mix runs: DIR must be new, empty, or hold an experiment of exactly these settings.
+void ClaimFolder(const std::string& dir, const std::string& settings) {
+  const std::string file = dir + "/experiment.yaml";
+  if (fs::exists(dir) && !fs::is_directory(dir)) throw std::invalid_argument("--out " + dir + " is not a folder");
+  if (fs::exists(file)) {
+    std::ifstream in(file);
+    std::stringstream old;
+    old << in.rdbuf();
+    if (old.str() != settings) {
+      std::istringstream a(old.str()), b(settings);
+      std::string la, lb;
+      while (std::getline(a, la) && std::getline(b, lb) && la == lb) {
+      }
+      throw std::invalid_argument(dir + " holds an experiment with other settings ('" + la + "' there, '" + lb +
+                                  "' now); runs with different settings never share a folder: choose another --out");
+    }
+  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw std::invalid_argument(dir + " exists and is not an experiment folder (no experiment.yaml): choose another --out");
+  }
+  fs::create_directories(dir);
+  WriteFileAtomically(file, settings);
+}
+
+std::string VerdictRow(const rl::ClaimVerdict& v) {
+  return "| " + v.claim + " | " + v.evidence + " | **" + rl::VerdictName(v.verdict) + "** |\n";
+}
+
+// The funnel-off run's diagnostics: exit times, which component leaves first,
+// survival per evaluation (all seeds pooled). Writes the CSVs and figures; returns
+// the report's section.
+std::string Diagnostics(const std::string& dir, const std::vector<SeedRun>& runs, int horizon) {
+  std::map<int, int> first_exit;                       // component -> episodes
+  std::vector<int> hist_first(static_cast<std::size_t>(horizon) + 1, 0), hist_last(hist_first);
+  int first_it = -1, last_it = -1;
+  for (const SeedRun& r : runs) {
+    const std::string path = r.off.dir + "/evaluation_episodes.csv";
+    const auto it = Col(r.off.episodes, "iteration", path), end = Col(r.off.episodes, "end_time", path);
+    const auto viol = Col(r.off.episodes, "violated", path), comp = Col(r.off.episodes, "exit_component", path);
+    if (it.empty()) continue;
+    first_it = static_cast<int>(it.front());
+    last_it = static_cast<int>(it.back());
+    for (std::size_t k = 0; k < it.size(); ++k) {
+      if (viol[k] > 0.5 && comp[k] > 0.5) ++first_exit[static_cast<int>(comp[k])];
+      const auto bin = static_cast<std::size_t>(std::clamp(std::floor(end[k]), 0.0, double(horizon)));
+      if (static_cast<int>(it[k]) == first_it) ++hist_first[bin];
+      if (static_cast<int>(it[k]) == last_it) ++hist_last[bin];
+    }
+  }
+  std::string hist = "end_time_s,episodes_iteration_" + std::to_string(first_it) + ",episodes_iteration_" +
+                     std::to_string(last_it) + "\n";
+  for (int b = 0; b <= horizon; ++b) {
+    hist += std::to_string(b) + "," + std::to_string(hist_first[b]) + "," + std::to_string(hist_last[b]) + "\n";
+  }
+  WriteFileAtomically(dir + "/funnel_off_exit_times.csv", hist);
+  RunGnuplot("set terminal pngcairo size 1000,550\nset output " + GnuplotQuote(dir + "/funnel_off_exit_times.png") +
+                 "\nset datafile separator ','\nset grid\nset style fill solid 0.6\n"
+                 "set boxwidth 0.45\nset xrange [-1:" + std::to_string(horizon + 1) + "]\nset yrange [0:*]\nset xlabel 'episode end [s] (60 = survived)'\nset ylabel 'evaluation episodes'\n"
+                 "set title 'Without the funnel: when the evaluation episodes end'\nplot " +
+                 GnuplotQuote(dir + "/funnel_off_exit_times.csv") + " using ($1-0.22):2 with boxes title 'iteration " +
+                 std::to_string(first_it) + "', '' using ($1+0.22):3 with boxes title 'iteration " +
+                 std::to_string(last_it) + "'\n",
+             "exit-time histogram");
+  std::ostringstream md;
+  md << "## Diagnostics of the run without the funnel\n\n"
+     << "When the evaluation episodes end, before and after training (60 s = the horizon; data: "
+        "`funnel_off_exit_times.csv`):\n\n![exit times](funnel_off_exit_times.png)\n\n"
+     << "Mean survival time per evaluation: `survival.png` (data: `series_evaluation.csv`, "
+        "column off_survival).\n\n![survival](survival.png)\n\n"
+     << "Which component of e = y - y_ref leaves its bound first (all evaluation episodes that left the funnel):\n\n"
+     << "| component | episodes |\n|---|---|\n";
+  static const char* kNames[] = {"x_S", "y_S", "psi_S", "theta1", "theta2", "x_T", "y_T", "psi_T", "psi1"};
+  for (const auto& [c, count] : first_exit) {
+    md << "| " << c << (c >= 1 && c <= 9 ? std::string(" (") + kNames[c - 1] + ")" : "") << " | " << count << " |\n";
+  }
+  if (first_exit.empty()) md << "| (none recorded: the continuous test names no component) | |\n";
+  return md.str();
+}
+
+}  // namespace
+
+namespace {
+
+std::vector<SeedRun> TrainAll(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
+                              const std::string& dir, int threads) {
+  std::vector<SeedRun> runs;
+  for (std::uint64_t seed : seeds) {
+    const std::string base = seeds.size() == 1 ? dir : dir + "/seed_" + std::to_string(seed);
+    DockingTrainingConfig a = on, b = on;
+    a.ppo.seed = b.ppo.seed = seed;
+    a.scenario.funnel_enabled = true;
+    b.scenario.funnel_enabled = false;
+    const std::string tag = seeds.size() == 1 ? "" : " seed " + std::to_string(seed);
+    detail::TrainOne(a, base + "/funnel_on", "", threads, "[funnel on" + tag + "]  ");
+    detail::TrainOne(b, base + "/funnel_off", "", threads, "[funnel off" + tag + "] ");
+    runs.push_back({seed, ReadArm(base + "/funnel_on"), ReadArm(base + "/funnel_off")});
+  }
+  return runs;
+}
+
+// The series CSVs and figures of the report (seeds pooled as mean and min-max band).
+void WriteSeriesFigures(const std::string& dir, const std::vector<SeedRun>& runs, int episodes) {
+  std::vector<std::vector<double>> ret_on, ret_off, viol_on, viol_off, int_on, surv_off;
+  for (const SeedRun& r : runs) {
+    ret_on.push_back(Col(r.on.progress, "mean_return", r.on.dir));
+    ret_off.push_back(Col(r.off.progress, "mean_return", r.off.dir));
+    viol_on.push_back(Col(r.on.evaluation, "violations", r.on.dir));
+    viol_off.push_back(Col(r.off.evaluation, "violations", r.off.dir));
+    int_on.push_back(Col(r.on.evaluation, "interventions", r.on.dir));
+    surv_off.push_back(Col(r.off.evaluation, "mean_end_time", r.off.dir));
+  }
+  const bool band = runs.size() > 1;
+  WriteFileAtomically(dir + "/series_return.csv",
+                      BandCsv("iteration", Col(runs.front().on.progress, "iteration", runs.front().on.dir),
+                              {{"on_return", ret_on}, {"off_return", ret_off}}));
+  WriteFileAtomically(dir + "/series_evaluation.csv",
+                      BandCsv("iteration", Col(runs.front().on.evaluation, "iteration", runs.front().on.dir),
+                              {{"off_violations", viol_off},
+                               {"on_violations", viol_on},
+                               {"on_interventions", int_on},
+                               {"off_survival", surv_off}}));
+  const std::string ev = dir + "/series_evaluation.csv";
+  BandFigure(dir + "/fig2b_return.png", dir + "/series_return.csv", {"with funnel", "without funnel"},
+             "Return per iteration (training episodes)", "iteration", "mean episode return", band);
+  BandFigure(dir + "/fig3a_violations.png", ev, {"without funnel", "with funnel"},
+             "Funnel violations in " + std::to_string(episodes) + " evaluation episodes", "iteration",
+             "episodes leaving the funnel", band);
+  // Interventions and survival: columns 8-10 and 11-13 of the evaluation CSV.
+  const std::string part = dir + "/series_interventions.csv";
+  WriteFileAtomically(part, BandCsv("iteration", Col(runs.front().on.evaluation, "iteration", runs.front().on.dir),
+                                    {{"on_interventions", int_on}}));
+  BandFigure(dir + "/fig3b_interventions.png", part, {"with funnel"}, "Funnel controller interventions", "iteration",
+             "interventions in " + std::to_string(episodes) + " episodes", band);
+  const std::string surv = dir + "/series_survival.csv";
+  WriteFileAtomically(surv, BandCsv("iteration", Col(runs.front().off.evaluation, "iteration", runs.front().off.dir),
+                                    {{"off_survival", surv_off}}));
+  BandFigure(dir + "/survival.png", surv, {"without funnel"}, "Mean survival time of the evaluation episodes",
+             "iteration", "mean episode length [s]", band);
+}
+
+// Figs. 4a/4b of the first seed's funnel-on run: psi1 of every evaluation episode in its funnel.
+void WritePsi1Figures(const std::string& dir, const SeedRun& run) {
+  for (const char* which : {"before", "after"}) {
+    const std::string csv = run.on.dir + "/psi1_" + which + ".csv";
+    std::ifstream in(csv);
+    std::string header_line;
+    if (!std::getline(in, header_line)) throw std::runtime_error(csv + ": cannot read its header");
+    const auto columns = static_cast<std::size_t>(std::count(header_line.begin(), header_line.end(), ',')) + 1;
+    std::string plot = "set terminal pngcairo size 1000,550\nset output " +
+                       GnuplotQuote(dir + "/fig4" + (std::string(which) == "before" ? "a" : "b") + "_psi1_" + which +
+                                    ".png") +
+                       "\nset datafile separator ','\nset grid\nset key top right\nset xlabel 't [s]'\nset ylabel "
+                       "'psi1 [rad]'\nset title 'psi1 of " +
+                       std::to_string(columns - 3) + " episodes " + which + " training, with the funnel bounds'\nplot " +
+                       GnuplotQuote(csv) + " using 1:($2-$3):($2+$3) with filledcurves fc rgb '#dde8f5' title 'funnel'";
+    for (std::size_t c = 3; c < columns; ++c) {
+      plot += ", '' using 1:" + std::to_string(c + 1) + " with lines lw 1 lc rgb '#c0392b' notitle";
+    }
+    plot += ", '' using 1:2 with lines lw 2 dt 2 lc rgb '#333333' title 'reference'\n";
+    RunGnuplot(plot, std::string("Fig. 4 (") + which + ")");
+  }
+}
+
+std::string ReportHeader(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds, double minutes,
+                         int threads) {
+  std::ostringstream md;
+  md << "# safedock experiment: PPO with and without the funnel controller\n\n"
+     << "Both arms: the same configuration, " << seeds.size() << " training seed(s) per arm (";
+  for (std::size_t i = 0; i < seeds.size(); ++i) md << (i ? ", " : "") << seeds[i];
+  md << "), " << on.iterations << " iterations of " << on.num_environments * on.steps_per_environment
+     << " steps, observation "
+     << (on.observation == DockingObservation::kFull ? "full (state, e, e_dot, t/T)" : "seed (state)")
+     << ", evaluations of " << on.evaluation_episodes << " stochastic episodes every " << on.evaluate_every
+     << " iterations. Funnel-exit test without the funnel: **" << FunnelExitTestName(on.exit_test) << "** ("
+     << (on.exit_test == FunnelExitTest::kSampledComponents
+             ? "the seed's: some component |e_i| > 1/phi at a sampling instant"
+             : "the stricter variant: |e| = 1/phi at any instant")
+     << "). Wall time " << Fixed(minutes, 1) << " min with " << threads << " thread(s).\n"
+     << "Settings: `experiment.yaml`; per-run data: `" << (seeds.size() == 1 ? "" : "seed_S/")
+     << "funnel_on/`, `funnel_off/` (progress.csv, evaluation.csv, evaluation_episodes.csv, psi1_before.csv, "
+        "psi1_after.csv, checkpoints/).\n\n";
+  return md.str();
+}
+
+}  // namespace
+
+int RunExperiment(const TrainOptions& options) {
+  detail::CheckThreads(options.threads);
+  if (!options.resume.empty()) throw std::invalid_argument("experiment does not resume; use train --resume per run");
+  if (options.seeds < 1 || options.seeds > 100) {
+    throw std::invalid_argument("--seeds must be in [1, 100], got " + std::to_string(options.seeds));
+  }
+  const DockingTrainingConfig on = detail::ConfigFrom(options);
+  std::vector<std::uint64_t> seeds;
+  for (int k = 0; k < options.seeds; ++k) seeds.push_back(on.ppo.seed + static_cast<std::uint64_t>(k));
+  const std::string dir = options.out_dir;
+  ClaimFolder(dir, SettingsText(on, seeds));
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, options.threads);
+  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
+
+  std::vector<rl::ExperimentSeries> per_seed;
+  for (const SeedRun& r : runs) {
+    rl::ExperimentSeries s;
+    s.funnel_on = ToSeries(r.on);
+    s.funnel_off = ToSeries(r.off);
+    s.evaluation_episodes = on.evaluation_episodes;
+    per_seed.push_back(std::move(s));
+  }
+  const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
+  WriteSeriesFigures(dir, runs, on.evaluation_episodes);
+  WritePsi1Figures(dir, runs.front());
+
+  std::ostringstream md;
+  md << ReportHeader(on, seeds, minutes, options.threads) << "## The seed's claims\n\n"
+     << (runs.size() > 1 ? "Judged on the mean over the seeds of each series (rl::CheckSeedClaims).\n\n" : "")
+     << "| claim | numbers | verdict |\n|---|---|---|\n";
+  for (const auto& v : verdicts) md << VerdictRow(v);
+  if (runs.size() > 1) {
+    md << "\nPer seed:\n\n| seed | with funnel | return above | violations fall to zero | interventions fall |\n"
+          "|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const auto v = rl::CheckSeedClaims(per_seed[k]);
+      md << "| " << runs[k].seed;
+      for (const auto& c : v) md << " | " << rl::VerdictName(c.verdict) << ": " << c.evidence;
+      md << " |\n";
+    }
+  }
+  md << "\n## Figures\n\nReturn per iteration (seed's Fig. 2b; `series_return.csv`):\n\n![return](fig2b_return.png)\n\n"
+     << "Violations in " << on.evaluation_episodes
+     << " evaluation episodes (seed's Fig. 3a; `series_evaluation.csv`):\n\n![violations](fig3a_violations.png)\n\n"
+     << "Funnel interventions (seed's Fig. 3b; `series_interventions.csv`):\n\n![interventions](fig3b_interventions.png)"
+     << "\n\npsi1 of the evaluation episodes with the funnel bounds, before and after training (seed's Figs. 4a, 4b; "
+        "first seed, `funnel_on/psi1_*.csv`):\n\n![before](fig4a_psi1_before.png)\n\n![after](fig4b_psi1_after.png)\n\n"
+     << Diagnostics(dir, runs, static_cast<int>(std::lround(on.scenario.horizon)));
+  WriteFileAtomically(dir + "/report.md", md.str());
+  Print("report: " + dir + "/report.md");
+  for (const auto& v : verdicts) Print("  " + v.claim + ": " + rl::VerdictName(v.verdict) + " (" + v.evidence + ")");
+  return 0;
+}
+
+}  // namespace safedock::apps
