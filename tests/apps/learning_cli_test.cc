@@ -65,6 +65,12 @@ TEST_CASE("train: a resumed run is identical to an uninterrupted one") {
   };
   CHECK(strip_timing(Read(dir / "resumed/progress.csv")) == strip_timing(Read(dir / "straight/progress.csv")));
   CHECK(Read(dir / "resumed/evaluation.csv") == Read(dir / "straight/evaluation.csv"));
+  CHECK(Read(dir / "resumed/evaluation_episodes.csv") == Read(dir / "straight/evaluation_episodes.csv"));
+  // One thread (collection and update) gives the same run as two, bit for bit.
+  const Run one = RunCli("train " + config + " --threads 1 --out " + (dir / "one").string());
+  REQUIRE(one.exit_code == 0);
+  CHECK(strip_timing(Read(dir / "one/progress.csv")) == strip_timing(Read(dir / "straight/progress.csv")));
+  CHECK(Read(dir / "one/evaluation_episodes.csv") == Read(dir / "straight/evaluation_episodes.csv"));
   CHECK(fs::exists(dir / "straight/psi1_before.csv"));
   CHECK(fs::exists(dir / "straight/checkpoints/latest.ckpt"));
 
