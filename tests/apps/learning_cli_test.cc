@@ -94,6 +94,13 @@ TEST_CASE("train: a resumed run is identical to an uninterrupted one") {
                            " --resume " + (dir / "straight/checkpoints/latest.ckpt").string());
   CHECK(other.exit_code == 1);
   CHECK(other.output.find("learning_rate") != std::string::npos);
+  // So is another funnel-exit test: its results are not comparable.
+  Write(dir / "continuous.yaml", std::string(kTinyConfig) + "violation_test: continuous\n");
+  const Run exit_test = RunCli("train --config " + (dir / "continuous.yaml").string() + " --out " +
+                               (dir / "x").string() + " --resume " +
+                               (dir / "straight/checkpoints/latest.ckpt").string());
+  CHECK(exit_test.exit_code == 1);
+  CHECK(exit_test.output.find("'violation_test: sampled") != std::string::npos);
 
   // evaluate: the checkpoint's policy, trajectories and a summary.
   const Run eval = RunCli("evaluate --policy " + (dir / "straight/checkpoints/latest.ckpt").string() +
