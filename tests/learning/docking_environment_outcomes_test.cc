@@ -83,7 +83,10 @@ TEST_CASE("DockingEnvironment episodes keep today's outcomes") {
     DockingScenario scenario;
     scenario.funnel_enabled = funnel;
     scenario.log_period = 0.0;
-    DockingEnvironment env(DockingTask::Make(scenario, DockingObservation::kFull));
+    // Recorded when the only exit test was the continuous one (the monitor's witness
+    // stops the run where |e| reaches the radius); the sampled test ends episodes at
+    // the step instants and does not depend on locating the exit.
+    DockingEnvironment env(DockingTask::Make(scenario, DockingObservation::kFull, FunnelExitTest::kContinuousNorm));
     for (const Outcome& expected : funnel ? kFunnelOn : kFunnelOff) CheckEpisode(&env, expected, funnel);
   }
 }
