@@ -5,8 +5,8 @@
 // Simulator evaluates the guards and publishes at (t1, x1) its context is already
 // there and every output is cached.
 //
-// - Step size: Hairer and Wanner's DOPRI5 controller (error per unit step in the
-//   RMS norm of atol + rtol max(|x0|, |x1|), PI control with beta = 0.04).
+// - Step size: Hairer and Wanner's DOPRI5 controller (the local error in the RMS
+//   norm weighted by atol + rtol max(|x0|, |x1|), PI control with beta = 0.04).
 // - Witnesses: the guards are sampled at the stages c = 3/10 and 4/5 and at the end
 //   of every step, all at states the step evaluates anyway (a sign change at a
 //   stage is confirmed on the dense output), so no excursion of a guard that lasts
@@ -196,7 +196,8 @@ class Dopri5Solver final : public OdeSolver {
         if (h_ < settings_.min_step) Fail("a block could not be evaluated down to min_step", &e);
         continue;
       }
-      // Hairer's PI controller: fac = err^0.17 / facold^0.04, new h = h / fac.
+      // Hairer's PI controller: fac = err^0.17 / facold^0.04 / 0.9, new h = h / fac,
+      // growing at most 5x and shrinking at most 10x per step.
       const double fac11 = std::pow(std::max(err, 1e-16), 0.17);
       if (err > 1.0) {
         ++counters_.rejected_steps;

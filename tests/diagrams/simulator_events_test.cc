@@ -278,3 +278,28 @@ TEST_CASE("DOPRI5 sees a witness excursion shorter than its step but longer than
 
 }  // namespace
 }  // namespace safedock
+
+namespace safedock {
+namespace {
+
+TEST_CASE("DOPRI5 keeps its step size across events that leave the continuous state alone") {
+  // x' = 1 with a discrete update every 0.1 s: after the first steps, each interval
+  // between two events is one step, and each restart costs one evaluation (f at the
+  // restart) instead of a fresh start and a ramp-up.
+  EventClock clock(0.1, 0.05);
+  SimulatorConfig config;
+  config.integrator = IntegratorScheme::kDopri5;
+  Simulator sim(clock, nullptr, config);
+  sim.AdvanceTo(0.55);
+  const SimulatorStatistics before = sim.get_statistics();
+  sim.AdvanceTo(2.05);  // 15 more intervals of 0.1 s
+  const SimulatorStatistics s = sim.get_statistics();
+  CHECK(s.discrete_updates - before.discrete_updates == 15);
+  CHECK(s.integrator_restarts - before.integrator_restarts == 15);
+  CHECK(s.steps - before.steps == 15);
+  CHECK(s.derivative_evaluations - before.derivative_evaluations == 15 * 6 + 15);
+  CHECK(sim.get_context().get_continuous_state_vector()[0] == Approx(2.05).margin(1e-12));
+}
+
+}  // namespace
+}  // namespace safedock
