@@ -32,6 +32,9 @@ Diagram::Diagram(std::string name, const std::vector<std::pair<std::string, int>
       }
     }
   }
+  for (int k : evaluation_order_) {
+    if (subsystems_[k]->num_continuous_states() > 0) with_continuous_state_.push_back(k);
+  }
 }
 
 Diagram::~Diagram() = default;
@@ -123,11 +126,10 @@ void Diagram::DoSetDefaultContext(Context* context) const {
 
 void Diagram::DoCalcTimeDerivatives(const Context& context, Eigen::Ref<Eigen::VectorXd> derivatives) const {
   const int base = continuous_start(context);
-  for (int k : evaluation_order_) {
+  for (int k : with_continuous_state_) {
     const Context& sub = context.get_subcontext(k);
-    const int n = sub.num_continuous_states();
-    if (n == 0) continue;
-    subsystems_[k]->CalcTimeDerivatives(sub, derivatives.segment(continuous_start(sub) - base, n));
+    subsystems_[k]->CalcTimeDerivatives(sub, derivatives.segment(continuous_start(sub) - base,
+                                                                 sub.num_continuous_states()));
   }
 }
 

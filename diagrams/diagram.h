@@ -78,6 +78,7 @@ class Diagram final : public System {
   std::vector<OutputSource> output_sources_;             // [diagram output]
   std::vector<std::vector<bool>> feedthrough_;           // [diagram output][diagram input]
   std::vector<int> evaluation_order_;
+  std::vector<int> with_continuous_state_;  // subsystems with continuous state, in evaluation order
   std::unordered_map<const System*, std::vector<int>> paths_;
 };
 
