@@ -1,7 +1,8 @@
 # safedock training config (safedock train --config FILE)
 # scenario: FILE      (default: the seed's scenario, `safedock config`)
 observation: full   # full: state, e, e_dot, t/T (37); seed: state (18)
-iterations: 100
+violation_test: sampled   # funnel off: sampled (the seed's: |e_i| > 1/phi at the samples) or continuous (|e| = 1/phi, any time)
+iterations: 500
 num_environments: 67
 steps_per_environment: 60
 evaluate_every: 10
