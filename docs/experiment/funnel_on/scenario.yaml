@@ -18,7 +18,7 @@ horizon: 60.0  # episode length T [s], > 0
 reference: paper  # y_ref: paper (the seed's) or a planned reference file
 initial_state: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # q = (x, y, z [m], phi, theta, psi, theta1, psi1, theta2 [rad]), then qdot [m/s, rad/s]
 integrator:  # integration method and tolerances
-  scheme: cvode-bdf  # cvode-bdf | cvode-adams | arkode-erk | rk4
+  scheme: dopri5  # cvode-bdf | cvode-adams | arkode-erk | rk4 | dopri5
   rtol: 1.0e-06  # relative tolerance (adaptive schemes), > 0
   atol: 1.0e-08  # absolute tolerance (adaptive schemes), > 0
   max_step: 0.05  # largest step [s] (adaptive schemes); 0 = no limit
