@@ -37,19 +37,13 @@ struct SeedRun {
   ArmData on, off;
 };
 
-const std::vector<double>& Column(const NumericCsv& t, const std::string& name, const std::string& path,
-                                  std::vector<double>* storage) {
+// Column `name` of a table read from `path` (named in the error if it is missing).
+std::vector<double> Col(const NumericCsv& t, const std::string& name, const std::string& path) {
   const auto it = std::find(t.header.begin(), t.header.end(), name);
   if (it == t.header.end()) throw std::runtime_error(path + ": no column '" + name + "'");
   const auto c = static_cast<std::size_t>(it - t.header.begin());
-  storage->clear();
-  for (const auto& row : t.rows) storage->push_back(row[c]);
-  return *storage;
-}
-
-std::vector<double> Col(const NumericCsv& t, const std::string& name, const std::string& path) {
   std::vector<double> v;
-  Column(t, name, path, &v);
+  for (const auto& row : t.rows) v.push_back(row[c]);
   return v;
 }
 

@@ -48,10 +48,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND SAFEDOCK_HAS_MARCH_V3)
   safedock_kernel_object(x86_64_v3 x86-64-v3 DenseKernelsX86_64V3 -march=x86-64-v3 -mtune=generic)
   target_compile_definitions(safedock_learning PRIVATE SAFEDOCK_HAVE_KERNELS_X86_64_V3)
   if(SAFEDOCK_HAS_MARCH_V4)
-    # GCC 12 raises false -Wmaybe-uninitialized warnings inside Eigen's AVX-512
-    # packet code (GCC bug 105593).
+    # GCC 12 raises false -W(maybe-)uninitialized warnings inside its own AVX-512
+    # intrinsics as Eigen uses them (GCC bug 105593; the sanitizer build shows the
+    # plain form).
     safedock_kernel_object(x86_64_v4 x86-64-v4 DenseKernelsX86_64V4 -march=x86-64-v4 -mtune=generic
-                           -Wno-maybe-uninitialized -Wno-array-bounds)
+                           -Wno-maybe-uninitialized -Wno-uninitialized -Wno-array-bounds)
     target_compile_definitions(safedock_learning PRIVATE SAFEDOCK_HAVE_KERNELS_X86_64_V4)
   endif()
 endif()
