@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "safedock/learning/env/vector_environment.h"
-#include "safedock/learning/envs/docking_environment.h"
-#include "safedock/learning/envs/pendulum_environment.h"
+#include "safedock/learning/environments/vector_environment.h"
+#include "safedock/learning/docking/docking_environment.h"
+#include "safedock/learning/pendulum/pendulum_environment.h"
 #include "safedock/learning/nn/dense_kernels.h"
 #include "safedock/learning/rl/actor_critic.h"
 #include "safedock/learning/rl/gae.h"

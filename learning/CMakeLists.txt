@@ -1,7 +1,7 @@
 # The learning layer. learning/nn/ uses only Eigen and the standard library;
-# learning/rl/ adds common/ and the learning/env interfaces; learning/env/ runs
-# environments over diagrams, learning/envs/ holds the concrete tasks (Pendulum-v1,
-# docking) and learning/docking/ the docking training runs.
+# learning/rl/ adds common/ and the interfaces of learning/environments/, which runs
+# environments over diagrams; learning/pendulum/ (the Pendulum-v1 validation) and
+# learning/docking/ (the seed's task, its training runs) are the applications.
 safedock_object_library(safedock_learning
   nn/dense_kernels.cc
   nn/dense.cc
@@ -17,10 +17,11 @@ safedock_object_library(safedock_learning
   rl/actor_critic.cc
   rl/rollout_collector.cc
   rl/ppo_trainer.cc
-  env/diagram_environment.cc
-  env/vector_environment.cc
-  envs/pendulum_environment.cc
-  envs/docking_environment.cc
+  environments/diagram_environment.cc
+  environments/vector_environment.cc
+  pendulum/pendulum_environment.cc
+  pendulum/pendulum_training.cc
+  docking/docking_environment.cc
   docking/docking_training_config.cc
   docking/docking_training.cc
   docking/seed_claims.cc)

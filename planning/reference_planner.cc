@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "safedock/common/csv.h"
-#include "safedock/diagrams/docking/reference_file.h"
+#include "safedock/common/trajectories/reference_file.h"
 
 namespace safedock {
 

@@ -9,7 +9,7 @@
 
 #include "safedock/planning/arm_path_planner.h"
 #include "safedock/planning/collision_world.h"
-#include "safedock/systems/control/quintic_spline.h"
+#include "safedock/common/trajectories/quintic_spline.h"
 
 namespace safedock {
 

@@ -9,7 +9,7 @@
 
 #include "safedock/planning/collision_world.h"
 #include "safedock/systems/control/funnel_function.h"
-#include "safedock/systems/control/quintic_spline.h"
+#include "safedock/common/trajectories/quintic_spline.h"
 #include "safedock/systems/satellite/satellite_parameters.h"
 
 namespace safedock {

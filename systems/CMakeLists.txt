@@ -19,3 +19,4 @@ safedock_object_library(safedock_systems
 add_subdirectory(satellite)
 add_subdirectory(control)
 add_subdirectory(pendulum)
+add_subdirectory(docking)

@@ -10,6 +10,10 @@ function(safedock_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:")
 endfunction()
 
+# Every include goes down the layers of docs/architecture.md.
+add_test(NAME check_layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME check_layers_selftest
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_layers_selftest.sh ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
 add_subdirectory(common)
 add_subdirectory(systems)
 add_subdirectory(diagrams)

@@ -1,6 +1,5 @@
-# Sources of the docking loop (issue 4).
+# The docking application's diagrams: the scenario, the guarded loop, episodes.
 target_sources(safedock_diagrams PRIVATE
   docking_scenario.cc
   docking_diagram.cc
-  docking_episode.cc
-  reference_file.cc)
+  docking_episode.cc)

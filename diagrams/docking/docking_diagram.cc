@@ -4,15 +4,15 @@
 #include <stdexcept>
 
 #include "safedock/diagrams/diagram_builder.h"
-#include "safedock/diagrams/docking/reference_file.h"
+#include "safedock/common/trajectories/reference_file.h"
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/funnel_controller.h"
 #include "safedock/systems/control/funnel_monitor.h"
-#include "safedock/systems/control/paper_reference.h"
+#include "safedock/systems/docking/paper_reference.h"
 #include "safedock/systems/control/safety_filter.h"
 #include "safedock/systems/control/sampled_policy.h"
 #include "safedock/systems/control/trajectory_source.h"
-#include "safedock/systems/control/docking_reward_signals.h"
+#include "safedock/systems/docking/docking_reward_signals.h"
 #include "safedock/systems/control/tracking_error.h"
 #include "safedock/systems/primitives/clock.h"
 #include "safedock/systems/primitives/constant_vector_source.h"

@@ -20,7 +20,7 @@
 
 #include "safedock/systems/control/funnel_controller.h"
 #include "safedock/systems/control/funnel_function.h"
-#include "safedock/systems/control/paper_reference.h"
+#include "safedock/systems/docking/paper_reference.h"
 #include "safedock/systems/control/sampled_policy.h"
 
 namespace safedock {

@@ -10,8 +10,8 @@
 
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
-#include "safedock/learning/env/vector_environment.h"
-#include "safedock/learning/envs/docking_environment.h"
+#include "safedock/learning/environments/vector_environment.h"
+#include "safedock/learning/docking/docking_environment.h"
 #include "safedock/learning/rl/checkpoint.h"
 #include "safedock/learning/rl/derive_seed.h"
 #include "safedock/learning/rl/ppo_trainer.h"

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "safedock/learning/env/vector_environment.h"
+#include "safedock/learning/environments/vector_environment.h"
 #include "safedock/learning/nn/dense.h"
 #include "safedock/learning/nn/diagonal_gaussian.h"
 #include "safedock/learning/rl/actor_critic.h"

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "safedock/learning/env/environment.h"
+#include "safedock/learning/environments/environment.h"
 #include "safedock/learning/rl/gae.h"
 #include "safedock/learning/rl/ppo_loss.h"
 

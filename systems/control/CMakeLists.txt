@@ -1,6 +1,5 @@
-# Sources of the guarded control loop's blocks (issue 4).
+# Generic control blocks: funnel control, activation, safety filters, policies.
 target_sources(safedock_systems PRIVATE
-  paper_reference.cc
   trajectory_source.cc
   funnel_function.cc
   funnel_violation.cc
@@ -12,6 +11,5 @@ target_sources(safedock_systems PRIVATE
   sampled_policy.cc
   dwell_time_activation.cc
   funnel_monitor.cc
-  tracking_error.cc
-  docking_reward_signals.cc
-  quintic_spline.cc)
+  tracking_error.cc)
+

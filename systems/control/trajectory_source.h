@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "safedock/systems/control/trajectory.h"
+#include "safedock/common/trajectories/trajectory.h"
 #include "safedock/systems/framework/leaf_system.h"
 
 namespace safedock {

@@ -15,7 +15,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "safedock/learning/envs/docking_environment.h"
+#include "safedock/learning/docking/docking_environment.h"
 
 namespace safedock::rl {
 namespace {

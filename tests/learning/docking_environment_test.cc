@@ -1,5 +1,5 @@
 // DockingEnvironment: the seed's rewards on hand-checked steps, and the funnel's guarantee under an untrained policy.
-#include "safedock/learning/envs/docking_environment.h"
+#include "safedock/learning/docking/docking_environment.h"
 
 #include <cmath>
 #include <random>
@@ -7,11 +7,11 @@
 
 #include <catch2/catch.hpp>
 
-#include "safedock/learning/env/vector_environment.h"
+#include "safedock/learning/environments/vector_environment.h"
 #include "safedock/learning/rl/actor_critic.h"
 #include "safedock/learning/rl/rollout_collector.h"
 #include "safedock/systems/control/funnel_function.h"
-#include "safedock/systems/control/paper_reference.h"
+#include "safedock/systems/docking/paper_reference.h"
 
 namespace safedock::rl {
 namespace {

@@ -7,8 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include "safedock/diagrams/diagram_builder.h"
-#include "safedock/learning/env/vector_environment.h"
-#include "safedock/learning/envs/pendulum_environment.h"
+#include "safedock/learning/environments/vector_environment.h"
+#include "safedock/learning/pendulum/pendulum_environment.h"
 #include "safedock/learning/nn/dense.h"
 #include "safedock/learning/rl/actor_critic.h"
 #include "safedock/learning/rl/rollout_collector.h"

@@ -7,8 +7,9 @@
 
 #include <catch2/catch.hpp>
 
-#include "safedock/learning/env/vector_environment.h"
-#include "safedock/learning/envs/pendulum_environment.h"
+#include "safedock/learning/environments/vector_environment.h"
+#include "safedock/learning/pendulum/pendulum_environment.h"
+#include "safedock/learning/pendulum/pendulum_training.h"
 #include "safedock/learning/rl/checkpoint.h"
 
 namespace safedock::rl {

@@ -1,6 +1,6 @@
 # Planning (issue 6): scene, FCL distances, OMPL planner, Ipopt smoother, tube
 # certificate, reference files and the closed loop with a planned reference.
-safedock_add_test(planning_spline_test quintic_spline_test.cc reference_file_test.cc)
+safedock_add_test(planning_reference_file_test reference_file_test.cc)
 safedock_add_test(planning_scene_test scene_test.cc)
 safedock_add_test(planning_collision_test collision_world_test.cc)
 safedock_add_test(planning_planner_test arm_path_planner_test.cc)

@@ -7,7 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "safedock/common/csv.h"
-#include "safedock/diagrams/docking/reference_file.h"
+#include "safedock/common/trajectories/reference_file.h"
 
 namespace safedock {
 namespace {

@@ -1,6 +1,6 @@
 // Planned reference files: round trip, the docking scenario's `reference` key, and
 // errors that name the line and key.
-#include "safedock/diagrams/docking/reference_file.h"
+#include "safedock/common/trajectories/reference_file.h"
 
 #include <catch2/catch.hpp>
 

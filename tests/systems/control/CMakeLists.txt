@@ -1,5 +1,4 @@
-# Tests of the control blocks (issue 4).
-safedock_add_test(paper_reference_test paper_reference_test.cc)
+# Tests of the generic control blocks.
 safedock_add_test(trajectory_source_test trajectory_source_test.cc)
 safedock_add_test(funnel_function_test funnel_function_test.cc)
 safedock_add_test(funnel_violation_test funnel_violation_test.cc)
@@ -16,4 +15,3 @@ endif()
 safedock_add_test(dwell_time_activation_test dwell_time_activation_test.cc)
 safedock_add_test(funnel_monitor_test funnel_monitor_test.cc)
 safedock_add_test(tracking_error_test tracking_error_test.cc)
-safedock_add_test(docking_reward_signals_test docking_reward_signals_test.cc)

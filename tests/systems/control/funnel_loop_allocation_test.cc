@@ -11,7 +11,7 @@
 #include "safedock/diagrams/diagram_builder.h"
 #include "safedock/diagrams/simulator.h"
 #include "safedock/systems/control/funnel_controller.h"
-#include "safedock/systems/control/paper_reference.h"
+#include "safedock/systems/docking/paper_reference.h"
 #include "safedock/systems/control/safety_filter.h"
 #include "safedock/systems/control/sampled_policy.h"
 #include "safedock/systems/control/trajectory_source.h"

@@ -6,7 +6,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "safedock/systems/control/paper_reference.h"
+#include "safedock/systems/docking/paper_reference.h"
 
 namespace safedock {
 namespace {

@@ -1,9 +1,11 @@
-#include "safedock/systems/control/paper_reference.h"
+#include "safedock/systems/docking/paper_reference.h"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "safedock/common/trajectories/polynomial_piece.h"
 
 namespace safedock {
 
@@ -11,20 +13,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// A cubic c3 s^3 + c2 s^2 + c1 s + c0 in s = t - t0 with its two derivatives.
-struct Cubic {
-  double t0, c3, c2, c1, c0;
-  void Eval(double t, double* v, double* d, double* dd) const {
-    const double s = t - t0;
-    *v = ((c3 * s + c2) * s + c1) * s + c0;
-    *d = (3.0 * c3 * s + 2.0 * c2) * s + c1;
-    *dd = 6.0 * c3 * s + 2.0 * c2;
-  }
-};
-
-constexpr Cubic kP1{0.0, -kPi / 16000.0, kPi / 800.0, kPi / 40.0, 0.0};
-constexpr Cubic kP2{20.0, -kPi / 4000.0, 3.0 * kPi / 400.0, 0.0, 0.0};
-constexpr Cubic kP3{40.0, kPi / 16000.0, -kPi / 400.0, 0.0, kPi / 2.0};
+// p1, p2, p3 of the header, coefficients in ascending powers of s = t - t0.
+constexpr PolynomialPiece<3> kP1{0.0, {0.0, kPi / 40.0, kPi / 800.0, -kPi / 16000.0}};
+constexpr PolynomialPiece<3> kP2{20.0, {0.0, 0.0, 3.0 * kPi / 400.0, -kPi / 4000.0}};
+constexpr PolynomialPiece<3> kP3{40.0, {kPi / 2.0, 0.0, -kPi / 400.0, kPi / 16000.0}};
 
 void CheckSize(const char* what, Eigen::Index size) {
   if (size != PaperReference::kSize) {
@@ -49,14 +41,13 @@ void PaperReference::Evaluate(double t, Eigen::Ref<Eigen::VectorXd> value,
   const bool hold = t < start_time() || t > end_time();
   if (t < start_time()) t = start_time();
   if (t > end_time()) t = end_time();
-  double v = 0.0, d = 0.0, dd = 0.0;
+  const PolynomialPiece<3>& piece = t <= 20.0 ? kP1 : (t <= 40.0 ? kP2 : kP3);
+  const double v = piece.Value(t), d = piece.FirstDerivative(t), dd = piece.SecondDerivative(t);
   if (t <= 20.0) {
-    kP1.Eval(t, &v, &d, &dd);
     value[7] = v;
     first_derivative[7] = d;
     second_derivative[7] = dd;
   } else if (t <= 40.0) {
-    kP2.Eval(t, &v, &d, &dd);
     value[6] = v;
     value[7] = kPi / 2.0;
     value[8] = -v;
@@ -65,7 +56,6 @@ void PaperReference::Evaluate(double t, Eigen::Ref<Eigen::VectorXd> value,
     second_derivative[6] = dd;
     second_derivative[8] = -dd;
   } else {
-    kP3.Eval(t, &v, &d, &dd);
     value[6] = kPi;
     value[7] = v;
     value[8] = -kPi;

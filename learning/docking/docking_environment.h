@@ -8,7 +8,7 @@
 
 #include "safedock/diagrams/docking/docking_diagram.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
-#include "safedock/learning/env/diagram_environment.h"
+#include "safedock/learning/environments/diagram_environment.h"
 #include "safedock/systems/primitives/vector_log_sink.h"
 
 namespace safedock::rl {

@@ -1,4 +1,4 @@
-#include "safedock/learning/env/vector_environment.h"
+#include "safedock/learning/environments/vector_environment.h"
 
 #include <stdexcept>
 #include <string>

@@ -1,6 +1,6 @@
 // QuinticSpline: C2 piecewise quintic in Hermite form, checked against polynomials
 // written out independently and against finite differences.
-#include "safedock/systems/control/quintic_spline.h"
+#include "safedock/common/trajectories/quintic_spline.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-#include "safedock/systems/control/paper_reference.h"
+#include "safedock/systems/docking/paper_reference.h"
 
 #include <cmath>
 #include <limits>

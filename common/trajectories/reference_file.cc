@@ -1,4 +1,4 @@
-#include "safedock/diagrams/docking/reference_file.h"
+#include "safedock/common/trajectories/reference_file.h"
 
 #include <yaml-cpp/yaml.h>
 

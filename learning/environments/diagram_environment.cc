@@ -1,4 +1,4 @@
-#include "safedock/learning/env/diagram_environment.h"
+#include "safedock/learning/environments/diagram_environment.h"
 
 #include <cmath>
 #include <sstream>

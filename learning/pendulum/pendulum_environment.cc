@@ -1,4 +1,4 @@
-#include "safedock/learning/envs/pendulum_environment.h"
+#include "safedock/learning/pendulum/pendulum_environment.h"
 
 #include <numbers>
 #include <random>
@@ -50,22 +50,6 @@ void PendulumEnvironment::SetInitialConditions(Context* context, std::uint64_t s
   const double theta_dot = 2.0 * nn::UniformUnit(rng) - 1.0;
   Eigen::Vector2d x(theta, theta_dot);
   diagram().GetMutableSubsystemContext(FindPendulum(diagram()), context).SetDiscreteState(x);
-}
-
-PpoTrainerConfig ZooPendulumConfig(std::uint64_t seed) {
-  PpoTrainerConfig c;
-  c.gamma = 0.9;
-  c.lambda = 0.95;
-  c.model.hidden = {64, 64};
-  c.update.num_epochs = 10;
-  c.update.minibatch_size = 256;
-  c.update.learning_rate = 1e-3;
-  c.update.loss.clip_param = 0.2;
-  c.update.loss.kl_coeff = 0.0;
-  c.update.loss.vf_clip_param = 1e9;
-  c.update.max_grad_norm = 0.5;
-  c.seed = seed;
-  return c;
 }
 
 }  // namespace safedock::rl

@@ -3,7 +3,7 @@
 /// PaperReference: the seed paper's reference output for the satellite with a
 /// two-link manipulator.
 
-#include "safedock/systems/control/trajectory.h"
+#include "safedock/common/trajectories/trajectory.h"
 
 namespace safedock {
 

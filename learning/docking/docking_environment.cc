@@ -1,4 +1,4 @@
-#include "safedock/learning/envs/docking_environment.h"
+#include "safedock/learning/docking/docking_environment.h"
 
 #include <algorithm>
 #include <stdexcept>

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "safedock/systems/control/trajectory.h"
+#include "safedock/common/trajectories/trajectory.h"
 
 namespace safedock {
 

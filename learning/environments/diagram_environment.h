@@ -11,7 +11,7 @@
 
 #include "safedock/diagrams/diagram.h"
 #include "safedock/diagrams/simulator_config.h"
-#include "safedock/learning/env/environment.h"
+#include "safedock/learning/environments/environment.h"
 
 namespace safedock {
 class Simulator;

@@ -1,4 +1,4 @@
-#include "safedock/systems/control/docking_reward_signals.h"
+#include "safedock/systems/docking/docking_reward_signals.h"
 
 #include <stdexcept>
 #include <vector>

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "safedock/learning/env/environment.h"
+#include "safedock/learning/environments/environment.h"
 
 namespace safedock {
 class ThreadPool;

@@ -1,4 +1,4 @@
-#include "safedock/systems/control/quintic_spline.h"
+#include "safedock/common/trajectories/quintic_spline.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "safedock/systems/control/quintic_spline.h"
+#include "safedock/common/trajectories/quintic_spline.h"
 
 namespace safedock {
 

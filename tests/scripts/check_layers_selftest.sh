@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# check-layers.sh must fail on an upward include and name it: a tiny tree with one
+# block that includes the learning layer.
+set -euo pipefail
+script=$1
+tree=$(mktemp -d)
+trap 'rm -rf "$tree"' EXIT
+mkdir -p "$tree/systems/control" "$tree/learning/rl"
+printf '#pragma once\n' > "$tree/learning/rl/ppo_trainer.h"
+printf '#pragma once\n#include "safedock/systems/control/policy.h"\n' > "$tree/systems/control/ok.h"
+printf '#pragma once\n\n#include "safedock/learning/rl/ppo_trainer.h"\n' > "$tree/systems/control/bad.h"
+if out=$(bash "$script" "$tree" 2>&1); then
+  echo "check-layers accepted an upward include:"; echo "$out"; exit 1
+fi
+grep -q 'systems/control/bad.h:3 includes safedock/learning/rl/ppo_trainer.h' <<<"$out" || { echo "$out"; exit 1; }
+if grep -q 'ok.h' <<<"$out"; then echo "check-layers flagged a legal include:"; echo "$out"; exit 1; fi
+rm "$tree/systems/control/bad.h"
+bash "$script" "$tree"
