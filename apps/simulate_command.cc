@@ -79,7 +79,7 @@ int RunSimulate(const SimulateOptions& options) {
               static_cast<unsigned long long>(options.seed),
               static_cast<unsigned long long>(options.seed + options.episodes - 1));
   for (int k = 0; k < options.episodes; ++k) {
-    DockingEpisodeResult r = RunDockingEpisode(docking, scenario, options.seed + k);
+    DockingEpisodeResult r = RunDockingEpisode(docking, options.seed + k);
     char name[64];
     std::snprintf(name, sizeof name, "/episode_%03d.csv", k);
     WriteFileAtomically(dir + name, DockingEpisodeCsv(r, scenario));

@@ -21,7 +21,7 @@ void BM_DockingEpisode(benchmark::State& state) {
   std::uint64_t seed = 0;
   double steps = 0, derivs = 0, simulated = 0;
   for (auto _ : state) {
-    const DockingEpisodeResult r = RunDockingEpisode(docking, scenario, seed++);
+    const DockingEpisodeResult r = RunDockingEpisode(docking, seed++);
     steps += static_cast<double>(r.steps);
     derivs += static_cast<double>(r.derivative_evaluations);
     simulated += r.end_time;

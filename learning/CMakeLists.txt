@@ -22,6 +22,7 @@ safedock_object_library(safedock_learning
   pendulum/pendulum_environment.cc
   pendulum/pendulum_training.cc
   docking/docking_environment.cc
+  docking/learned_policy.cc
   docking/docking_training_config.cc
   docking/docking_training.cc
   docking/seed_claims.cc)

@@ -1,6 +1,7 @@
 #include "safedock/diagrams/docking/docking_diagram.h"
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include "safedock/diagrams/diagram_builder.h"
@@ -9,11 +10,15 @@
 #include "safedock/systems/control/funnel_controller.h"
 #include "safedock/systems/control/funnel_monitor.h"
 #include "safedock/systems/docking/paper_reference.h"
-#include "safedock/systems/control/safety_filter.h"
+#include "safedock/systems/control/activity_recorder.h"
+#include "safedock/systems/control/control_barrier_filter.h"
+#include "safedock/systems/control/funnel_blend.h"
+#include "safedock/systems/control/safety_filter_block.h"
 #include "safedock/systems/control/sampled_policy.h"
+#include "safedock/systems/control/tracking_error.h"
 #include "safedock/systems/control/trajectory_source.h"
 #include "safedock/systems/docking/docking_reward_signals.h"
-#include "safedock/systems/control/tracking_error.h"
+#include "safedock/systems/docking/satellite_acceleration_model.h"
 #include "safedock/systems/primitives/clock.h"
 #include "safedock/systems/primitives/constant_vector_source.h"
 #include "safedock/systems/primitives/gain.h"
@@ -32,7 +37,7 @@ const std::vector<std::string>& DockingDiagram::LogColumns() {
     for (const auto& n : SatellitePlant::InputNames()) c.push_back(n);
     for (int i = 0; i < 9; ++i) c.push_back(SatellitePlant::StateNames()[i] + "_ref");
     c.insert(c.end(), {"e1_norm", "e2_norm", "alpha"});
-    for (int i = 1; i <= 9; ++i) c.push_back("u_funnel" + std::to_string(i));
+    for (int i = 1; i <= 9; ++i) c.push_back("u_filter" + std::to_string(i));
     for (int i = 1; i <= 9; ++i) c.push_back("u_rl" + std::to_string(i));
     return c;
   }();
@@ -60,144 +65,230 @@ std::vector<std::string> DockingDiagram::ObservationNames(DockingObservation obs
   return names;
 }
 
+std::shared_ptr<const SafetyFilter> MakeScenarioSafetyFilter(const DockingScenario& scenario) {
+  if (!scenario.funnel_enabled) return std::make_shared<NoSafetyFilter>(18, 9, 9);
+  if (scenario.safety_filter == SafetyFilterKind::kControlBarrier) {
+    return std::make_shared<ControlBarrierFilter>(std::make_shared<SatelliteAccelerationModel>(),
+                                                  MakeScenarioFunnel(scenario), scenario.cbf);
+  }
+  return nullptr;
+}
+
+int DockingDiagram::ObservationSize(DockingObservation observation) {
+  return observation == DockingObservation::kFull ? 37 : 18;
+}
+
+std::string DockingDiagram::filter_name() const {
+  if (options.filter) return options.filter->name();
+  if (!scenario.funnel_enabled) return "none";
+  return SafetyFilterKindName(scenario.safety_filter);
+}
+
+DwellTimeActivation::Interventions DockingDiagram::GetInterventions(const Context& context) const {
+  if (activation != nullptr) return activation->GetInterventions(diagram->GetSubsystemContext(*activation, context));
+  if (this->activity != nullptr) return this->activity->GetInterventions(diagram->GetSubsystemContext(*this->activity, context));
+  return {};
+}
+
 namespace {
+
+// The signals every safety filter may read, and where u_rl comes from.
+struct LoopSignals {
+  SatellitePlant* plant;
+  TrajectorySource* reference;
+  std::function<void(const InputPort&)> connect_u_rl;
+};
+
+// What the loop reads back from its safety filter.
+struct FilterPorts {
+  const OutputPort* u = nullptr;
+  const OutputPort* correction = nullptr;         // u - u_rl
+  const OutputPort* activity = nullptr;           // the log's alpha column
+  const OutputPort* intervention_rate = nullptr;  // null: DockingRewardSignals computes the seed's
+  const OutputPort* correction_norm = nullptr;    // null: ditto
+  const OutputPort* e1 = nullptr;
+  const OutputPort* e2 = nullptr;
+  const OutputPort* u_funnel = nullptr;           // the funnel filters: for the seed's reward
+};
+
+template <class Block>
+void ConnectErrorInputs(DiagramBuilder& b, const LoopSignals& s, const Block& block) {
+  b.Connect(s.plant->GetOutputPort("y"), block.GetInputPort("y"));
+  b.Connect(s.plant->GetOutputPort("y_dot"), block.GetInputPort("y_dot"));
+  b.Connect(s.reference->GetOutputPort("y_ref"), block.GetInputPort("y_ref"));
+  b.Connect(s.reference->GetOutputPort("y_ref_dot"), block.GetInputPort("y_ref_dot"));
+}
+
+// The funnel controller, weighted by the dwell-time activation (`dwell`) or always on.
+FilterPorts AddFunnelFilter(DiagramBuilder& b, const DockingScenario& scenario, bool dwell, const LoopSignals& s,
+                            DockingDiagram* d) {
+  auto* funnel = b.AddSystem<FunnelController>(9, MakeScenarioFunnel(scenario), "funnel_controller");
+  auto* blend = b.AddSystem<FunnelBlend>(9, "safety_filter");
+  ConnectErrorInputs(b, s, *funnel);
+  const OutputPort* alpha = nullptr;
+  if (dwell) {
+    auto* activation = b.AddSystem<DwellTimeActivation>(scenario.lambda, scenario.dwell_time, 4096, "activation");
+    b.Connect(funnel->get_e2_norm_output_port(), activation->get_e2_norm_input_port());
+    alpha = &activation->get_alpha_output_port();
+    d->activation = activation;
+  } else {
+    alpha = &b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Ones(1), "always_on")->get_output_port(0);
+  }
+  b.Connect(*alpha, blend->GetInputPort("alpha"));
+  b.Connect(funnel->get_u_funnel_output_port(), blend->GetInputPort("u_funnel"));
+  s.connect_u_rl(blend->GetInputPort("u_rl"));
+  d->funnel = funnel;
+  FilterPorts f;
+  f.u = &blend->GetOutputPort("u");
+  f.correction = &blend->GetOutputPort("correction");
+  f.activity = alpha;
+  f.e1 = &funnel->get_e1_norm_output_port();
+  f.e2 = &funnel->get_e2_norm_output_port();
+  f.u_funnel = &funnel->get_u_funnel_output_port();
+  return f;
+}
+
+// `filter` in a SafetyFilterBlock, with a FunnelMonitor measuring the error.
+FilterPorts AddBlockFilter(DiagramBuilder& b, const DockingScenario& scenario, std::shared_ptr<const SafetyFilter> filter,
+                           FunnelExitTest exit_test, const LoopSignals& s, DockingDiagram* d) {
+  if (filter->state_size() != 18 || filter->output_size() != 9 || filter->input_size() != 9) {
+    throw std::invalid_argument("MakeDockingDiagram: safety filter '" + filter->name() + "' has sizes (state " +
+                                std::to_string(filter->state_size()) + ", output " +
+                                std::to_string(filter->output_size()) + ", input " +
+                                std::to_string(filter->input_size()) + "), the docking loop needs (18, 9, 9)");
+  }
+  auto* block = b.AddSystem<SafetyFilterBlock>(std::move(filter), "safety_filter");
+  auto* monitor = b.AddSystem<FunnelMonitor>(9, MakeScenarioFunnel(scenario), "funnel_monitor",
+                                             exit_test == FunnelExitTest::kContinuousNorm);
+  auto* recorder = b.AddSystem<ActivityRecorder>("activity_recorder");
+  ConnectErrorInputs(b, s, *monitor);
+  ConnectErrorInputs(b, s, *block);
+  b.Connect(s.plant->GetOutputPort("state"), block->GetInputPort("state"));
+  b.Connect(s.reference->GetOutputPort("y_ref_ddot"), block->GetInputPort("y_ref_ddot"));
+  s.connect_u_rl(block->GetInputPort("u_rl"));
+  b.Connect(block->GetOutputPort("activity"), recorder->get_input_port(0));
+  d->monitor = monitor;
+  d->filter_block = block;
+  d->activity = recorder;
+  FilterPorts f;
+  f.u = &block->GetOutputPort("u");
+  f.correction = &block->GetOutputPort("correction");
+  f.activity = &block->GetOutputPort("activity");
+  f.intervention_rate = &block->GetOutputPort("intervention_rate");
+  f.correction_norm = f.intervention_rate;
+  f.e1 = &monitor->GetOutputPort("e1_norm");
+  f.e2 = &monitor->GetOutputPort("e2_norm");
+  return f;
+}
+
+FilterPorts AddSafetyLayer(DiagramBuilder& b, const DockingScenario& scenario, const DockingLoopOptions& options,
+                           const LoopSignals& s, DockingDiagram* d) {
+  if (options.filter) return AddBlockFilter(b, scenario, options.filter, options.exit_test, s, d);
+  if (scenario.funnel_enabled && scenario.safety_filter != SafetyFilterKind::kControlBarrier) {
+    return AddFunnelFilter(b, scenario, scenario.safety_filter == SafetyFilterKind::kDwellTimeFunnel, s, d);
+  }
+  return AddBlockFilter(b, scenario, MakeScenarioSafetyFilter(scenario), options.exit_test, s, d);
+}
+
+// The policy's observation: the plant state, or (kFull) state, e, e_dot and t/T.
+const OutputPort& AddObservation(DiagramBuilder& b, const DockingScenario& scenario, DockingObservation observation,
+                                 const LoopSignals& s, const TrackingError& error) {
+  if (observation == DockingObservation::kSeed) return s.plant->GetOutputPort("state");
+  auto* clock = b.AddSystem<Clock>(1.0 / scenario.horizon, "episode_fraction");
+  auto* obs = b.AddSystem<Multiplexer>(std::vector<int>{18, 9, 9, 1}, "observation");
+  b.Connect(s.plant->GetOutputPort("state"), obs->get_input_port(0));
+  b.Connect(error.get_e_output_port(), obs->get_input_port(1));
+  b.Connect(error.get_e_dot_output_port(), obs->get_input_port(2));
+  b.Connect(clock->get_output_port(0), obs->get_input_port(3));
+  return obs->get_output_port(0);
+}
+
+// The rewards' signals, the intervention integral and the peak correction.
+void AddRewardSignals(DiagramBuilder& b, const FilterPorts& f, const LoopSignals& s, const TrackingError& error,
+                      DockingDiagram* d) {
+  const bool seed_rate = f.intervention_rate == nullptr;  // a funnel filter: alpha |u_funnel - u_rl|
+  auto* signals = b.AddSystem<DockingRewardSignals>(9, seed_rate, "reward_signals");
+  b.Connect(error.get_e_output_port(), signals->GetInputPort("e"));
+  if (seed_rate) {
+    b.Connect(*f.activity, signals->GetInputPort("alpha"));
+    b.Connect(*f.u_funnel, signals->GetInputPort("u_funnel"));
+    s.connect_u_rl(signals->GetInputPort("u_rl"));
+  }
+  auto* cost = b.AddSystem<Integrator>(1, "intervention_cost");
+  auto* peak = b.AddSystem<RunningMaximumSink>(1, "funnel_input_peak");
+  b.Connect(seed_rate ? signals->GetOutputPort("intervention_rate") : *f.intervention_rate, cost->get_input_port(0));
+  b.Connect(seed_rate ? signals->GetOutputPort("funnel_input_norm") : *f.correction_norm, peak->get_input_port(0));
+  auto* negate = b.AddSystem<Gain>(-1.0, 1, "running_reward");
+  b.Connect(cost->get_output_port(0), negate->get_input_port(0));
+  b.ExportOutput(signals->GetOutputPort("tracking_reward"), "tracking_reward");
+  b.ExportOutput(negate->get_output_port(0), "running_reward");
+  d->intervention_cost = cost;
+  d->funnel_input_peak = peak;
+}
+
+void AddLogger(DiagramBuilder& b, const DockingScenario& scenario, const FilterPorts& f, const LoopSignals& s,
+               DockingDiagram* d) {
+  auto* mux = b.AddSystem<Multiplexer>(std::vector<int>{18, 9, 9, 1, 1, 1, 9, 9}, "log_signals");
+  auto* logger = b.AddSystem<VectorLogSink>(static_cast<int>(DockingDiagram::LogColumns().size()),
+                                            scenario.log_period, "logger");
+  b.Connect(s.plant->GetOutputPort("state"), mux->get_input_port(0));
+  b.Connect(*f.u, mux->get_input_port(1));
+  b.Connect(s.reference->GetOutputPort("y_ref"), mux->get_input_port(2));
+  b.Connect(*f.e1, mux->get_input_port(3));
+  b.Connect(*f.e2, mux->get_input_port(4));
+  b.Connect(*f.activity, mux->get_input_port(5));
+  b.Connect(*f.correction, mux->get_input_port(6));
+  s.connect_u_rl(mux->get_input_port(7));
+  b.Connect(*mux, *logger);
+  d->logger = logger;
+}
 
 // The loop with the sampled `policy`, or (policy null) with input "u_rl" exported
 // and the learning outputs added.
 DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<const Policy> policy,
-                            DockingObservation observation, FunnelExitTest exit_test) {
+                            const DockingLoopOptions& options) {
   ValidateDockingScenario(scenario);
-  const bool learning = policy == nullptr;
   DockingDiagram d;
-  DiagramBuilder b(std::string(learning ? "learning_" : "") +
-                   (scenario.funnel_enabled ? "guarded_docking" : "unguarded_docking"));
+  d.scenario = scenario;
+  d.options = options;
+  d.learning = policy == nullptr;
+  const bool guarded = scenario.funnel_enabled || options.filter != nullptr;
+  DiagramBuilder b(std::string(d.learning ? "learning_" : "") + (guarded ? "guarded_docking" : "unguarded_docking"));
   auto* plant = b.AddSystem<SatellitePlant>();
   auto* reference = b.AddSystem<TrajectorySource>(MakeScenarioReference(scenario), "reference");
   SampledPolicy* sampled = nullptr;
-  if (!learning) {
+  if (!d.learning) {
     sampled = b.AddSystem<SampledPolicy>(policy, scenario.policy_period, scenario.action_lower, scenario.action_upper,
                                          0, 0.0, "policy");
   }
-  auto* filter = b.AddSystem<SafetyFilter>(9, scenario.funnel_enabled, "safety_filter");
-  // Where u_rl comes from: the policy block's output, or the diagram input.
   int u_rl_input = -1;
-  const auto connect_u_rl = [&](const InputPort& destination) {
-    if (sampled != nullptr) {
-      b.Connect(sampled->get_output_port(0), destination);
-    } else if (u_rl_input < 0) {
-      u_rl_input = b.ExportInput(destination, "u_rl");
-    } else {
-      b.ConnectInput(u_rl_input, destination);
-    }
-  };
-  // The trajectory log stops the integrator at every sample, so it exists only if asked for.
-  const bool logging = scenario.log_period > 0.0;
-  Multiplexer* mux = nullptr;
-  VectorLogSink* logger = nullptr;
-  if (logging) {
-    mux = b.AddSystem<Multiplexer>(std::vector<int>{18, 9, 9, 1, 1, 1, 9, 9}, "log_signals");
-    logger = b.AddSystem<VectorLogSink>(static_cast<int>(DockingDiagram::LogColumns().size()), scenario.log_period,
-                                        "logger");
-  }
+  const LoopSignals s{plant, reference, [&](const InputPort& destination) {
+                        if (sampled != nullptr) {
+                          b.Connect(sampled->get_output_port(0), destination);
+                        } else if (u_rl_input < 0) {
+                          u_rl_input = b.ExportInput(destination, "u_rl");
+                        } else {
+                          b.ConnectInput(u_rl_input, destination);
+                        }
+                      }};
+  const FilterPorts f = AddSafetyLayer(b, scenario, options, s, &d);
+  b.Connect(*f.u, plant->get_input_port(0));
+  auto* error = b.AddSystem<TrackingError>(9, "tracking_error");
+  ConnectErrorInputs(b, s, *error);
+  const OutputPort& observation = AddObservation(b, scenario, options.observation, s, *error);
+  if (sampled != nullptr) b.Connect(observation, sampled->get_input_port(0));
+  if (d.learning) b.ExportOutput(observation, "observation");
+  AddRewardSignals(b, f, s, *error, &d);
+  if (scenario.log_period > 0.0) AddLogger(b, scenario, f, s, &d);
   auto* norms = b.AddSystem<Multiplexer>(std::vector<int>{1, 1}, "error_norms");
   auto* peaks = b.AddSystem<RunningMaximumSink>(2, "peaks");
-  if (sampled != nullptr) b.Connect(plant->GetOutputPort("state"), sampled->get_input_port(0));
-  connect_u_rl(filter->GetInputPort("u_rl"));
-  b.Connect(filter->GetOutputPort("u"), plant->get_input_port(0));
-  const OutputPort* e1;
-  const OutputPort* e2;
-  const OutputPort* alpha = nullptr;
-  const OutputPort* u_funnel = nullptr;
-  if (scenario.funnel_enabled) {
-    auto* funnel = b.AddSystem<FunnelController>(9, MakeScenarioFunnel(scenario), "funnel_controller");
-    auto* activation = b.AddSystem<DwellTimeActivation>(scenario.lambda, scenario.dwell_time, 4096, "activation");
-    b.Connect(plant->GetOutputPort("y"), funnel->get_y_input_port());
-    b.Connect(plant->GetOutputPort("y_dot"), funnel->get_y_dot_input_port());
-    b.Connect(reference->GetOutputPort("y_ref"), funnel->get_y_ref_input_port());
-    b.Connect(reference->GetOutputPort("y_ref_dot"), funnel->get_y_ref_dot_input_port());
-    b.Connect(funnel->get_e2_norm_output_port(), activation->get_e2_norm_input_port());
-    b.Connect(activation->get_alpha_output_port(), filter->GetInputPort("alpha"));
-    b.Connect(funnel->get_u_funnel_output_port(), filter->GetInputPort("u_funnel"));
-    if (logging) {
-      b.Connect(activation->get_alpha_output_port(), mux->get_input_port(5));
-      b.Connect(funnel->get_u_funnel_output_port(), mux->get_input_port(6));
-    }
-    e1 = &funnel->get_e1_norm_output_port();
-    e2 = &funnel->get_e2_norm_output_port();
-    alpha = &activation->get_alpha_output_port();
-    u_funnel = &funnel->get_u_funnel_output_port();
-    d.funnel = funnel;
-    d.activation = activation;
-  } else {
-    auto* monitor = b.AddSystem<FunnelMonitor>(9, MakeScenarioFunnel(scenario), "funnel_monitor",
-                                               exit_test == FunnelExitTest::kContinuousNorm);
-    b.Connect(plant->GetOutputPort("y"), monitor->GetInputPort("y"));
-    b.Connect(plant->GetOutputPort("y_dot"), monitor->GetInputPort("y_dot"));
-    b.Connect(reference->GetOutputPort("y_ref"), monitor->GetInputPort("y_ref"));
-    b.Connect(reference->GetOutputPort("y_ref_dot"), monitor->GetInputPort("y_ref_dot"));
-    if (logging) {
-      auto* no_alpha = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(1), "no_alpha");
-      auto* no_u_funnel = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(9), "no_u_funnel");
-      b.Connect(no_alpha->get_output_port(0), mux->get_input_port(5));
-      b.Connect(no_u_funnel->get_output_port(0), mux->get_input_port(6));
-    }
-    e1 = &monitor->GetOutputPort("e1_norm");
-    e2 = &monitor->GetOutputPort("e2_norm");
-    d.monitor = monitor;
-  }
-  if (logging) {
-    b.Connect(plant->GetOutputPort("state"), mux->get_input_port(0));
-    b.Connect(filter->GetOutputPort("u"), mux->get_input_port(1));
-    b.Connect(reference->GetOutputPort("y_ref"), mux->get_input_port(2));
-    b.Connect(*e1, mux->get_input_port(3));
-    b.Connect(*e2, mux->get_input_port(4));
-    connect_u_rl(mux->get_input_port(7));
-    b.Connect(*mux, *logger);
-  }
-  if (learning) {
-    auto* error = b.AddSystem<TrackingError>(9, "tracking_error");
-    b.Connect(plant->GetOutputPort("y"), error->GetInputPort("y"));
-    b.Connect(plant->GetOutputPort("y_dot"), error->GetInputPort("y_dot"));
-    b.Connect(reference->GetOutputPort("y_ref"), error->GetInputPort("y_ref"));
-    b.Connect(reference->GetOutputPort("y_ref_dot"), error->GetInputPort("y_ref_dot"));
-    if (observation == DockingObservation::kFull) {
-      auto* clock = b.AddSystem<Clock>(1.0 / scenario.horizon, "episode_fraction");
-      auto* obs = b.AddSystem<Multiplexer>(std::vector<int>{18, 9, 9, 1}, "observation");
-      b.Connect(plant->GetOutputPort("state"), obs->get_input_port(0));
-      b.Connect(error->get_e_output_port(), obs->get_input_port(1));
-      b.Connect(error->get_e_dot_output_port(), obs->get_input_port(2));
-      b.Connect(clock->get_output_port(0), obs->get_input_port(3));
-      b.ExportOutput(obs->get_output_port(0), "observation");
-    } else {
-      b.ExportOutput(plant->GetOutputPort("state"), "observation");
-    }
-    auto* signals = b.AddSystem<DockingRewardSignals>(9, scenario.funnel_enabled, "reward_signals");
-    b.Connect(error->get_e_output_port(), signals->GetInputPort("e"));
-    if (scenario.funnel_enabled) {
-      b.Connect(*alpha, signals->GetInputPort("alpha"));
-      b.Connect(*u_funnel, signals->GetInputPort("u_funnel"));
-      connect_u_rl(signals->GetInputPort("u_rl"));
-    }
-    auto* cost = b.AddSystem<Integrator>(1, "intervention_cost");
-    auto* negate = b.AddSystem<Gain>(-1.0, 1, "running_reward");
-    auto* funnel_peak = b.AddSystem<RunningMaximumSink>(1, "funnel_input_peak");
-    b.Connect(signals->GetOutputPort("intervention_rate"), cost->get_input_port(0));
-    b.Connect(cost->get_output_port(0), negate->get_input_port(0));
-    b.Connect(signals->GetOutputPort("funnel_input_norm"), funnel_peak->get_input_port(0));
-    b.ExportOutput(signals->GetOutputPort("tracking_reward"), "tracking_reward");
-    b.ExportOutput(negate->get_output_port(0), "running_reward");
-    d.intervention_cost = cost;
-    d.funnel_input_peak = funnel_peak;
-  }
-  b.Connect(*e1, norms->get_input_port(0));
-  b.Connect(*e2, norms->get_input_port(1));
+  b.Connect(*f.e1, norms->get_input_port(0));
+  b.Connect(*f.e2, norms->get_input_port(1));
   b.Connect(*norms, *peaks);
   b.ExportOutput(plant->GetOutputPort("state"), "state");
   d.plant = plant;
   d.reference = reference;
-  d.filter = filter;
   d.policy = sampled;
-  d.logger = logger;
   d.peaks = peaks;
   d.diagram = b.Build();
   return d;
@@ -205,16 +296,22 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
 
 }  // namespace
 
-DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_ptr<const Policy> policy) {
-  if (!policy || policy->observation_size() != 18 || policy->action_size() != 9) {
-    throw std::invalid_argument("MakeDockingDiagram: the policy must map the 18 plant states to 9 actions");
+DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_ptr<const Policy> policy,
+                                  DockingLoopOptions options) {
+  if (!policy) throw std::invalid_argument("MakeDockingDiagram: the policy is null");
+  const int observed = DockingDiagram::ObservationSize(options.observation);
+  if (policy->observation_size() != observed || policy->action_size() != 9) {
+    throw std::invalid_argument("MakeDockingDiagram: the policy maps " + std::to_string(policy->observation_size()) +
+                                " observations to " + std::to_string(policy->action_size()) +
+                                " actions; the loop gives " + std::to_string(observed) +
+                                " observations (options.observation) and takes 9 actions");
   }
-  return BuildDocking(scenario, std::move(policy), DockingObservation::kSeed, FunnelExitTest::kContinuousNorm);
+  return BuildDocking(scenario, std::move(policy), options);
 }
 
 DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation,
-                                          FunnelExitTest exit_test) {
-  return BuildDocking(scenario, nullptr, observation, exit_test);
+                                          FunnelExitTest exit_test, std::shared_ptr<const SafetyFilter> filter) {
+  return BuildDocking(scenario, nullptr, DockingLoopOptions{observation, exit_test, std::move(filter)});
 }
 
 const char* FunnelExitTestName(FunnelExitTest test) {

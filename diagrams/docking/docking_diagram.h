@@ -8,6 +8,8 @@
 
 #include "safedock/diagrams/diagram.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
+#include "safedock/systems/control/dwell_time_activation.h"
+#include "safedock/systems/control/safety_filter.h"
 
 namespace safedock {
 
@@ -16,8 +18,8 @@ class TrajectorySource;
 class FunnelController;
 class FunnelMonitor;
 class FunnelFunction;
-class DwellTimeActivation;
-class SafetyFilter;
+class SafetyFilterBlock;
+class ActivityRecorder;
 class SampledPolicy;
 class Policy;
 class Trajectory;
@@ -49,37 +51,75 @@ const char* FunnelExitTestName(FunnelExitTest test);
 /// [-radius, radius] (the seed's component-wise test at one instant).
 int FirstComponentOutside(const Eigen::Ref<const Eigen::VectorXd>& e, double radius);
 
-/// The docking loop and typed handles to its blocks (owned by `diagram`).
+/// Choices of a docking loop beyond its scenario.
+struct DockingLoopOptions {
+  /// What the policy observes: the policy's observation size must be 18 (kSeed) or 37 (kFull).
+  DockingObservation observation = DockingObservation::kSeed;
+  /// How an unguarded loop (or one guarded by a filter without a funnel controller)
+  /// detects leaving the funnel: kContinuousNorm stops the run at the exit;
+  /// kSampledComponents only watches, and RunDockingEpisode tests the samples.
+  FunnelExitTest exit_test = FunnelExitTest::kContinuousNorm;
+  /// A user's filter (state 18, output 9, input 9) in place of the scenario's; the
+  /// loop is then guarded by it whatever scenario.funnel_enabled says.
+  std::shared_ptr<const SafetyFilter> filter;
+};
+
+/// The docking loop, the scenario and options it was built from, and typed handles to
+/// its blocks (owned by `diagram`; a handle is null where the loop has no such block).
 ///
-///   reference ─ y_ref, y_ref_dot ─┐
-///   plant ─ y, y_dot ─────────────┴─> funnel controller ─ u_funnel ─┐
-///                                      └ |e2| ─> activation ─ alpha ─┤
-///   plant ─ state ─> sampled policy ─ u_RL ─────────────────────────┴─> safety filter ─ u ─> plant
+///   reference ─ y_ref, y_ref_dot, y_ref_ddot ─┐
+///   plant ─ state, y, y_dot ──────────────────┴─> safety filter ─ u ─> plant
+///   plant, reference ─> observation ─> sampled policy ─ u_rl ─┘
 ///
-/// With the funnel off, a FunnelMonitor replaces controller and activation (it only
-/// detects leaving the funnel) and u = u_RL. Two sinks record the logged signals
-/// every log_period and the running maxima of |e1|, |e2| at every step.
+/// The safety filter is, as the scenario says (docs/control.md):
+/// - the seed's dwell-time funnel: FunnelController (u_funnel, |e1|, |e2|) ->
+///   DwellTimeActivation (alpha) -> FunnelBlend u = alpha u_funnel + u_rl;
+/// - the funnel always on: the same with alpha = 1;
+/// - a SafetyFilterBlock running a SafetyFilter (the CBF filter, a user's filter, or
+///   NoSafetyFilter for the unguarded loop), beside a FunnelMonitor that measures
+///   |e1|, |e2| and detects leaving the funnel.
+/// Every loop records the running maxima of |e1|, |e2| at every step, the running
+/// integral of the filter's intervention rate and the running maximum of its
+/// correction |u - u_rl|; with log_period > 0 a sink logs LogColumns() every log_period.
+/// Every loop exports "state" (18), "tracking_reward" = (1 - |e|)/10 and
+/// "running_reward" = -intervention_cost (the seed's reward terms, docs/learning.md).
 struct DockingDiagram {
   std::unique_ptr<Diagram> diagram;
+  DockingScenario scenario;                          ///< what the loop was built from
+  DockingLoopOptions options;                        ///< ditto (observation, exit test, user filter)
+  bool learning = false;                             ///< u_rl is the diagram's input (no policy block)
   const SatellitePlant* plant = nullptr;
   const TrajectorySource* reference = nullptr;
-  const FunnelController* funnel = nullptr;          ///< null with the funnel off
-  const FunnelMonitor* monitor = nullptr;            ///< null with the funnel on
-  const DwellTimeActivation* activation = nullptr;   ///< null with the funnel off
-  const SafetyFilter* filter = nullptr;
-  const SampledPolicy* policy = nullptr;
+  const FunnelController* funnel = nullptr;          ///< the funnel filters only
+  const DwellTimeActivation* activation = nullptr;   ///< the dwell-time funnel only
+  const FunnelMonitor* monitor = nullptr;            ///< the filters without a funnel controller
+  const SafetyFilterBlock* filter_block = nullptr;   ///< ditto: the filter as a block
+  const ActivityRecorder* activity = nullptr;        ///< ditto: when the filter acted
+  const SampledPolicy* policy = nullptr;             ///< null in a learning diagram
   const VectorLogSink* logger = nullptr;             ///< columns LogColumns() (without t); null if log_period is 0
   const RunningMaximumSink* peaks = nullptr;         ///< (|e1|, |e2|)
-  /// Learning diagrams only (else null): the running integral of
-  /// alpha |u_funnel - u_rl| [input units x s] and the running maximum of |alpha u_funnel|.
+  /// The running integral of the filter's intervention rate [input units x s]: the
+  /// seed's alpha |u_funnel - u_rl| for the funnel filters, |u - u_rl| otherwise.
   const Integrator* intervention_cost = nullptr;
+  /// The running maximum of the filter's correction |u - u_rl| (|alpha u_funnel| for the funnel filters).
   const RunningMaximumSink* funnel_input_peak = nullptr;
 
+  /// The safety filter that guards this loop, by name: "dwell_time_funnel", "funnel",
+  /// "cbf", "none" or a user filter's name().
+  std::string filter_name() const;
+  /// The interventions so far in `context` (the diagram's): the activation's exact
+  /// record for the dwell-time funnel, the activity recorder's otherwise; empty if none.
+  DwellTimeActivation::Interventions GetInterventions(const Context& context) const;
+
   /// Names of the logged columns after t: the 18 state names, u1..u9, the 9
-  /// reference names (x_ref, ...), e1_norm, e2_norm, alpha, u_funnel1..9, u_rl1..9.
+  /// reference names (x_ref, ...), e1_norm, e2_norm, alpha (the filter's activity:
+  /// the seed's alpha, 1 for the funnel always on, 1 while the CBF binds),
+  /// u_filter1..9 (the filter's correction u - u_rl), u_rl1..9.
   static const std::vector<std::string>& LogColumns();
-  /// Names of the observation entries of a learning diagram.
+  /// Names of the observation entries.
   static std::vector<std::string> ObservationNames(DockingObservation observation);
+  /// The number of observation entries: 18 or 37.
+  static int ObservationSize(DockingObservation observation);
 };
 
 /// The reference a scenario names ("paper": the seed's PaperReference; otherwise the path of a
@@ -87,25 +127,29 @@ struct DockingDiagram {
 std::shared_ptr<const Trajectory> MakeScenarioReference(const DockingScenario& scenario);
 /// The funnel function a scenario names.
 FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario);
+/// The SafetyFilter a loop of `scenario` runs in a SafetyFilterBlock: the CBF filter
+/// for kControlBarrier, NoSafetyFilter when unguarded; null for the funnel filters
+/// (they are blocks with events, not a SafetyFilter).
+std::shared_ptr<const SafetyFilter> MakeScenarioSafetyFilter(const DockingScenario& scenario);
 
-/// Wires plant, reference, funnel controller (or monitor), activation, safety filter,
-/// sampled `policy` (its observation: the plant state, 18) and loggers as `scenario`
-/// says. Throws std::invalid_argument for an invalid scenario or a policy whose
-/// sizes are not 18 -> 9.
-DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_ptr<const Policy> policy);
+/// Wires plant, reference, safety filter, sampled `policy` (it observes what
+/// options.observation says) and recorders as `scenario` and `options` say. Throws
+/// std::invalid_argument naming the sizes for an invalid scenario, a null policy, a
+/// policy whose sizes are not (18 or 37 as options.observation says) -> 9, or a
+/// filter whose sizes are not 18, 9, 9.
+DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_ptr<const Policy> policy,
+                                  DockingLoopOptions options = {});
 
 /// The same loop for a learner that acts from outside: no policy block; the
 /// diagram's input "u_rl" (9, the plant-input units of the action bounds) feeds the
-/// safety filter directly. Exported outputs: "state" (18), "observation" (as
-/// `observation` says), "tracking_reward" = (1 - |e|)/10 (|e| the Euclidean norm of
-/// y - y_ref), "running_reward" = -integral_0^t alpha |u_funnel - u_rl| dt (an
-/// Integrator; 0 with the funnel off). The sink `funnel_input_peak` records the
-/// running maximum of |alpha u_funnel| over accepted steps. The seed's per-step reward is
+/// safety filter directly, and it also exports "observation" (as `observation` says).
+/// The seed's per-step reward is
 /// tracking_reward(t_{k+1}) + running_reward(t_{k+1}) - running_reward(t_k).
-/// With the funnel off, `exit_test` kContinuousNorm lets the monitor stop the run at
-/// the exit (a FunnelViolation); kSampledComponents makes it watch only, and the
-/// environment tests the samples.
+/// Without a funnel controller, `exit_test` kContinuousNorm lets the monitor stop the
+/// run at the exit; kSampledComponents makes it watch only, and the environment tests
+/// the samples.
 DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation,
-                                          FunnelExitTest exit_test = FunnelExitTest::kSampledComponents);
+                                          FunnelExitTest exit_test = FunnelExitTest::kSampledComponents,
+                                          std::shared_ptr<const SafetyFilter> filter = nullptr);
 
 }  // namespace safedock

@@ -1,66 +1,151 @@
 #include "safedock/diagrams/docking/docking_episode.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "safedock/common/csv.h"
 #include "safedock/diagrams/simulator.h"
+#include "safedock/systems/control/activity_recorder.h"
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/funnel_function.h"
+#include "safedock/systems/control/funnel_monitor.h"
 #include "safedock/systems/control/funnel_violation.h"
 #include "safedock/systems/control/sampled_policy.h"
+#include "safedock/systems/primitives/integrator.h"
 #include "safedock/systems/primitives/running_maximum_sink.h"
 #include "safedock/systems/satellite/satellite_plant.h"
 
 namespace safedock {
 
-DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, const DockingScenario& scenario,
-                                       std::uint64_t seed) {
+namespace {
+
+void CheckRunnable(const DockingDiagram& docking) {
+  if (!docking.diagram) throw std::invalid_argument("RunDockingEpisode: the DockingDiagram holds no diagram");
+  if (docking.policy == nullptr) {
+    throw std::invalid_argument("RunDockingEpisode: diagram '" + docking.diagram->get_name() +
+                                "' has no policy block (it is a learning diagram, whose input u_rl a learner "
+                                "drives): build it with MakeDockingDiagram, or run it with DockingEnvironment");
+  }
+}
+
+// The first component of e outside the funnel at the current time (the seed's sampled
+// test, DockingEnvironment::IsTerminal); records the exit and |e| there and returns true.
+bool SampledExit(const DockingDiagram& docking, const Context& root, DockingEpisodeResult* r, double* e_norm) {
+  const Context& c = docking.diagram->GetSubsystemContext(*docking.monitor, root);
+  const Eigen::VectorXd& e = docking.monitor->GetOutputPort("e").Eval(c);
+  const double phi = docking.monitor->funnel().phi(c.get_time());
+  const int outside = FirstComponentOutside(e, 1.0 / phi);
+  if (outside < 0) return false;
+  *e_norm = e.norm();
+  r->violated = true;
+  r->violation_time = c.get_time();
+  r->violation_which = "e1";
+  r->violation_value = phi * e.norm();
+  r->violation_component = outside;
+  r->violation_message = "component " + std::to_string(outside + 1) + " of e left the funnel at the sample t = " +
+                         FormatDouble(c.get_time()) + " s";
+  return true;
+}
+
+// Runs the policy periods to the horizon, summing the seed's per-step rewards in the
+// order DiagramEnvironment does: r_k = tracking(t_{k+1}) + running(t_{k+1}) - running(t_k).
+void RunPolicySteps(const DockingDiagram& docking, Simulator* sim, DockingEpisodeResult* r) {
+  const DockingScenario& s = docking.scenario;
+  const Diagram& diagram = *docking.diagram;
+  const OutputPort& tracking = diagram.GetOutputPort("tracking_reward");
+  const OutputPort& running = diagram.GetOutputPort("running_reward");
+  const bool sampled_test = docking.monitor != nullptr && !docking.monitor->stop_at_exit();
+  const int steps = static_cast<int>(std::round(s.horizon / s.policy_period));
+  for (int k = 0; k < steps; ++k) {
+    const double running_before = running.Eval(sim->get_context())[0];
+    try {
+      sim->AdvanceTo(s.policy_period + static_cast<double>(k) * s.policy_period);
+    } catch (const FunnelViolation& v) {
+      r->violated = true;
+      r->violation_time = v.time();
+      r->violation_which = std::string(v.which());
+      r->violation_value = v.value();
+      r->violation_message = v.what();
+      // |e| at the exit: |e1| = phi |e|; an exit through |e2| = 1 is charged as |e| at the radius.
+      const double phi = MakeScenarioFunnel(s).phi(v.time());
+      const double e_norm = v.which() == "e1" ? v.value() / phi : 1.0 / phi;
+      r->episode_return += DockingExitReward(s, v.time(), e_norm);
+      r->policy_steps = k + 1;
+      return;
+    }
+    const Context& c = sim->get_context();
+    double reward = tracking.Eval(c)[0];
+    reward += running.Eval(c)[0] - running_before;
+    double e_norm = 0.0;
+    if (sampled_test && SampledExit(docking, c, r, &e_norm)) reward = DockingExitReward(s, c.get_time(), e_norm);
+    r->episode_return += reward;
+    r->policy_steps = k + 1;
+    if (r->violated) return;
+  }
+}
+
+void ReadRecords(const DockingDiagram& docking, const Context& context, DockingEpisodeResult* r) {
+  const Diagram& diagram = *docking.diagram;
+  const auto& peaks = docking.peaks->GetRecord(diagram.GetSubsystemContext(*docking.peaks, context));
+  r->max_e1_norm = peaks.maximum[0];
+  r->max_e2_norm = peaks.maximum[1];
+  if (r->violated) {
+    if (r->violation_which == "e1") r->max_e1_norm = std::max(r->max_e1_norm, r->violation_value);
+    if (r->violation_which == "e2") r->max_e2_norm = std::max(r->max_e2_norm, r->violation_value);
+  }
+  const auto record = docking.GetInterventions(context);
+  r->onsets = record.onsets;
+  r->releases = record.releases;
+  r->active_time_fraction = r->end_time > 0.0 ? record.ActiveTime(r->end_time) / r->end_time : 0.0;
+  r->intervention_cost =
+      diagram.GetSubsystemContext(*docking.intervention_cost, context).get_continuous_state_vector()[0];
+  const auto& peak = docking.funnel_input_peak->GetRecord(diagram.GetSubsystemContext(*docking.funnel_input_peak, context));
+  r->peak_correction = std::max(0.0, peak.maximum[0]);
+  if (docking.logger != nullptr) r->log = docking.logger->GetLog(diagram.GetSubsystemContext(*docking.logger, context));
+}
+
+}  // namespace
+
+void ReserveDockingLog(const DockingDiagram& docking, Context* context) {
+  const DockingScenario& s = docking.scenario;
+  if (docking.logger == nullptr || !(s.log_period > 0.0)) return;
+  const double samples = s.horizon / s.log_period + 4.0;
+  if (!(samples < 1e8)) {
+    throw std::invalid_argument("the scenario's horizon / log_period = " + FormatDouble(samples - 4.0) +
+                                " log samples is more than 1e8; raise log_period");
+  }
+  docking.logger->GetMutableLog(&docking.diagram->GetMutableSubsystemContext(*docking.logger, context))
+      .Reserve(static_cast<int>(samples));
+}
+
+DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, std::uint64_t seed) {
+  CheckRunnable(docking);
   const auto start = std::chrono::steady_clock::now();
+  const DockingScenario& scenario = docking.scenario;
   const Diagram& diagram = *docking.diagram;
   Simulator sim(diagram, nullptr, scenario.integrator);
   Context& context = sim.get_mutable_context();
   diagram.GetMutableSubsystemContext(*docking.plant, &context).SetContinuousState(scenario.initial_state);
   docking.policy->SetSeed(&diagram.GetMutableSubsystemContext(*docking.policy, &context), seed);
-  if (docking.logger != nullptr) {
-    docking.logger->GetMutableLog(&diagram.GetMutableSubsystemContext(*docking.logger, &context))
-        .Reserve(static_cast<int>(scenario.horizon / scenario.log_period) + 4);
-  }
+  ReserveDockingLog(docking, &context);
   DockingEpisodeResult r;
   r.seed = seed;
-  try {
-    sim.AdvanceTo(scenario.horizon);
-  } catch (const FunnelViolation& v) {
-    r.violated = true;
-    r.violation_time = v.time();
-    r.violation_which = std::string(v.which());
-    r.violation_value = v.value();
-    r.violation_message = v.what();
-  }
+  r.filter = docking.filter_name();
+  RunPolicySteps(docking, &sim, &r);
   const Context& final_context = sim.get_context();
   r.end_time = r.violated ? r.violation_time : final_context.get_time();
-  const auto& peaks = docking.peaks->GetRecord(diagram.GetSubsystemContext(*docking.peaks, final_context));
-  r.max_e1_norm = peaks.maximum[0];
-  r.max_e2_norm = peaks.maximum[1];
-  if (r.violated) {
-    if (r.violation_which == "e1") r.max_e1_norm = std::max(r.max_e1_norm, r.violation_value);
-    if (r.violation_which == "e2") r.max_e2_norm = std::max(r.max_e2_norm, r.violation_value);
-  }
-  if (docking.activation != nullptr) {
-    const auto record =
-        docking.activation->GetInterventions(diagram.GetSubsystemContext(*docking.activation, final_context));
-    r.onsets = record.onsets;
-    r.releases = record.releases;
-    r.active_time_fraction = r.end_time > 0.0 ? record.ActiveTime(r.end_time) / r.end_time : 0.0;
-  }
+  ReadRecords(docking, final_context, &r);
   const SimulatorStatistics stats = sim.get_statistics();
   r.steps = stats.steps;
   r.derivative_evaluations = stats.derivative_evaluations;
-  if (docking.logger != nullptr) {
-    r.log = docking.logger->GetLog(diagram.GetSubsystemContext(*docking.logger, final_context));
-  }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
+}
+
+double DockingExitReward(const DockingScenario& scenario, double time, double e_norm) {
+  return (1.0 - e_norm) / 10.0 - (scenario.horizon - time) / scenario.policy_period * (1.0 + e_norm / 10.0);
 }
 
 std::string DockingEpisodeCsv(const DockingEpisodeResult& result, const DockingScenario& scenario) {

@@ -19,25 +19,43 @@ struct DockingEpisodeResult {
   double violation_time = 0.0;     ///< [s], if violated
   std::string violation_which;     ///< "e1" or "e2", if violated
   double violation_value = 0.0;    ///< |e1| or |e2| there, if violated
-  std::string violation_message;   ///< the FunnelViolation's text, if violated
+  int violation_component = -1;    ///< the sampled exit test: the first component outside (0-8), else -1
+  std::string violation_message;   ///< what ended the episode, if violated
   double max_e1_norm = 0.0;        ///< over every accepted step (and the exit point)
   double max_e2_norm = 0.0;        ///< over every accepted step (and the exit point)
+  std::string filter;              ///< the safety filter's name (DockingDiagram::filter_name())
+  double intervention_cost = 0.0;  ///< the integral of the filter's intervention rate [input units x s]
+  double peak_correction = 0.0;    ///< max |u - u_rl| over accepted steps [input units]
   std::vector<double> onsets;      ///< intervention onsets (alpha leaves 0) [s]
   std::vector<double> releases;    ///< times alpha returned to 0 [s]
   double active_time_fraction = 0.0;  ///< time with alpha > 0 / end_time
+  double episode_return = 0.0;     ///< the seed's return, sum of the per-step rewards (DockingEnvironment's)
+  int policy_steps = 0;            ///< policy periods run (the last one may end early at an exit)
   long steps = 0;                  ///< integrator steps
   long derivative_evaluations = 0;
   double wall_time_s = 0.0;
   VectorLog log;                   ///< DockingDiagram::LogColumns() every log_period (empty if 0)
 };
 
-/// Runs one episode of `docking` (built from `scenario`) with the policy's random
-/// generator seeded with `seed`, from scenario.initial_state at t = 0 to the
-/// horizon, stopping early where the error leaves the funnel.
-DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, const DockingScenario& scenario,
-                                       std::uint64_t seed);
+/// Runs one episode of `docking` under the scenario it was built from, with the
+/// policy's random generator seeded with `seed`, from scenario.initial_state at
+/// t = 0 to the horizon, stopping early where the error leaves the funnel: at the
+/// exact exit for the funnel controller and the continuous test, at the first
+/// sampling instant with a component outside for the sampled test (as
+/// DockingEnvironment does). Throws std::invalid_argument for a learning diagram
+/// (no policy block: drive it with DockingEnvironment) or one without its diagram.
+DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, std::uint64_t seed);
+
+/// The seed's reward for the policy step in which the error leaves the funnel at
+/// `time` with |e| = `e_norm` (the pure-RL penalty, docs/learning.md):
+/// (1 - |e|)/10 - (T - t)/Delta h (1 + |e|/10), T and Delta h from `scenario`.
+double DockingExitReward(const DockingScenario& scenario, double time, double e_norm);
 
 /// The episode's log as CSV: t, DockingDiagram::LogColumns(), funnel_radius.
 std::string DockingEpisodeCsv(const DockingEpisodeResult& result, const DockingScenario& scenario);
+
+/// Reserves room in `docking`'s log (if it has one) for a whole episode of its
+/// scenario, so that logging does not allocate while simulating.
+void ReserveDockingLog(const DockingDiagram& docking, Context* context);
 
 }  // namespace safedock

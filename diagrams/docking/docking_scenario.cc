@@ -154,6 +154,8 @@ void Check(const DockingScenario& s, const Reporter& fail) {
     fail({"funnel.phi.type"}, "funnel.phi.type is not a valid type, expected constant or exponential");
   }
 
+  RequirePositive(s.cbf.k0, "safety_filter.cbf.k0", fail);
+  RequirePositive(s.cbf.k1, "safety_filter.cbf.k1", fail);
   Require(s.lambda > 0.0 && s.lambda < 1.0, s.lambda, "activation.lambda", "0 < lambda < 1", fail);
   RequirePositive(s.dwell_time, "activation.dwell_time", fail);
 
@@ -414,6 +416,21 @@ DockingScenario ParseDockingScenario(const std::string& yaml, const std::string&
     auto funnel = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
       reader.ReadMap(n, p, m, {F{"enabled", reader.Bool(&s.funnel_enabled)}, F{"phi", phi}});
     };
+    bool filter_none = false;
+    auto filter_kind = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
+      const std::string& kind = reader.Scalar(n, p, m, "dwell_time_funnel, funnel, cbf or none");
+      if (kind == "dwell_time_funnel") s.safety_filter = SafetyFilterKind::kDwellTimeFunnel;
+      else if (kind == "funnel") s.safety_filter = SafetyFilterKind::kFunnel;
+      else if (kind == "cbf") s.safety_filter = SafetyFilterKind::kControlBarrier;
+      else if (kind == "none") filter_none = true;
+      else reader.Fail(m, p + " = '" + kind + "' is not a safety filter, expected dwell_time_funnel, funnel, cbf or none");
+    };
+    auto cbf = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
+      reader.ReadMap(n, p, m, {F{"k0", reader.Number(&s.cbf.k0)}, F{"k1", reader.Number(&s.cbf.k1)}});
+    };
+    auto safety_filter = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
+      reader.ReadMap(n, p, m, {F{"kind", filter_kind}, F{"cbf", cbf}});
+    };
     auto activation = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
       reader.ReadMap(n, p, m, {F{"lambda", reader.Number(&s.lambda)}, F{"dwell_time", reader.Number(&s.dwell_time)}});
     };
@@ -442,9 +459,16 @@ DockingScenario ParseDockingScenario(const std::string& yaml, const std::string&
     const YAML::Node& root = documents.front();
     reader.ReadMap(
         root, "", root.Mark(),
-        {F{"funnel", funnel}, F{"activation", activation}, F{"policy", policy}, F{"horizon", reader.Number(&s.horizon)},
+        {F{"funnel", funnel}, F{"safety_filter", safety_filter}, F{"activation", activation}, F{"policy", policy}, F{"horizon", reader.Number(&s.horizon)},
          F{"reference", reader.String(&s.reference)}, F{"initial_state", reader.Vector(&s.initial_state)},
          F{"integrator", integrator}, F{"log_period", reader.Number(&s.log_period)}});
+    if (filter_none) {
+      if (root["funnel"] && root["funnel"]["enabled"] && s.funnel_enabled) {
+        reader.Fail({"safety_filter.kind", "funnel.enabled"},
+                    "safety_filter.kind = none contradicts funnel.enabled = true (none means the unguarded loop)");
+      }
+      s.funnel_enabled = false;
+    }
   }
   Check(s, [&reader](std::initializer_list<std::string> paths, const std::string& message) {
     reader.Fail(paths, message);
@@ -480,6 +504,12 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "    r0: " << YamlDouble(f.r0) << "  # exponential: funnel radius at t = 0 [m, rad], >= r_inf\n"
       << "    r_inf: " << YamlDouble(f.r_inf) << "  # exponential: funnel radius as t -> inf [m, rad], > 0\n"
       << "    c: " << YamlDouble(f.c) << "  # exponential: decay rate of the radius [1/s], >= 0\n"
+      << "safety_filter:  # what guards u_RL when funnel.enabled (docs/control.md)\n"
+      << "  kind: " << (s.funnel_enabled ? SafetyFilterKindName(s.safety_filter) : "none")
+      << "  # dwell_time_funnel (the seed's) | funnel (always on) | cbf (control barrier function) | none\n"
+      << "  cbf:  # exponential CBF: h'' + k1 h' + k0 h >= 0 on h = 1 - phi^2 |e|^2\n"
+      << "    k0: " << YamlDouble(s.cbf.k0) << "  # [1/s^2], > 0 (poles p1, p2: k0 = p1 p2)\n"
+      << "    k1: " << YamlDouble(s.cbf.k1) << "  # [1/s], > 0 (k1 = p1 + p2)\n"
       << "activation:  # dwell-time activation of the funnel controller\n"
       << "  lambda: " << YamlDouble(s.lambda) << "  # activation threshold on |e2|, in (0, 1)\n"
       << "  dwell_time: " << YamlDouble(s.dwell_time) << "  # dwell time t_d of the activation [s], > 0\n"
@@ -503,6 +533,15 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "  # width of rk4's bracket of a witness crossing [s], > 0\n"
       << "log_period: " << YamlDouble(s.log_period) << "  # trajectory CSV sample period [s], >= 0 (0: no trajectory log, for training)\n";
   return out.str();
+}
+
+const char* SafetyFilterKindName(SafetyFilterKind kind) {
+  switch (kind) {
+    case SafetyFilterKind::kDwellTimeFunnel: return "dwell_time_funnel";
+    case SafetyFilterKind::kFunnel: return "funnel";
+    case SafetyFilterKind::kControlBarrier: return "cbf";
+  }
+  return "?";
 }
 
 void ValidateDockingScenario(const DockingScenario& scenario) {

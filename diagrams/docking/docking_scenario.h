@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "safedock/diagrams/simulator_config.h"
+#include "safedock/systems/control/control_barrier_filter.h"
 
 namespace safedock {
 
@@ -21,10 +22,22 @@ struct FunnelSpec {
   double c = 0.1;                             ///< kExponential: decay rate [1/s]
 };
 
+/// Which safety filter guards the learner's input when the loop is guarded (docs/control.md).
+enum class SafetyFilterKind {
+  kDwellTimeFunnel,  ///< the seed's: the funnel controller, switched on by the dwell-time activation
+  kFunnel,           ///< the funnel controller always on (alpha = 1)
+  kControlBarrier,   ///< the exponential CBF filter on h = 1 - phi^2 |e|^2 (ControlBarrierFilter)
+};
+
+/// "dwell_time_funnel", "funnel" or "cbf" (the scenario's names).
+const char* SafetyFilterKindName(SafetyFilterKind kind);
+
 /// One run of the docking loop: plant, reference, funnel controller, dwell-time
 /// activation, safety filter and sampled policy. The defaults are the seed paper's.
 struct DockingScenario {
-  bool funnel_enabled = true;      ///< false: pure RL, u = u_RL
+  bool funnel_enabled = true;      ///< guarded by `safety_filter`; false: pure RL, u = u_RL (the seed's switch)
+  SafetyFilterKind safety_filter = SafetyFilterKind::kDwellTimeFunnel;  ///< the filter, if guarded
+  ControlBarrierGains cbf;         ///< gains of the kControlBarrier filter
   FunnelSpec funnel;               ///< funnel function phi
   double lambda = 0.8;             ///< activation threshold on |e2|, in (0, 1)
   double dwell_time = 1.0;         ///< t_d [s], > 0

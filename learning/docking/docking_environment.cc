@@ -56,11 +56,7 @@ DockingEnvironment::DockingEnvironment(std::shared_ptr<const DockingTask> task)
 void DockingEnvironment::SetInitialConditions(Context* context, std::uint64_t) {
   const DockingDiagram& d = task_->docking;
   d.diagram->GetMutableSubsystemContext(*d.plant, context).SetContinuousState(task_->scenario.initial_state);
-  if (d.logger != nullptr) {
-    const DockingScenario& s = task_->scenario;
-    d.logger->GetMutableLog(&d.diagram->GetMutableSubsystemContext(*d.logger, context))
-        .Reserve(static_cast<int>(s.horizon / s.log_period) + 4);
-  }
+  ReserveDockingLog(d, context);
   violated_ = false;
   violation_time_ = 0.0;
   violation_e1_ = 0.0;
@@ -69,10 +65,9 @@ void DockingEnvironment::SetInitialConditions(Context* context, std::uint64_t) {
 }
 
 void DockingEnvironment::EndAtExit(double time, double e_norm, double* reward) {
-  const DockingScenario& s = task_->scenario;
   violated_ = true;
   violation_time_ = time;
-  *reward = (1.0 - e_norm) / 10.0 - (s.horizon - time) / s.policy_period * (1.0 + e_norm / 10.0);
+  *reward = DockingExitReward(task_->scenario, time, e_norm);
 }
 
 bool DockingEnvironment::IsTerminal(const Context& context, double* reward) {
@@ -114,12 +109,9 @@ EpisodeMetrics DockingEnvironment::GetEpisodeMetrics() const {
   double max_e1 = std::max(0.0, peaks.maximum[0]);
   const double max_e2 = std::max(0.0, peaks.maximum[1]);
   if (violated_) max_e1 = std::max(max_e1, violation_e1_);
-  double interventions = 0.0, active = 0.0;
-  if (d.activation != nullptr) {
-    const auto record = d.activation->GetInterventions(diagram.GetSubsystemContext(*d.activation, c));
-    interventions = static_cast<double>(record.onsets.size());
-    active = end_time > 0.0 ? record.ActiveTime(end_time) / end_time : 0.0;
-  }
+  const auto record = d.GetInterventions(c);
+  const double interventions = static_cast<double>(record.onsets.size());
+  const double active = end_time > 0.0 ? record.ActiveTime(end_time) / end_time : 0.0;
   const auto& funnel_peak = d.funnel_input_peak->GetRecord(diagram.GetSubsystemContext(*d.funnel_input_peak, c));
   const double cost = diagram.GetSubsystemContext(*d.intervention_cost, c).get_continuous_state_vector()[0];
   return {{"violated", violated_ ? 1.0 : 0.0},

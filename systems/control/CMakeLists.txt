@@ -4,7 +4,11 @@ target_sources(safedock_systems PRIVATE
   funnel_function.cc
   funnel_violation.cc
   funnel_controller.cc
+  funnel_blend.cc
   safety_filter.cc
+  safety_filter_block.cc
+  control_barrier_filter.cc
+  activity_recorder.cc
   policy.cc
   zero_policy.cc
   uniform_random_policy.cc

@@ -39,13 +39,15 @@ FunnelFunction FunnelFunction::ExponentiallyShrinking(double r0, double r_inf, d
   return f;
 }
 
-FunnelFunction FunnelFunction::Custom(std::function<double(double)> phi, std::function<double(double)> phi_dot) {
+FunnelFunction FunnelFunction::Custom(std::function<double(double)> phi, std::function<double(double)> phi_dot,
+                                     std::function<double(double)> phi_ddot) {
   if (!phi) throw std::invalid_argument("FunnelFunction::Custom: parameter phi is empty");
   if (!phi_dot) throw std::invalid_argument("FunnelFunction::Custom: parameter phi_dot is empty");
   FunnelFunction f;
   f.kind_ = Kind::kCustom;
   f.phi_fn_ = std::move(phi);
   f.phi_dot_fn_ = std::move(phi_dot);
+  f.phi_ddot_fn_ = std::move(phi_ddot);
   return f;
 }
 
@@ -68,6 +70,23 @@ double FunnelFunction::phi_dot(double t) const {
       return c_ * decay / (r * r);
     }
     case Kind::kCustom: return phi_dot_fn_(t);
+  }
+  return 0.0;
+}
+
+double FunnelFunction::phi_ddot(double t) const {
+  switch (kind_) {
+    case Kind::kConstant: return 0.0;
+    case Kind::kExponential: {
+      // phi' = c D / r^2 with D = (r0 - r_inf) e^{-c t}, r = D + r_inf, D' = -c D:
+      // phi'' = c^2 D (2 D - r) / r^3.
+      const double decay = (r0_ - r_inf_) * std::exp(-c_ * t);
+      const double r = decay + r_inf_;
+      return c_ * c_ * decay * (2.0 * decay - r) / (r * r * r);
+    }
+    case Kind::kCustom:
+      if (!phi_ddot_fn_) throw std::logic_error("FunnelFunction: this custom funnel has no second derivative phi_ddot");
+      return phi_ddot_fn_(t);
   }
   return 0.0;
 }

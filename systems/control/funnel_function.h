@@ -23,12 +23,16 @@ class FunnelFunction {
   /// phi and phi_dot given by callables of t (seconds). Both must be set; phi must
   /// be positive wherever it is used (FunnelController checks) and phi_dot its
   /// derivative (not checked). They must be thread-safe to call concurrently.
-  static FunnelFunction Custom(std::function<double(double)> phi, std::function<double(double)> phi_dot);
+  static FunnelFunction Custom(std::function<double(double)> phi, std::function<double(double)> phi_dot,
+                               std::function<double(double)> phi_ddot = {});
 
   /// phi(t), 1/units of the error.
   double phi(double t) const;
   /// d phi/dt (t), 1/(units of the error * s).
   double phi_dot(double t) const;
+  /// d^2 phi/dt^2 (t), 1/(units of the error * s^2) (for relative-degree-two barrier
+  /// functions). A Custom funnel without `phi_ddot` throws std::logic_error.
+  double phi_ddot(double t) const;
   /// The funnel radius 1/phi(t), units of the error.
   double radius(double t) const { return 1.0 / phi(t); }
 
@@ -39,7 +43,7 @@ class FunnelFunction {
   Kind kind_ = Kind::kConstant;
   double phi0_ = 1.0;                           // kConstant
   double r0_ = 1.0, r_inf_ = 1.0, c_ = 0.0;     // kExponential
-  std::function<double(double)> phi_fn_, phi_dot_fn_;  // kCustom
+  std::function<double(double)> phi_fn_, phi_dot_fn_, phi_ddot_fn_;  // kCustom
 };
 
 }  // namespace safedock

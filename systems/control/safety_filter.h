@@ -1,32 +1,72 @@
 #pragma once
 /// @file
-/// SafetyFilter: blends the funnel controller's input with the learned policy's.
+/// SafetyFilter: the interface of a run-time safety filter, proposed input -> applied input.
 
 #include <string>
 
-#include "safedock/systems/framework/leaf_system.h"
+#include <Eigen/Core>
 
 namespace safedock {
 
-/// The guarded control input u = alpha * u_funnel + u_rl (units of the plant input).
-///
-/// With `funnel_enabled` (the default): inputs "alpha" (1, dimensionless weight of
-/// the funnel controller), "u_funnel" (m) and "u_rl" (m), in that order. Without it
-/// (pure learning): one input "u_rl" (m) and u = u_rl. Output "u" (m) depends
-/// directly on every input. No state.
-class SafetyFilter final : public LeafSystem {
- public:
-  /// A filter for inputs of size `m` >= 1.
-  explicit SafetyFilter(int m, bool funnel_enabled = true, std::string name = "safety_filter");
+/// What a safety filter sees at one instant. Units and frames are the plant's: its
+/// state x, its output y (the tracked coordinates) and y_dot, the reference and its
+/// first two derivatives, and the learner's proposed input u_rl.
+struct SafetyFilterInput {
+  double time;                          ///< t [s]
+  const Eigen::VectorXd& state;         ///< x (state_size)
+  const Eigen::VectorXd& y;             ///< y (output_size)
+  const Eigen::VectorXd& y_dot;         ///< dy/dt (output_size)
+  const Eigen::VectorXd& y_ref;         ///< y_ref(t) (output_size)
+  const Eigen::VectorXd& y_ref_dot;     ///< dy_ref/dt (output_size)
+  const Eigen::VectorXd& y_ref_ddot;    ///< d^2y_ref/dt^2 (output_size)
+  const Eigen::VectorXd& u_rl;          ///< the proposed input (input_size)
+};
 
-  /// Input size m.
-  int size() const { return m_; }
-  /// Whether the funnel controller's input is blended in.
-  bool funnel_enabled() const { return funnel_enabled_; }
+/// A memoryless safety filter: given the plant's signals and the learner's proposed
+/// input, the input to apply. Implement this to compare a new method in the docking
+/// loop (SafetyFilterBlock makes it a block; MakeDockingDiagram takes one). Immutable
+/// after construction: Filter() is const and may run on many threads at once; it
+/// runs at every derivative evaluation, so it should not allocate. Filters that need
+/// state or events (the seed's dwell-time funnel) are subdiagrams instead, see
+/// docs/control.md.
+class SafetyFilter {
+ public:
+  virtual ~SafetyFilter() = default;
+
+  /// A short name for reports and errors, e.g. "cbf".
+  virtual std::string name() const = 0;
+  /// Size n of the plant state.
+  virtual int state_size() const = 0;
+  /// Size p of the plant output and of the reference.
+  virtual int output_size() const = 0;
+  /// Size m of the plant input (and of u_rl).
+  virtual int input_size() const = 0;
+  /// Writes the applied input `u` (input_size) for `input` and returns the filter's
+  /// activity: 0 when it let u_rl through unchanged, > 0 (typically 1) when it acted.
+  /// Throws (naming the filter) where it cannot compute a safe input.
+  virtual double Filter(const SafetyFilterInput& input, Eigen::Ref<Eigen::VectorXd> u) const = 0;
+
+ protected:
+  SafetyFilter() = default;
+  SafetyFilter(const SafetyFilter&) = default;
+  SafetyFilter& operator=(const SafetyFilter&) = default;
+};
+
+/// The filter that does nothing: u = u_rl, activity 0 (the seed's "without the funnel").
+class NoSafetyFilter final : public SafetyFilter {
+ public:
+  /// For a plant with `state_size`, `output_size` and `input_size` (each >= 1).
+  NoSafetyFilter(int state_size, int output_size, int input_size);
+  /// "none".
+  std::string name() const override { return "none"; }
+  int state_size() const override { return n_; }
+  int output_size() const override { return p_; }
+  int input_size() const override { return m_; }
+  /// u = u_rl; returns 0.
+  double Filter(const SafetyFilterInput& input, Eigen::Ref<Eigen::VectorXd> u) const override;
 
  private:
-  int m_;
-  bool funnel_enabled_;
+  int n_, p_, m_;
 };
 
 }  // namespace safedock

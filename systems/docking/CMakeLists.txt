@@ -2,4 +2,5 @@
 # PaperReference.
 target_sources(safedock_systems PRIVATE
   paper_reference.cc
-  docking_reward_signals.cc)
+  docking_reward_signals.cc
+  satellite_acceleration_model.cc)

@@ -67,12 +67,13 @@ TEST_CASE("Funnel on: the reward is the tracking term minus the integral of alph
     REQUIRE(log.time(first) == Approx(static_cast<double>(k)));
     // Tracking term at t_{k+1}, from the logged state and the reference.
     const double tracking = (1.0 - ErrorNorm(log, last)) / 10.0;
-    // Trapezoid rule over the 1 ms samples of alpha |u_funnel - u_rl|.
+    // Trapezoid rule over the 1 ms samples of alpha |u_funnel - u_rl|
+    // = |alpha u_funnel - alpha u_rl|, with alpha u_funnel the logged correction u_filter.
     double integral = 0.0;
     auto rate = [&](int i) {
       const auto v = log.value(i);
-      const Eigen::VectorXd diff = v.segment(Column("u_funnel1"), 9) - v.segment(Column("u_rl1"), 9);
-      return v[alpha] * diff.norm();
+      const Eigen::VectorXd diff = v.segment(Column("u_filter1"), 9) - v[alpha] * v.segment(Column("u_rl1"), 9);
+      return diff.norm();
     };
     for (int i = first; i < last; ++i) integral += 0.5 * (rate(i) + rate(i + 1)) * (log.time(i + 1) - log.time(i));
     CHECK(r.reward == Approx(tracking - integral).margin(2e-5 + 1e-4 * integral));

@@ -40,7 +40,7 @@ TEST_CASE("Closed loop: the planned reference with the random policy stays in th
   const Scene& scene = world.scene();
   double worst_clearance = 1e9, worst_error = 0.0, worst_e2 = 0.0;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    const DockingEpisodeResult r = RunDockingEpisode(docking, scenario, seed);
+    const DockingEpisodeResult r = RunDockingEpisode(docking, seed);
     INFO("seed " << seed << ": " << r.violation_message);
     REQUIRE_FALSE(r.violated);
     CHECK(r.end_time == scenario.horizon);

@@ -19,7 +19,7 @@ std::shared_ptr<const Policy> RandomPolicy(const DockingScenario& s) {
 TEST_CASE("Funnel on: the zero policy tracks the seed's reference inside the funnel") {
   const DockingScenario scenario;
   const DockingDiagram docking = MakeDockingDiagram(scenario, std::make_shared<ZeroPolicy>(18, 9));
-  const DockingEpisodeResult r = RunDockingEpisode(docking, scenario, 0);
+  const DockingEpisodeResult r = RunDockingEpisode(docking, 0);
   INFO(r.violation_message);
   CHECK_FALSE(r.violated);
   CHECK(r.end_time == scenario.horizon);
@@ -37,7 +37,7 @@ TEST_CASE("Funnel on: 100 seeds of the random policy never leave the funnel, and
   double worst_e1 = 0.0, worst_e2 = 0.0;
   size_t most_onsets = 0;
   for (std::uint64_t seed = 0; seed < 100; ++seed) {
-    const DockingEpisodeResult r = RunDockingEpisode(docking, scenario, seed);
+    const DockingEpisodeResult r = RunDockingEpisode(docking, seed);
     INFO("seed " << seed << ": " << r.violation_message);
     REQUIRE_FALSE(r.violated);
     worst_e1 = std::max(worst_e1, r.max_e1_norm);
@@ -61,7 +61,7 @@ TEST_CASE("Funnel off: the random policy leaves the funnel, and the run says whe
   REQUIRE(docking.funnel == nullptr);
   int violations = 0;
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
-    const DockingEpisodeResult r = RunDockingEpisode(docking, scenario, seed);
+    const DockingEpisodeResult r = RunDockingEpisode(docking, seed);
     if (!r.violated) continue;
     ++violations;
     INFO(r.violation_message);
@@ -82,7 +82,8 @@ TEST_CASE("Funnel off: the random policy leaves the funnel, and the run says whe
 TEST_CASE("The docking diagram is refused with a policy of the wrong size") {
   const DockingScenario scenario;
   CHECK_THROWS_WITH(MakeDockingDiagram(scenario, std::make_shared<ZeroPolicy>(10, 9)),
-                    Catch::Contains("18 plant states to 9 actions"));
+                    Catch::Contains("the policy maps 10 observations to 9 actions; the loop gives 18"));
+  CHECK_THROWS_WITH(MakeDockingDiagram(scenario, nullptr), Catch::Contains("the policy is null"));
   const std::string dot = MakeDockingDiagram(scenario, std::make_shared<ZeroPolicy>(18, 9)).diagram->GetGraphvizString();
   CHECK_THAT(dot, Catch::Contains("funnel_controller") && Catch::Contains("activation") &&
                       Catch::Contains("safety_filter"));
@@ -102,8 +103,8 @@ TEST_CASE("Without the trajectory log (log_period 0, as in training) an episode 
   const DockingDiagram b = MakeDockingDiagram(silent, RandomPolicy(silent));
   REQUIRE(b.logger == nullptr);
   for (std::uint64_t seed : {3u, 4u}) {
-    const DockingEpisodeResult ra = RunDockingEpisode(a, logged, seed);
-    const DockingEpisodeResult rb = RunDockingEpisode(b, silent, seed);
+    const DockingEpisodeResult ra = RunDockingEpisode(a, seed);
+    const DockingEpisodeResult rb = RunDockingEpisode(b, seed);
     CHECK(rb.log.num_samples() == 0);
     CHECK_FALSE(rb.violated);
     // The log is sampled from the dense output and never stops the integrator, so

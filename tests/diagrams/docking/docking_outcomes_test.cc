@@ -103,10 +103,10 @@ TEST_CASE("Guarded episodes of the default scenario keep today's outcomes") {
   const DockingScenario scenario;
   const DockingDiagram docking = MakeDockingDiagram(scenario, RandomPolicy(scenario));
   for (const GuardedOutcome& expected : kLogged) {
-    CheckGuarded(RunDockingEpisode(docking, scenario, expected.seed), expected);
+    CheckGuarded(RunDockingEpisode(docking, expected.seed), expected);
   }
   const DockingDiagram zero = MakeDockingDiagram(scenario, std::make_shared<ZeroPolicy>(18, 9));
-  CheckGuarded(RunDockingEpisode(zero, scenario, kZeroPolicy.seed), kZeroPolicy);
+  CheckGuarded(RunDockingEpisode(zero, kZeroPolicy.seed), kZeroPolicy);
 }
 
 TEST_CASE("Guarded episodes without the trajectory log keep today's outcomes") {
@@ -114,7 +114,7 @@ TEST_CASE("Guarded episodes without the trajectory log keep today's outcomes") {
   scenario.log_period = 0.0;
   const DockingDiagram docking = MakeDockingDiagram(scenario, RandomPolicy(scenario));
   for (const GuardedOutcome& expected : kSilent) {
-    CheckGuarded(RunDockingEpisode(docking, scenario, expected.seed), expected);
+    CheckGuarded(RunDockingEpisode(docking, expected.seed), expected);
   }
 }
 
@@ -125,7 +125,7 @@ TEST_CASE("Unguarded episodes leave the funnel where they did") {
     scenario.log_period = log_period;
     const DockingDiagram docking = MakeDockingDiagram(scenario, RandomPolicy(scenario));
     for (const UnguardedOutcome& expected : kUnguarded) {
-      const DockingEpisodeResult r = RunDockingEpisode(docking, scenario, expected.seed);
+      const DockingEpisodeResult r = RunDockingEpisode(docking, expected.seed);
       INFO("seed " << expected.seed << ", log period " << log_period);
       REQUIRE(r.violated);
       CHECK(r.violation_which == "e1");

@@ -21,6 +21,9 @@ using Catch::Contains;
 // Field-by-field equality of two scenarios (exact: the YAML must round-trip bits).
 void CheckEqual(const DockingScenario& a, const DockingScenario& b) {
   CHECK(a.funnel_enabled == b.funnel_enabled);
+  if (a.funnel_enabled) CHECK(a.safety_filter == b.safety_filter);  // unguarded: the kind is unused
+  CHECK(a.cbf.k0 == b.cbf.k0);
+  CHECK(a.cbf.k1 == b.cbf.k1);
   CHECK(a.funnel.kind == b.funnel.kind);
   CHECK(a.funnel.phi == b.funnel.phi);
   CHECK(a.funnel.r0 == b.funnel.r0);
@@ -67,6 +70,7 @@ void CheckError(const std::string& yaml, int line, const std::string& key, const
 DockingScenario OddScenario() {
   DockingScenario s;
   s.funnel_enabled = false;
+  s.cbf = {1.0 / 3.0, 7.0 / 9.0};
   s.funnel.kind = FunnelSpec::Kind::kExponential;
   s.funnel.phi = 1.0 / 3.0;
   s.funnel.r0 = 0.1 + 0.2;
@@ -147,6 +151,13 @@ TEST_CASE("DockingScenarioToYaml reads back identically") {
     const std::string yaml = DockingScenarioToYaml(s);
     INFO(yaml);
     CheckEqual(ParseDockingScenario(yaml), s);
+    for (const SafetyFilterKind kind :
+         {SafetyFilterKind::kDwellTimeFunnel, SafetyFilterKind::kFunnel, SafetyFilterKind::kControlBarrier}) {
+      DockingScenario guarded = s;
+      guarded.funnel_enabled = true;
+      guarded.safety_filter = kind;
+      CheckEqual(ParseDockingScenario(DockingScenarioToYaml(guarded)), guarded);
+    }
   }
   SECTION("every scheme and funnel type") {
     for (auto scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams, IntegratorScheme::kArkodeErk,
@@ -171,7 +182,7 @@ TEST_CASE("DockingScenarioToYaml reads back identically") {
       CHECK(line.find(":") < line.find("  # "));
       CHECK(line.find("  # ") != std::string::npos);
     }
-    CHECK(keys == 27);
+    CHECK(keys == 32);
   }
 }
 
@@ -211,7 +222,7 @@ TEST_CASE("A partial YAML overrides only the keys it names") {
 
 TEST_CASE("Unknown and duplicate keys are reported with their path and line") {
   CheckError("horizon: 60\nhorizn: 5\n", 2, "unknown key 'horizn'",
-             "expected one of funnel, activation, policy, horizon, reference, initial_state, integrator, log_period");
+             "expected one of funnel, safety_filter, activation, policy, horizon, reference, initial_state, integrator, log_period");
   CheckError("funnel:\n  enabled: true\n  phy: 3\n", 3, "unknown key 'funnel.phy'", "expected one of enabled, phi");
   CheckError("funnel:\n  phi:\n    type: constant\n    vale: 3\n", 4, "unknown key 'funnel.phi.vale'",
              "expected one of type, value, r0, r_inf, c");
@@ -362,6 +373,26 @@ TEST_CASE("LoadDockingScenario reads a file and names it in messages") {
     CHECK_THROWS_WITH(LoadDockingScenario(file.string()), Catch::StartsWith(file.string() + ":3: activation.lambda"));
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("The safety filter is chosen in the scenario; contradictions and bad kinds are refused") {
+  const DockingScenario cbf =
+      ParseDockingScenario("safety_filter:\n  kind: cbf\n  cbf: {k0: 2.5, k1: 4}\n", "s.yaml");
+  CHECK(cbf.funnel_enabled);
+  CHECK(cbf.safety_filter == SafetyFilterKind::kControlBarrier);
+  CHECK(cbf.cbf.k0 == 2.5);
+  CHECK(cbf.cbf.k1 == 4.0);
+  const DockingScenario always = ParseDockingScenario("safety_filter: {kind: funnel}\n");
+  CHECK(always.safety_filter == SafetyFilterKind::kFunnel);
+  const DockingScenario none = ParseDockingScenario("safety_filter: {kind: none}\n");
+  CHECK_FALSE(none.funnel_enabled);
+  CHECK_FALSE(ParseDockingScenario("funnel: {enabled: false}\nsafety_filter: {kind: none}\n").funnel_enabled);
+  CHECK_THROWS_WITH(ParseDockingScenario("funnel: {enabled: true}\nsafety_filter: {kind: none}\n", "s.yaml"),
+                    Contains("s.yaml:") && Contains("contradicts funnel.enabled = true"));
+  CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  kind: shield\n", "s.yaml"),
+                    Contains("s.yaml:2") && Contains("'shield' is not a safety filter"));
+  CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  cbf: {k0: -1}\n", "s.yaml"),
+                    Contains("s.yaml:2") && Contains("safety_filter.cbf.k0"));
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include "safedock/diagrams/simulator.h"
 #include "safedock/systems/control/funnel_controller.h"
 #include "safedock/systems/docking/paper_reference.h"
-#include "safedock/systems/control/safety_filter.h"
+#include "safedock/systems/control/funnel_blend.h"
 #include "safedock/systems/control/sampled_policy.h"
 #include "safedock/systems/control/trajectory_source.h"
 #include "safedock/systems/control/uniform_random_policy.h"
@@ -56,7 +56,7 @@ std::unique_ptr<Diagram> MakeGuardedLoop() {
   auto* ref = b.AddSystem<TrajectorySource>(std::make_shared<PaperReference>(), "reference");
   auto* fc = b.AddSystem<FunnelController>(9, FunnelFunction::Constant(8.0 / std::numbers::pi));
   auto* rl = b.AddSystem<SampledPolicy>(std::make_shared<UniformRandomPolicy>(9, lower, upper), 1.0, lower, upper, 11);
-  auto* filter = b.AddSystem<SafetyFilter>(9);
+  auto* filter = b.AddSystem<FunnelBlend>(9);
   auto* alpha = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Ones(1), "alpha");
   b.Connect(plant->GetOutputPort("y"), fc->get_y_input_port());
   b.Connect(plant->GetOutputPort("y_dot"), fc->get_y_dot_input_port());

@@ -1,47 +1,67 @@
-#include "safedock/systems/control/safety_filter.h"
+// SafetyFilterBlock runs any SafetyFilter with the loop's ports; NoSafetyFilter passes u_rl.
+#include "safedock/systems/control/safety_filter_block.h"
 
 #include <catch2/catch.hpp>
 
 namespace safedock {
 namespace {
 
-TEST_CASE("SafetyFilter: u = alpha u_funnel + u_rl") {
-  SafetyFilter f(3);
-  CHECK(f.get_name() == "safety_filter");
-  CHECK(f.funnel_enabled());
-  REQUIRE(f.num_input_ports() == 3);
-  CHECK(f.get_input_port(0).get_name() == "alpha");
-  CHECK(f.get_input_port(0).size() == 1);
-  CHECK(f.get_input_port(1).get_name() == "u_funnel");
-  CHECK(f.get_input_port(1).size() == 3);
-  CHECK(f.get_input_port(2).get_name() == "u_rl");
-  CHECK(f.get_input_port(2).size() == 3);
-  REQUIRE(f.num_output_ports() == 1);
-  CHECK(f.get_output_port(0).get_name() == "u");
-  for (int i = 0; i < 3; ++i) CHECK(f.HasDirectFeedthrough(i, 0));
-  auto context = f.CreateDefaultContext();
-  f.GetInputPort("alpha").FixValue(context.get(), Eigen::VectorXd::Constant(1, 0.5));
-  f.GetInputPort("u_funnel").FixValue(context.get(), Eigen::Vector3d(2.0, -4.0, 1.0));
-  f.GetInputPort("u_rl").FixValue(context.get(), Eigen::Vector3d(0.25, 0.5, -0.75));
-  // 0.5 * (2, -4, 1) + (0.25, 0.5, -0.75) = (1.25, -1.5, -0.25), exact in binary.
-  CHECK(f.get_output_port(0).Eval(*context) == Eigen::Vector3d(1.25, -1.5, -0.25));
-  f.GetInputPort("alpha").FixValue(context.get(), Eigen::VectorXd::Constant(1, 0.0));
-  CHECK(f.get_output_port(0).Eval(*context) == Eigen::Vector3d(0.25, 0.5, -0.75));
-  f.GetInputPort("alpha").FixValue(context.get(), Eigen::VectorXd::Constant(1, -2.0));
-  CHECK(f.get_output_port(0).Eval(*context) == Eigen::Vector3d(-3.75, 8.5, -2.75));
+// Clips the proposed input element-wise to [-1, 1]: activity 1 when it clipped.
+class ClipFilter final : public SafetyFilter {
+ public:
+  std::string name() const override { return "clip"; }
+  int state_size() const override { return 4; }
+  int output_size() const override { return 2; }
+  int input_size() const override { return 2; }
+  double Filter(const SafetyFilterInput& in, Eigen::Ref<Eigen::VectorXd> u) const override {
+    u = in.u_rl.cwiseMax(-1.0).cwiseMin(1.0);
+    last_time = in.time;
+    last_y_ref_ddot = in.y_ref_ddot[1];
+    return u == in.u_rl ? 0.0 : 1.0;
+  }
+  mutable double last_time = 0.0, last_y_ref_ddot = 0.0;  // test probes only
+};
+
+TEST_CASE("SafetyFilterBlock: the loop's ports, outputs from one Filter() call") {
+  auto filter = std::make_shared<ClipFilter>();
+  SafetyFilterBlock block(filter, "guard");
+  REQUIRE(block.num_input_ports() == 7);
+  const char* inputs[7] = {"state", "y", "y_dot", "y_ref", "y_ref_dot", "y_ref_ddot", "u_rl"};
+  const int sizes[7] = {4, 2, 2, 2, 2, 2, 2};
+  for (int i = 0; i < 7; ++i) {
+    CHECK(block.get_input_port(i).get_name() == inputs[i]);
+    CHECK(block.get_input_port(i).size() == sizes[i]);
+  }
+  REQUIRE(block.num_output_ports() == 4);
+  CHECK(block.GetOutputPort("u").size() == 2);
+  CHECK(block.GetOutputPort("correction").size() == 2);
+  CHECK(block.GetOutputPort("activity").size() == 1);
+  CHECK(block.GetOutputPort("intervention_rate").size() == 1);
+  auto c = block.CreateDefaultContext();
+  c->SetTime(2.5);
+  for (int i = 0; i < 6; ++i) block.get_input_port(i).FixValue(c.get(), Eigen::VectorXd::Constant(sizes[i], 0.25));
+  block.GetInputPort("y_ref_ddot").FixValue(c.get(), Eigen::Vector2d(0.0, -7.0));
+  block.GetInputPort("u_rl").FixValue(c.get(), Eigen::Vector2d(0.5, 4.0));
+  CHECK(block.GetOutputPort("u").Eval(*c) == Eigen::Vector2d(0.5, 1.0));
+  CHECK(block.GetOutputPort("correction").Eval(*c) == Eigen::Vector2d(0.0, -3.0));
+  CHECK(block.GetOutputPort("activity").Eval(*c)[0] == 1.0);
+  CHECK(block.GetOutputPort("intervention_rate").Eval(*c)[0] == 3.0);
+  CHECK(filter->last_time == 2.5);
+  CHECK(filter->last_y_ref_ddot == -7.0);
+  block.GetInputPort("u_rl").FixValue(c.get(), Eigen::Vector2d(0.5, -0.5));
+  CHECK(block.GetOutputPort("activity").Eval(*c)[0] == 0.0);
+  CHECK(block.GetOutputPort("intervention_rate").Eval(*c)[0] == 0.0);
 }
 
-TEST_CASE("SafetyFilter without the funnel: one input, u = u_rl") {
-  SafetyFilter f(2, false, "pure_rl");
-  CHECK_FALSE(f.funnel_enabled());
-  REQUIRE(f.num_input_ports() == 1);
-  CHECK(f.get_input_port(0).get_name() == "u_rl");
-  CHECK_FALSE(f.HasInputPort("alpha"));
-  CHECK_FALSE(f.HasInputPort("u_funnel"));
-  auto context = f.CreateDefaultContext();
-  f.get_input_port(0).FixValue(context.get(), Eigen::Vector2d(0.3, -0.1));
-  CHECK(f.GetOutputPort("u").Eval(*context) == Eigen::Vector2d(0.3, -0.1));
-  CHECK_THROWS_WITH(SafetyFilter(0), Catch::Contains("m must be >= 1"));
+TEST_CASE("NoSafetyFilter lets u_rl through; bad filters are refused") {
+  SafetyFilterBlock block(std::make_shared<NoSafetyFilter>(3, 1, 2));
+  auto c = block.CreateDefaultContext();
+  for (int i = 0; i < 6; ++i) block.get_input_port(i).FixValue(c.get(), Eigen::VectorXd::Ones(i == 0 ? 3 : 1));
+  block.GetInputPort("u_rl").FixValue(c.get(), Eigen::Vector2d(-0.3, 0.7));
+  CHECK(block.GetOutputPort("u").Eval(*c) == Eigen::Vector2d(-0.3, 0.7));
+  CHECK(block.GetOutputPort("activity").Eval(*c)[0] == 0.0);
+  CHECK_THROWS_WITH(SafetyFilterBlock(nullptr), Catch::Contains("null"));
+  CHECK_THROWS_WITH(NoSafetyFilter(0, 1, 1), Catch::Contains("sizes must be >= 1"));
 }
 
 }  // namespace

@@ -1,0 +1,100 @@
+#include "safedock/learning/docking/learned_policy.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "safedock/learning/docking/docking_training_config.h"
+#include "safedock/learning/nn/dense.h"
+#include "safedock/learning/rl/checkpoint.h"
+
+namespace safedock::rl {
+
+namespace {
+
+// One thread's forward pass: the layer activations of a batch of one.
+struct Workspace {
+  Eigen::MatrixXd raw, input;
+  std::vector<ActorCritic::Network::Matrix> activations;
+};
+
+}  // namespace
+
+LearnedPolicy::LearnedPolicy(std::shared_ptr<const ActorCritic> model, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, bool deterministic)
+    : model_(std::move(model)), lower_(lower), upper_(upper), deterministic_(deterministic) {
+  if (!model_) throw std::invalid_argument("LearnedPolicy: the model is null");
+  const int d = model_->action_size();
+  if (lower_.size() != d || upper_.size() != d) {
+    throw std::invalid_argument("LearnedPolicy: the action bounds have sizes " + std::to_string(lower_.size()) +
+                                " and " + std::to_string(upper_.size()) + ", the model acts on " + std::to_string(d));
+  }
+  for (int i = 0; i < d; ++i) {
+    if (!(lower_[i] < upper_[i]) || !std::isfinite(lower_[i]) || !std::isfinite(upper_[i])) {
+      throw std::invalid_argument("LearnedPolicy: action bound " + std::to_string(i) + " is [" +
+                                  std::to_string(lower_[i]) + ", " + std::to_string(upper_[i]) +
+                                  "], expected finite lower < upper");
+    }
+  }
+}
+
+void LearnedPolicy::Act(const Eigen::Ref<const Eigen::VectorXd>& observation, std::mt19937_64& rng,
+                        Eigen::Ref<Eigen::VectorXd> action) const {
+  CheckSizes("LearnedPolicy::Act", observation.size(), action.size());
+  thread_local Workspace w;
+  const ActorCritic::Network& net = model_->policy();
+  if (w.activations.size() != static_cast<std::size_t>(net.num_layers() + 1)) {
+    w.activations.resize(static_cast<std::size_t>(net.num_layers() + 1));
+  }
+  w.raw = observation;  // a matrix of one column, as a batch of one environment
+  model_->Preprocess(w.raw, &w.input);
+  w.activations[0] = w.input.cast<float>();
+  for (int l = 0; l < net.num_layers(); ++l) {
+    auto& out = w.activations[static_cast<std::size_t>(l + 1)];
+    out.resize(net.sizes()[static_cast<std::size_t>(l + 1)], 1);
+    net.layer(l).Forward(w.activations[static_cast<std::size_t>(l)], out,
+                         l + 1 < net.num_layers() ? net.hidden_activation() : nn::Activation::kIdentity);
+  }
+  const auto& out = w.activations.back();
+  const int d = action_size();
+  for (int i = 0; i < d; ++i) {
+    const double mean = static_cast<double>(out(i, 0));
+    const double z = deterministic_ ? 0.0 : nn::StandardNormal(rng);
+    const double a = mean + std::exp(static_cast<double>(out(d + i, 0))) * z;
+    if (!std::isfinite(a)) {
+      throw std::runtime_error("LearnedPolicy::Act: the policy network produced a non-finite action (entry " +
+                               std::to_string(i) + ")");
+    }
+    const double c = a < -1.0 ? -1.0 : (a > 1.0 ? 1.0 : a);
+    action[i] = lower_[i] + 0.5 * (c + 1.0) * (upper_[i] - lower_[i]);
+  }
+}
+
+TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool deterministic) {
+  const Checkpoint checkpoint = Checkpoint::Load(path);
+  checkpoint.RequireKind("safedock-docking-training");
+  const DockingTrainingConfig config = ParseDockingTrainingConfig(checkpoint.Get("config"), path + " [config]", "");
+  TrainedDockingPolicy t;
+  t.scenario = ParseDockingScenario(checkpoint.Get("scenario"), path + " [scenario]");
+  t.observation = config.observation;
+  t.exit_test = config.exit_test;
+  std::istringstream model_text(checkpoint.Get("model"));
+  auto model = std::make_shared<const ActorCritic>(ActorCritic::Read(model_text));
+  const int observed = DockingDiagram::ObservationSize(t.observation);
+  if (model->observation_size() != observed || model->action_size() != 9) {
+    throw std::runtime_error(path + ": the policy maps " + std::to_string(model->observation_size()) + " -> " +
+                             std::to_string(model->action_size()) + ", its config's observation gives " +
+                             std::to_string(observed) + " -> 9");
+  }
+  std::istringstream learner(checkpoint.Get("learner"));
+  std::string word;
+  while (learner >> word) {
+    if (word == "iteration") learner >> t.iteration;
+  }
+  t.policy = std::make_shared<const LearnedPolicy>(std::move(model), t.scenario.action_lower, t.scenario.action_upper,
+                                                   deterministic);
+  return t;
+}
+
+}  // namespace safedock::rl
