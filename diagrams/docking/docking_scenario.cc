@@ -156,6 +156,7 @@ void Check(const DockingScenario& s, const Reporter& fail) {
 
   RequirePositive(s.cbf.k0, "safety_filter.cbf.k0", fail);
   RequirePositive(s.cbf.k1, "safety_filter.cbf.k1", fail);
+  Require(s.cbf.margin >= 0.0 && s.cbf.margin < 1.0, s.cbf.margin, "safety_filter.cbf.margin", "0 <= margin < 1", fail);
   Require(s.lambda > 0.0 && s.lambda < 1.0, s.lambda, "activation.lambda", "0 < lambda < 1", fail);
   RequirePositive(s.dwell_time, "activation.dwell_time", fail);
 
@@ -426,7 +427,8 @@ DockingScenario ParseDockingScenario(const std::string& yaml, const std::string&
       else reader.Fail(m, p + " = '" + kind + "' is not a safety filter, expected dwell_time_funnel, funnel, cbf or none");
     };
     auto cbf = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      reader.ReadMap(n, p, m, {F{"k0", reader.Number(&s.cbf.k0)}, F{"k1", reader.Number(&s.cbf.k1)}});
+      reader.ReadMap(n, p, m, {F{"k0", reader.Number(&s.cbf.k0)}, F{"k1", reader.Number(&s.cbf.k1)},
+                               F{"margin", reader.Number(&s.cbf.margin)}});
     };
     auto safety_filter = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
       reader.ReadMap(n, p, m, {F{"kind", filter_kind}, F{"cbf", cbf}});
@@ -510,6 +512,7 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "  cbf:  # exponential CBF: h'' + k1 h' + k0 h >= 0 on h = 1 - phi^2 |e|^2\n"
       << "    k0: " << YamlDouble(s.cbf.k0) << "  # [1/s^2], > 0 (poles p1, p2: k0 = p1 p2)\n"
       << "    k1: " << YamlDouble(s.cbf.k1) << "  # [1/s], > 0 (k1 = p1 + p2)\n"
+      << "    margin: " << YamlDouble(s.cbf.margin) << "  # keeps |e| <= (1 - margin)/phi, in [0, 1)\n"
       << "activation:  # dwell-time activation of the funnel controller\n"
       << "  lambda: " << YamlDouble(s.lambda) << "  # activation threshold on |e2|, in (0, 1)\n"
       << "  dwell_time: " << YamlDouble(s.dwell_time) << "  # dwell time t_d of the activation [s], > 0\n"

@@ -33,12 +33,16 @@ ControlBarrierFilter::ControlBarrierFilter(std::shared_ptr<const OutputAccelerat
     throw std::invalid_argument("ControlBarrierFilter: the gains k0 = " + std::to_string(gains_.k0) + ", k1 = " +
                                 std::to_string(gains_.k1) + " must be positive and finite");
   }
+  if (!(gains_.margin >= 0.0 && gains_.margin < 1.0)) {
+    throw std::invalid_argument("ControlBarrierFilter: the margin " + std::to_string(gains_.margin) +
+                                " must be in [0, 1)");
+  }
   phi_.phi_ddot(0.0);  // throws for a custom funnel without its second derivative
 }
 
 double ControlBarrierFilter::Barrier(double t, const Eigen::Ref<const Eigen::VectorXd>& e) const {
-  const double phi = phi_.phi(t);
-  return 1.0 - phi * phi * e.squaredNorm();
+  const double phi = phi_.phi(t), rho = 1.0 - gains_.margin;
+  return rho * rho - phi * phi * e.squaredNorm();
 }
 
 double ControlBarrierFilter::Filter(const SafetyFilterInput& in, Eigen::Ref<Eigen::VectorXd> u) const {
@@ -56,7 +60,8 @@ double ControlBarrierFilter::Filter(const SafetyFilterInput& in, Eigen::Ref<Eige
     edot_edot += e_dot * e_dot;
     e_accel += e * (s.drift[i] - in.y_ref_ddot[i]);
   }
-  const double h = 1.0 - phi * phi * e_e;
+  const double rho = 1.0 - gains_.margin;
+  const double h = rho * rho - phi * phi * e_e;
   const double h_dot = -2.0 * phi * phi_dot * e_e - 2.0 * phi * phi * e_edot;
   const double lf2_h = -2.0 * (phi_dot * phi_dot + phi * phi_ddot) * e_e - 8.0 * phi * phi_dot * e_edot -
                        2.0 * phi * phi * (edot_edot + e_accel);

@@ -17,10 +17,15 @@ namespace safedock {
 struct ControlBarrierGains {
   double k0 = 1.0;  ///< [1/s^2]
   double k1 = 2.0;  ///< [1/s]
+  /// The filter keeps |e| <= (1 - margin) / phi, in [0, 1): h = (1 - margin)^2 - phi^2 |e|^2.
+  /// Where the condition binds, h decays to 0 like e^{-p t} and an integrator's error
+  /// could carry it across; a margin keeps the true funnel strictly out of reach.
+  double margin = 0.05;
 };
 
 /// Keeps the tracking error e = y - y_ref inside the funnel |e| < 1/phi(t) with the
-/// barrier h = 1 - phi^2 |e|^2 (h > 0 inside), which has relative degree two:
+/// barrier h = rho^2 - phi^2 |e|^2, rho = 1 - margin (h > 0 strictly inside the
+/// funnel), which has relative degree two:
 ///
 ///   h_dot  = -2 phi phi' |e|^2 - 2 phi^2 e.e_dot,
 ///   h_ddot = L_f^2 h + A u,   A = -2 phi^2 e^T G(x),
@@ -34,7 +39,7 @@ struct ControlBarrierGains {
 ///   u = u_rl + (b - A u_rl) A^T / |A|^2        otherwise      (activity 1).
 ///
 /// Where A = 0 (e = 0, or e orthogonal to every input direction) the condition does
-/// not depend on u and u = u_rl; at e = 0, h = 1 is as far from the boundary as it gets.
+/// not depend on u and u = u_rl; at e = 0, h = rho^2 is as far from the boundary as it gets.
 /// The input is not bounded: under saturation the condition may be infeasible.
 class ControlBarrierFilter final : public SafetyFilter {
  public:
@@ -51,7 +56,7 @@ class ControlBarrierFilter final : public SafetyFilter {
   /// The closed-form QP above; returns 1 where the constraint binds, else 0.
   double Filter(const SafetyFilterInput& input, Eigen::Ref<Eigen::VectorXd> u) const override;
 
-  /// The barrier h = 1 - phi(t)^2 |e|^2 (dimensionless).
+  /// The barrier h = (1 - margin)^2 - phi(t)^2 |e|^2 (dimensionless).
   double Barrier(double t, const Eigen::Ref<const Eigen::VectorXd>& e) const;
   /// The gains.
   const ControlBarrierGains& gains() const { return gains_; }

@@ -24,6 +24,7 @@ void CheckEqual(const DockingScenario& a, const DockingScenario& b) {
   if (a.funnel_enabled) CHECK(a.safety_filter == b.safety_filter);  // unguarded: the kind is unused
   CHECK(a.cbf.k0 == b.cbf.k0);
   CHECK(a.cbf.k1 == b.cbf.k1);
+  CHECK(a.cbf.margin == b.cbf.margin);
   CHECK(a.funnel.kind == b.funnel.kind);
   CHECK(a.funnel.phi == b.funnel.phi);
   CHECK(a.funnel.r0 == b.funnel.r0);
@@ -70,7 +71,7 @@ void CheckError(const std::string& yaml, int line, const std::string& key, const
 DockingScenario OddScenario() {
   DockingScenario s;
   s.funnel_enabled = false;
-  s.cbf = {1.0 / 3.0, 7.0 / 9.0};
+  s.cbf = {1.0 / 3.0, 7.0 / 9.0, 0.1 / 3.0};
   s.funnel.kind = FunnelSpec::Kind::kExponential;
   s.funnel.phi = 1.0 / 3.0;
   s.funnel.r0 = 0.1 + 0.2;
@@ -182,7 +183,7 @@ TEST_CASE("DockingScenarioToYaml reads back identically") {
       CHECK(line.find(":") < line.find("  # "));
       CHECK(line.find("  # ") != std::string::npos);
     }
-    CHECK(keys == 32);
+    CHECK(keys == 33);
   }
 }
 

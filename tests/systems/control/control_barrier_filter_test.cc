@@ -54,14 +54,15 @@ Case MakeCase(double t, const Eigen::Vector4d& x, const Eigen::Vector2d& u_rl) {
 double HAlong(const FunnelFunction& phi, const Case& c, const Eigen::Vector2d& y_ddot, double s) {
   const Eigen::Vector2d y = c.y + c.y_dot * s + 0.5 * y_ddot * s * s;
   const double p = phi.phi(c.t + s);
-  return 1.0 - p * p * (y - Ref(c.t + s)).squaredNorm();
+  const double rho = 0.9;  // 1 - margin
+  return rho * rho - p * p * (y - Ref(c.t + s)).squaredNorm();
 }
 
 TEST_CASE("ControlBarrierFilter: h_ddot + k1 h_dot + k0 h = 0 where it binds, >= 0 everywhere (central differences)",
           "[cbf]") {
   auto model = std::make_shared<ToyModel>();
   const FunnelFunction phi = FunnelFunction::ExponentiallyShrinking(0.8, 0.3, 0.4);
-  const ControlBarrierGains gains{1.5, 2.5};
+  const ControlBarrierGains gains{1.5, 2.5, 0.1};
   ControlBarrierFilter filter(model, phi, gains);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -144,7 +145,7 @@ double MinBarrierUnderAdversary(const ControlBarrierFilter* filter, const Funnel
 
 TEST_CASE("ControlBarrierFilter: the error stays in the funnel against an adversary; without it, it leaves", "[cbf]") {
   const FunnelFunction phi = FunnelFunction::ExponentiallyShrinking(0.8, 0.3, 0.4);
-  ControlBarrierFilter filter(std::make_shared<ToyModel>(), phi, ControlBarrierGains{1.0, 2.0});
+  ControlBarrierFilter filter(std::make_shared<ToyModel>(), phi, ControlBarrierGains{1.0, 2.0, 0.0});
   double guarded = 0.0, unguarded = 0.0;
   MinBarrierUnderAdversary(&filter, phi, &guarded);
   MinBarrierUnderAdversary(nullptr, phi, &unguarded);
@@ -157,6 +158,7 @@ TEST_CASE("ControlBarrierFilter: refuses bad gains, a null model, a funnel witho
   const FunnelFunction phi = FunnelFunction::Constant(2.0);
   CHECK_THROWS_WITH(ControlBarrierFilter(nullptr, phi), Catch::Contains("model is null"));
   CHECK_THROWS_WITH(ControlBarrierFilter(model, phi, {0.0, 1.0}), Catch::Contains("positive"));
+  CHECK_THROWS_WITH(ControlBarrierFilter(model, phi, {1.0, 1.0, 1.0}), Catch::Contains("margin"));
   CHECK_THROWS_WITH(ControlBarrierFilter(model, FunnelFunction::Custom([](double) { return 1.0; },
                                                                         [](double) { return 0.0; })),
                     Catch::Contains("no second derivative"));
