@@ -8,6 +8,7 @@ add_executable(safedock_cli
   open_loop.cc
   demo_command.cc
   high_gain_command.cc
+  docking_runs.cc
   simulate_command.cc
   plan_command.cc
   learning_commands.cc

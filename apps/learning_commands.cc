@@ -11,7 +11,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "docking_runs.h"
 #include "gnuplot.h"
+#include "simulate_command.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
 #include "safedock/learning/docking/docking_training.h"
@@ -53,17 +55,12 @@ using detail::CheckThreads;
 using detail::Fixed;
 using detail::Print;
 
-void ApplyFunnel(const std::string& funnel, DockingScenario* scenario) {
-  if (funnel == "on") scenario->funnel_enabled = true;
-  else if (funnel == "off") scenario->funnel_enabled = false;
-  else if (!funnel.empty()) throw std::invalid_argument("--funnel is '" + funnel + "', expected on or off");
-}
 
 }  // namespace
 
 DockingTrainingConfig detail::ConfigFrom(const TrainOptions& o) {
   DockingTrainingConfig c = o.config.empty() ? DockingTrainingConfig() : rl::LoadDockingTrainingConfig(o.config);
-  ApplyFunnel(o.funnel, &c.scenario);
+  ApplyGuardOptions(o.funnel, "", &c.scenario);
   if (o.iterations) c.iterations = *o.iterations;
   if (o.seed) c.ppo.seed = *o.seed;
   rl::ValidateDockingTrainingConfig(c);
@@ -98,70 +95,23 @@ int RunTrain(const TrainOptions& options) {
 }
 
 int RunEvaluate(const EvaluateOptions& options) {
-  CheckThreads(options.threads);
   if (options.policy.empty()) throw std::invalid_argument("--policy CHECKPOINT is required");
-  if (options.episodes < 1) throw std::invalid_argument("--episodes must be >= 1");
-  const rl::Checkpoint checkpoint = rl::Checkpoint::Load(options.policy);
-  checkpoint.RequireKind("safedock-docking-training");
-  const DockingTrainingConfig config =
-      rl::ParseDockingTrainingConfig(checkpoint.Get("config"), options.policy + " [config]", "");
-  DockingScenario scenario = ParseDockingScenario(checkpoint.Get("scenario"), options.policy + " [scenario]");
-  ApplyFunnel(options.funnel, &scenario);
-  if (scenario.log_period <= 0.0) scenario.log_period = 0.1;
-  std::istringstream model_text(checkpoint.Get("model"));
-  rl::ActorCritic model = rl::ActorCritic::Read(model_text);
-  auto task = rl::DockingTask::Make(scenario, config.observation, config.exit_test);
-  rl::VectorEnvironment envs([&](int) { return std::make_unique<rl::DockingEnvironment>(task); },
-                             std::min(options.episodes, 10), options.threads);
-  if (envs.observation_size() != model.observation_size()) {
-    throw std::runtime_error(options.policy + ": the policy observes " + std::to_string(model.observation_size()) +
-                             " values, the task gives " + std::to_string(envs.observation_size()));
+  std::error_code error;
+  if (!fs::is_regular_file(options.policy, error)) {
+    throw std::invalid_argument("--policy '" + options.policy + "' is not a checkpoint file");
   }
-  fs::create_directories(options.out_dir);
-  Print("evaluating " + options.policy + " for " + std::to_string(options.episodes) + " episodes, funnel " +
-        (scenario.funnel_enabled ? "on" : "off"));
-  const auto records = rl::RunEpisodes(model, envs, options.episodes, 0, true, [&](int e, const rl::Environment& env) {
-    char name[64];
-    std::snprintf(name, sizeof name, "/episode_%03d.csv", e);
-    WriteFileAtomically(options.out_dir + name, static_cast<const rl::DockingEnvironment&>(env).GetLogCsv());
-  });
-  std::ostringstream json;
-  json.precision(10);
-  int violations = 0;
-  double interventions = 0.0, ret = 0.0, peak = 0.0;
-  json << "{\n  \"policy\": \"" << options.policy << "\", \"funnel\": " << (scenario.funnel_enabled ? "true" : "false")
-       << ", \"trained_iterations\": ";
-  {
-    std::istringstream learner(checkpoint.Get("learner"));
-    std::string word;
-    int iteration = 0;
-    while (learner >> word) {
-      if (word == "iteration") learner >> iteration;
-    }
-    json << iteration;
-  }
-  json << ",\n  \"episodes\": [\n";
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    const auto& r = records[k];
-    json << "    {\"seed\": " << r.seed << ", \"return\": " << r.episode_return << ", \"length\": " << r.length;
-    for (const auto& [name, value] : r.metrics) {
-      json << ", \"" << name << "\": " << value;
-      if (name == "violated") violations += value > 0.5;
-      if (name == "interventions") interventions += value;
-      if (name == "peak_funnel_input") peak = std::max(peak, value);
-    }
-    ret += r.episode_return;
-    json << "}" << (k + 1 < records.size() ? "," : "") << "\n";
-  }
-  const double n = static_cast<double>(records.size());
-  json << "  ],\n  \"aggregate\": {\"episodes\": " << records.size() << ", \"mean_return\": " << ret / n
-       << ", \"violations\": " << violations << ", \"interventions\": " << interventions
-       << ", \"peak_funnel_input\": " << peak << "}\n}\n";
-  WriteFileAtomically(options.out_dir + "/summary.json", json.str());
-  Print("mean return " + Fixed(ret / n, 3) + ", " + std::to_string(violations) + " violation(s), " +
-        Fixed(interventions, 0) + " intervention(s); results in " + options.out_dir +
-        ": episode_NNN.csv summary.json");
-  return 0;
+  SimulateOptions sim;
+  sim.config = options.config;
+  sim.policy = options.policy;
+  sim.deterministic = options.deterministic;
+  sim.funnel = options.funnel;
+  sim.filter = options.filter;
+  sim.episodes = options.episodes;
+  sim.threads = options.threads;
+  sim.seed = options.seed;
+  sim.figures = false;
+  sim.out_dir = options.out_dir;
+  return RunSimulate(sim);
 }
 
 int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long steps, int threads) {

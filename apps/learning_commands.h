@@ -26,6 +26,10 @@ struct TrainOptions {
 struct EvaluateOptions {
   std::string policy;                  ///< checkpoint file
   std::string funnel;                  ///< on | off | "" (as trained)
+  std::string filter;                  ///< dwell_time_funnel | funnel | cbf | none | "" (as trained)
+  std::string config;                  ///< scenario YAML; "" = the training scenario
+  bool deterministic = false;          ///< act with the mean (default: sample, as training's evaluations)
+  std::optional<std::uint64_t> seed;   ///< default: the training's evaluation seed
   int episodes = 100;
   int threads = 2;
   std::string out_dir = "results/evaluate";
@@ -33,7 +37,8 @@ struct EvaluateOptions {
 
 /// Trains (or resumes) one run; writes the run folder (see DockingTrainingRun).
 int RunTrain(const TrainOptions& options);
-/// Runs the checkpoint's policy for `episodes` episodes; writes episode CSVs and summary.json.
+/// Runs the checkpoint's policy in the docking diagram (as `safedock simulate --policy
+/// CKPT`, without figures) for `episodes` episodes; writes episode CSVs and summary.json.
 int RunEvaluate(const EvaluateOptions& options);
 /// Trains with and without the funnel from the same seeds and writes DIR/report.md with figures
 /// (apps/experiment_command.cc).

@@ -25,10 +25,14 @@ int main(int argc, char** argv) {
   auto* simulate = app.add_subcommand("simulate", "Simulate the guarded docking loop (or, with open-loop, the bare plant)");
   simulate->require_subcommand(0, 1);
   simulate->add_option("--config", sim.config, "Scenario YAML (default: the seed's, see `safedock config`)");
-  simulate->add_option("--policy", sim.policy, "zero or random")->capture_default_str();
-  simulate->add_option("--funnel", sim.funnel, "on or off")->capture_default_str();
+  simulate->add_option("--policy", sim.policy, "zero, random or a `safedock train` checkpoint")->capture_default_str();
+  simulate->add_flag("--deterministic", sim.deterministic,
+                     "A checkpoint's policy acts with its mean (default: it samples, as training evaluates)");
+  simulate->add_option("--funnel", sim.funnel, "on or off (default: the scenario's)");
+  simulate->add_option("--filter", sim.filter, "dwell_time_funnel, funnel, cbf or none (default: the scenario's)");
   simulate->add_option("--episodes", sim.episodes, "Number of episodes")->capture_default_str();
-  simulate->add_option("--seed", sim.seed, "Seed of the first episode (episode k uses seed + k)")->capture_default_str();
+  simulate->add_option("--threads", sim.threads, "Episodes run in parallel")->capture_default_str();
+  simulate->add_option("--seed", sim.seed, "zero/random: episode k uses seed + k (default 0); a checkpoint: the action noise seed (default: its training's evaluation seed)");
   simulate->add_option("--out", sim.out_dir, "Folder for the results")->capture_default_str();
   OpenLoopOptions open_loop;
   auto* open_loop_cmd = simulate->add_subcommand("open-loop", "Simulate the plant under a piecewise-constant input");
@@ -43,10 +47,11 @@ int main(int argc, char** argv) {
   open_loop_cmd->add_option("--rtol", open_loop.rtol, "Relative tolerance")->capture_default_str();
   open_loop_cmd->add_option("--atol", open_loop.atol, "Absolute tolerance")->capture_default_str();
 
-  std::string graph_config, graph_funnel = "on";
+  std::string graph_config, graph_funnel, graph_filter;
   auto* graph = app.add_subcommand("graph", "Print the docking diagram as GraphViz (dot) text");
   graph->add_option("--config", graph_config, "Scenario YAML (default: the seed's)");
-  graph->add_option("--funnel", graph_funnel, "on or off")->capture_default_str();
+  graph->add_option("--funnel", graph_funnel, "on or off (default: the scenario's)");
+  graph->add_option("--filter", graph_filter, "dwell_time_funnel, funnel, cbf or none (default: the scenario's)");
   auto* config = app.add_subcommand("config", "Print the built-in scenario (the seed's values) as YAML");
 
   int points = 11;
@@ -95,6 +100,11 @@ int main(int argc, char** argv) {
   auto* evaluate_cmd = app.add_subcommand("evaluate", "Run a trained policy; write trajectories and summary.json");
   evaluate_cmd->add_option("--policy", evaluate.policy, "Checkpoint (a train run's checkpoints/*.ckpt)")->required();
   evaluate_cmd->add_option("--funnel", evaluate.funnel, "on or off (default: as trained)");
+  evaluate_cmd->add_option("--filter", evaluate.filter, "dwell_time_funnel, funnel, cbf or none (default: as trained)");
+  evaluate_cmd->add_option("--config", evaluate.config, "Scenario YAML (default: the training scenario)");
+  evaluate_cmd->add_flag("--deterministic", evaluate.deterministic,
+                         "Act with the policy's mean (default: sample, as training evaluates)");
+  evaluate_cmd->add_option("--seed", evaluate.seed, "Seed of the action noise (default: the training's evaluation seed)");
   evaluate_cmd->add_option("--episodes", evaluate.episodes, "Number of episodes")->capture_default_str();
   evaluate_cmd->add_option("--threads", evaluate.threads, "Threads")->capture_default_str();
   evaluate_cmd->add_option("--out", evaluate.out_dir, "Folder for the results")->capture_default_str();
@@ -116,7 +126,7 @@ int main(int argc, char** argv) {
     if (*demo_cmd) return RunDemo(demo);
     if (*open_loop_cmd) return RunOpenLoop(open_loop);
     if (*simulate) return RunSimulate(sim);
-    if (*graph) return RunGraph(graph_config, graph_funnel);
+    if (*graph) return RunGraph(graph_config, graph_funnel, graph_filter);
     if (*config) return RunConfig();
     if (*high_gain) return RunCheckHighGain(points);
     if (*train_cmd) return RunTrain(train);

@@ -3,6 +3,7 @@
 /// `safedock simulate`, `safedock graph` and `safedock config`: the docking loop.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace safedock::apps {
@@ -10,17 +11,24 @@ namespace safedock::apps {
 /// Options of `safedock simulate`.
 struct SimulateOptions {
   std::string config;          ///< scenario YAML; empty: the built-in (seed's) scenario
-  std::string policy = "random";  ///< zero | random
-  std::string funnel = "on";      ///< on | off (overrides the scenario)
+  std::string policy = "random";  ///< zero | random | a `safedock train` checkpoint
+  bool deterministic = false;     ///< a checkpoint's policy acts with its mean (default: samples, as training evaluates)
+  std::string funnel;             ///< on | off | "" (the scenario's)
+  std::string filter;             ///< dwell_time_funnel | funnel | cbf | none | "" (the scenario's)
   int episodes = 10;
-  std::uint64_t seed = 0;      ///< episode k uses seed + k
+  int threads = 1;                ///< episodes run in parallel
+  /// zero/random: episode k uses seed + k (default 0); a checkpoint: episode k draws
+  /// the actions of evaluation episode k of RunEpisodes(seed) (default: the training's
+  /// evaluation seed, so that evaluate reproduces the training's evaluations).
+  std::optional<std::uint64_t> seed;
+  bool figures = true;            ///< write arm_tracking.png and e2_norm.png
   std::string out_dir = "results/simulate";
 };
 
 /// Runs the episodes; writes DIR/episode_NNN.csv, DIR/summary.json and figures.
 int RunSimulate(const SimulateOptions& options);
 /// Prints the docking diagram of the scenario (default if `config` is empty) as GraphViz.
-int RunGraph(const std::string& config, const std::string& funnel);
+int RunGraph(const std::string& config, const std::string& funnel, const std::string& filter);
 /// Prints the built-in scenario as YAML.
 int RunConfig();
 

@@ -158,7 +158,7 @@ DockingEvaluation DockingTrainingRun::Evaluate(bool with_trajectories, std::stri
       }
     };
   }
-  const std::uint64_t seed = DeriveSeed({config_.ppo.seed, kEvaluationStream});
+  const std::uint64_t seed = DockingEvaluationSeed(config_.ppo.seed);
   const auto records = RunEpisodes(trainer_->model(), *envs, config_.evaluation_episodes, seed, true);
   if (with_trajectories) {
     auto logging = MakeEnvironments(logging_task_, n, threads_);
@@ -290,5 +290,7 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log)
     }
   }
 }
+
+std::uint64_t DockingEvaluationSeed(std::uint64_t run_seed) { return DeriveSeed({run_seed, kEvaluationStream}); }
 
 }  // namespace safedock::rl

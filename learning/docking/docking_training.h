@@ -46,6 +46,9 @@ struct DockingEvaluation {
 /// Every file is written atomically (complete or absent). Checkpoints hold the
 /// learner (networks, optimisers, KL coefficient, normaliser, iteration), the
 /// configuration and the CSV histories, so a resumed run continues bit for bit.
+/// The seed of a run's evaluations (RunEpisodes' seed) for the run seed `run_seed`.
+std::uint64_t DockingEvaluationSeed(std::uint64_t run_seed);
+
 class DockingTrainingRun {
  public:
   /// A new run (nothing is written until Run). `threads` >= 1 steps the environments.

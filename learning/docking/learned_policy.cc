@@ -5,9 +5,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "safedock/learning/docking/docking_training.h"
 #include "safedock/learning/docking/docking_training_config.h"
 #include "safedock/learning/nn/dense.h"
 #include "safedock/learning/rl/checkpoint.h"
+#include "safedock/learning/rl/rollout_collector.h"
 
 namespace safedock::rl {
 
@@ -71,6 +73,10 @@ void LearnedPolicy::Act(const Eigen::Ref<const Eigen::VectorXd>& observation, st
   }
 }
 
+std::uint64_t TrainedDockingPolicy::EpisodeSeed(std::uint64_t seed, int episode) {
+  return EpisodeNoiseSeed(seed, static_cast<std::uint64_t>(episode));
+}
+
 TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool deterministic) {
   const Checkpoint checkpoint = Checkpoint::Load(path);
   checkpoint.RequireKind("safedock-docking-training");
@@ -87,6 +93,7 @@ TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool dete
                              std::to_string(model->action_size()) + ", its config's observation gives " +
                              std::to_string(observed) + " -> 9");
   }
+  t.evaluation_seed = DockingEvaluationSeed(config.ppo.seed);
   std::istringstream learner(checkpoint.Get("learner"));
   std::string word;
   while (learner >> word) {

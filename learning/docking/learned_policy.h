@@ -2,6 +2,7 @@
 /// @file
 /// LearnedPolicy: a trained actor-critic as a Policy block's policy, and loading one from a checkpoint.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -54,6 +55,11 @@ struct TrainedDockingPolicy {
   DockingObservation observation = DockingObservation::kFull;  ///< what the policy observes
   FunnelExitTest exit_test = FunnelExitTest::kSampledComponents;  ///< the training's exit test
   int iteration = 0;                            ///< training iterations done
+  std::uint64_t evaluation_seed = 0;            ///< the seed of the training's evaluations (RunEpisodes)
+
+  /// The policy generator's seed that makes episode `episode` of a docking diagram draw
+  /// the actions of evaluation episode `episode` of RunEpisodes(seed): EpisodeNoiseSeed.
+  static std::uint64_t EpisodeSeed(std::uint64_t seed, int episode);
 
   /// The options a docking diagram running this policy needs.
   DockingLoopOptions LoopOptions() const { return DockingLoopOptions{observation, exit_test, nullptr}; }

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "safedock/learning/environments/environment.h"
+#include "safedock/learning/rl/derive_seed.h"
 #include "safedock/learning/rl/gae.h"
 #include "safedock/learning/rl/ppo_loss.h"
 
@@ -75,6 +76,13 @@ class VectorRolloutCollector final : public RolloutCollector {
   std::uint64_t seed_;
   bool explore_;
 };
+
+/// The seed of episode `episode`'s action noise in RunEpisodes(..., seed, explore):
+/// DeriveSeed({seed, episode, 2^63}). A LearnedPolicy whose generator is seeded with it
+/// draws the same actions.
+inline std::uint64_t EpisodeNoiseSeed(std::uint64_t seed, std::uint64_t episode) {
+  return DeriveSeed({seed, episode, 1ULL << 63});
+}
 
 /// Runs `num_episodes` whole episodes on `environments` acting with `model` (sampled
 /// if `explore`, else the mean), in waves of one episode per environment; episode e

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -107,7 +108,40 @@ TEST_CASE("train: a resumed run is identical to an uninterrupted one") {
                           " --episodes 3 --out " + (dir / "eval").string());
   REQUIRE(eval.exit_code == 0);
   CHECK(fs::exists(dir / "eval/episode_002.csv"));
-  CHECK(Read(dir / "eval/summary.json").find("\"violations\": 0") != std::string::npos);
+  const std::string summary = Read(dir / "eval/summary.json");
+  CHECK(summary.find("\"violations\": 0") != std::string::npos);
+  // It runs the policy in the docking diagram, drawing the actions the training's own
+  // evaluation drew (through the environment) for this checkpoint: the same return.
+  {
+    std::istringstream rows(Read(dir / "straight/evaluation.csv"));
+    std::string line, last;
+    while (std::getline(rows, line)) last = line;
+    std::vector<std::string> fields;
+    std::istringstream cells(last);
+    for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+    REQUIRE(fields.size() > 2);
+    const double trained_eval = std::stod(fields[2]);  // mean_return
+    const auto at = summary.find("\"mean_return\": ");
+    REQUIRE(at != std::string::npos);
+    CHECK(std::stod(summary.substr(at + 15)) == Approx(trained_eval).epsilon(1e-12));
+  }
+  // `simulate --policy CKPT` is the same run, plus figures.
+  const Run sim = RunCli("simulate --policy " + (dir / "straight/checkpoints/latest.ckpt").string() +
+                         " --episodes 1 --out " + (dir / "sim").string());
+  REQUIRE(sim.exit_code == 0);
+  CHECK(Read(dir / "sim/episode_000.csv") == Read(dir / "eval/episode_000.csv"));
+  // Other safety filters, chosen on the command line; bad choices are refused.
+  const Run cbf = RunCli("evaluate --policy " + (dir / "straight/checkpoints/latest.ckpt").string() +
+                         " --filter cbf --episodes 1 --out " + (dir / "cbf").string());
+  REQUIRE(cbf.exit_code == 0);
+  CHECK(Read(dir / "cbf/summary.json").find("\"filter\": \"cbf\"") != std::string::npos);
+  const Run bad = RunCli("evaluate --policy " + (dir / "straight/checkpoints/latest.ckpt").string() +
+                         " --filter shield --out " + (dir / "bad").string());
+  CHECK(bad.exit_code == 1);
+  CHECK(bad.output.find("--filter is 'shield', expected dwell_time_funnel, funnel, cbf or none") != std::string::npos);
+  const Run contradiction = RunCli("simulate --funnel off --filter cbf --out " + (dir / "bad").string());
+  CHECK(contradiction.exit_code == 1);
+  CHECK(contradiction.output.find("--funnel off contradicts --filter cbf") != std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -35,11 +35,11 @@ struct EnvironmentEpisode {
 };
 
 EnvironmentEpisode RunInEnvironment(const DockingScenario& scenario, DockingObservation observation,
-                                    FunnelExitTest exit_test, ActorCritic model) {
+                                    FunnelExitTest exit_test, ActorCritic model, bool explore) {
   auto task = DockingTask::Make(scenario, observation, exit_test);
   VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, 1, 1);
   EnvironmentEpisode out;
-  const auto records = RunEpisodes(model, envs, 1, 7, false, [&](int, const Environment& env) {
+  const auto records = RunEpisodes(model, envs, 1, 7, explore, [&](int, const Environment& env) {
     out.log = static_cast<const DockingEnvironment&>(env).GetLog();
   });
   out.record = records.at(0);
@@ -47,13 +47,14 @@ EnvironmentEpisode RunInEnvironment(const DockingScenario& scenario, DockingObse
 }
 
 void CheckSameEpisode(const DockingScenario& scenario, DockingObservation observation, FunnelExitTest exit_test,
-                      double scale, bool expect_exit) {
+                      double scale, bool expect_exit, bool explore = false) {
   const int d_obs = DockingDiagram::ObservationSize(observation);
   const auto model = RandomModel(d_obs, scale, 11);
-  const EnvironmentEpisode env = RunInEnvironment(scenario, observation, exit_test, *model);
-  auto policy = std::make_shared<LearnedPolicy>(model, scenario.action_lower, scenario.action_upper);
+  const EnvironmentEpisode env = RunInEnvironment(scenario, observation, exit_test, *model, explore);
+  auto policy = std::make_shared<LearnedPolicy>(model, scenario.action_lower, scenario.action_upper, !explore);
   const DockingDiagram docking = MakeDockingDiagram(scenario, policy, DockingLoopOptions{observation, exit_test, nullptr});
-  const DockingEpisodeResult diagram = RunDockingEpisode(docking, 3);
+  // Exploring, the policy block's generator draws what RunEpisodes' episode 0 draws.
+  const DockingEpisodeResult diagram = RunDockingEpisode(docking, TrainedDockingPolicy::EpisodeSeed(7, 0));
   INFO("filter " << docking.filter_name() << ", exit test " << FunnelExitTestName(exit_test));
   CHECK(diagram.violated == expect_exit);
   double env_violated = -1.0, env_end = -1.0;
@@ -91,6 +92,7 @@ TEST_CASE("LearnedPolicy: the environment and the diagram give the same episode,
   scenario.log_period = 0.5;
   CheckSameEpisode(scenario, DockingObservation::kFull, FunnelExitTest::kSampledComponents, 0.5, false);
   CheckSameEpisode(scenario, DockingObservation::kSeed, FunnelExitTest::kSampledComponents, 0.5, false);
+  CheckSameEpisode(scenario, DockingObservation::kFull, FunnelExitTest::kSampledComponents, 0.5, false, true);
 }
 
 TEST_CASE("LearnedPolicy: the same episode without the funnel, to the exit, for both exit tests", "[learned_policy]") {
