@@ -2,6 +2,7 @@ safedock_object_library(safedock_diagrams
   diagram.cc
   diagram_builder.cc
   simulator.cc
+  simulator_status.cc
   integrators/cvode_solver.cc
   integrators/arkode_solver.cc
   integrators/rk4_solver.cc

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "safedock/diagrams/integrators/ode_solver.h"
@@ -152,6 +153,8 @@ class Simulator::Impl final : public internal::OdeProblem {
     derivative_evaluations_ = 0;
     stats_ = SimulatorStatistics{};
     last_witness_ = -1;
+    terminating_ = -1;
+    restart_pending_ = false;
     Wrap([&] {
       RestartSolver();
       PublishPerStep();
@@ -161,51 +164,31 @@ class Simulator::Impl final : public internal::OdeProblem {
     epoch_seen_ = storage().epoch;
   }
 
-  void AdvanceTo(double t_final) {
+  SimulatorStatus AdvanceTo(double t_final) {
     if (!initialized_) Initialize();
     if (!(t_final >= context_->get_time())) {
       std::ostringstream msg;
       msg << "Simulator: AdvanceTo(" << t_final << ") is before the current time " << context_->get_time();
       throw std::invalid_argument(msg.str());
     }
+    terminating_ = -1;
     Wrap([&] {
-      if (storage().epoch != epoch_seen_) RestartSolver();  // the user changed the context
+      // The user changed the context, or the last call ended at a termination.
+      if (storage().epoch != epoch_seen_ || restart_pending_) RestartSolver();
+      restart_pending_ = false;
       int witness_streak = 0;
       while (true) {
         const double t = context_->get_time();
         if (HandleTimedEvents(t)) RestartSolver();
         if (t >= t_final) break;
-        // Updates stop the integrator; publishes do not (they are sampled from the
-        // method's dense output after the step).
-        double t_stop = t_final;
-        for (const TimedEvent& e : timed_) {
-          if (e.kind != TimedEvent::kPublish) t_stop = std::min(t_stop, e.next_time);
-        }
-        if (t_stop - t <= std::max(config_.min_step, 4.0 * std::numeric_limits<double>::epsilon() * std::abs(t))) {
-          // A sliver too short for any method (e.g. a witness just before an event):
-          // step over it with the state held; the error is below |xdot| * min_step.
-          storage().time = t_stop;
-          context_->Invalidate();
-          RestartSolver();
-          continue;
-        }
-        const internal::OdeStepResult r = solver_->Step(t_stop, ScratchState());
-        PublishInsideStep(r.t);
-        SetTimeAndState(r.t, scratch_state_.data());
-        if (r.root_found && HandleWitnesses(r)) {
-          if (++witness_streak > 1000) {
-            std::ostringstream msg;
-            msg << "more than 1000 witness triggers in a row at t = " << r.t << " (a Zeno condition?)";
-            throw std::runtime_error(msg.str());
-          }
-          RestartSolver();
-        } else {
-          witness_streak = 0;
-        }
-        PublishPerStep();
+        if (StepToward(t, t_final, &witness_streak)) break;
       }
     });
     epoch_seen_ = storage().epoch;
+    if (terminating_ >= 0) return TakeTermination();
+    SimulatorStatus status;
+    status.time = context_->get_time();
+    return status;
   }
 
   SimulatorStatistics statistics() const {
@@ -288,6 +271,63 @@ class Simulator::Impl final : public internal::OdeProblem {
     }
   }
 
+  // One integrator step from t toward t_final, stopping at the next update time and
+  // at witness crossings; returns whether a witness handler requested termination
+  // (the context is then at the crossing, the solver not yet restarted).
+  bool StepToward(double t, double t_final, int* witness_streak) {
+    // Updates stop the integrator; publishes do not (they are sampled from the
+    // method's dense output after the step).
+    double t_stop = t_final;
+    for (const TimedEvent& e : timed_) {
+      if (e.kind != TimedEvent::kPublish) t_stop = std::min(t_stop, e.next_time);
+    }
+    if (t_stop - t <= std::max(config_.min_step, 4.0 * std::numeric_limits<double>::epsilon() * std::abs(t))) {
+      // A sliver too short for any method (e.g. a witness just before an event):
+      // step over it with the state held; the error is below |xdot| * min_step.
+      storage().time = t_stop;
+      context_->Invalidate();
+      RestartSolver();
+      return false;
+    }
+    const internal::OdeStepResult r = solver_->Step(t_stop, ScratchState());
+    PublishInsideStep(r.t);
+    SetTimeAndState(r.t, scratch_state_.data());
+    if (r.root_found && HandleWitnesses(r)) {
+      if (terminating_ >= 0) {
+        // Restarting now would evaluate the system at the crossing, where a block
+        // may be undefined (a funnel's boundary); the next AdvanceTo() restarts.
+        restart_pending_ = true;
+        return true;
+      }
+      if (++*witness_streak > 1000) {
+        std::ostringstream msg;
+        msg << "more than 1000 witness triggers in a row at t = " << r.t << " (a Zeno condition?)";
+        throw std::runtime_error(msg.str());
+      }
+      RestartSolver();
+    } else {
+      *witness_streak = 0;
+    }
+    PublishPerStep();
+    return false;
+  }
+
+  // The status of the termination that HandleWitnesses() recorded; forgets it.
+  SimulatorStatus TakeTermination() {
+    SimulatorStatus s;
+    s.reason = SimulatorStatus::Reason::kTerminated;
+    s.time = context_->get_time();
+    const auto& [l, i] = witnesses_[terminating_];
+    const System& requester = termination_.system() != nullptr ? *termination_.system() : *leaves_[l];
+    s.system_path = requester.GetSystemPathname();
+    s.event_name = leaves_[l]->witness_functions()[i].name;
+    s.message = termination_.message();
+    s.payload = termination_.payload();
+    terminating_ = -1;
+    termination_ = EventStatus::DidNothing();
+    return s;
+  }
+
   // Fires every timed event due at t; returns whether any state may have changed.
   bool HandleTimedEvents(double t) {
     bool any_due = false;
@@ -335,7 +375,9 @@ class Simulator::Impl final : public internal::OdeProblem {
 
   // Runs the handlers of the witnesses that crossed; returns whether any ran. A
   // crossing of the witness just handled, reported again right after the restart
-  // (SUNDIALS 6.4 can do so), is ignored.
+  // (SUNDIALS 6.4 can do so), is ignored. The first handler that requests
+  // termination is recorded in terminating_ and termination_ and ends the handling:
+  // later witnesses crossing at the same time do not run.
   bool HandleWitnesses(const internal::OdeStepResult& r) {
     const double window = std::max(2.0 * config_.witness_tolerance,
                                    1e3 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(r.t)));
@@ -346,13 +388,18 @@ class Simulator::Impl final : public internal::OdeProblem {
       const auto& [l, i] = witnesses_[j];
       const WitnessFunction& w = leaves_[l]->witness_functions()[i];
       if (w.handler) {
-        w.handler(leaf_contexts_[l]);
+        EventStatus status = w.handler(leaf_contexts_[l]);
         context_->Invalidate();
+        if (status.reached_termination()) {
+          terminating_ = static_cast<int>(j);
+          termination_ = std::move(status);
+        }
       }
       ++stats_.witness_triggers;
       last_witness_ = static_cast<int>(j);
       last_witness_time_ = r.t;
       any = true;
+      if (terminating_ >= 0) break;
     }
     return any;
   }
@@ -402,6 +449,9 @@ class Simulator::Impl final : public internal::OdeProblem {
   long restarts_at_init_ = 0;
   int last_witness_ = -1;
   double last_witness_time_ = 0.0;
+  int terminating_ = -1;  // the witness (index in witnesses_) whose handler requested termination
+  EventStatus termination_ = EventStatus::DidNothing();  // its status
+  bool restart_pending_ = false;  // the last AdvanceTo() ended at a termination
   bool initialized_ = false;
   std::uint64_t epoch_seen_ = 0;
 };
@@ -412,7 +462,7 @@ Simulator::Simulator(const System& system, std::unique_ptr<Context> context, Sim
 Simulator::~Simulator() = default;
 
 void Simulator::Initialize() { impl_->Initialize(); }
-void Simulator::AdvanceTo(double t_final) { impl_->AdvanceTo(t_final); }
+SimulatorStatus Simulator::AdvanceTo(double t_final) { return impl_->AdvanceTo(t_final); }
 const Context& Simulator::get_context() const { return *impl_->context_; }
 Context& Simulator::get_mutable_context() { return *impl_->context_; }
 void Simulator::set_monitor(std::function<void(const Context&)> monitor) { impl_->monitor_ = std::move(monitor); }

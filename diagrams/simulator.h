@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "safedock/diagrams/simulator_config.h"
+#include "safedock/diagrams/simulator_status.h"
 #include "safedock/systems/framework/context.h"
 #include "safedock/systems/framework/system.h"
 
@@ -30,9 +31,12 @@ struct SimulatorStatistics {
 /// integrator stops there and restarts); periodic publishes fire exactly at their
 /// times too, on the method's dense-output state there, without stopping it (a
 /// publish due where the integrator stops fires there, after the updates); witness
-/// crossings are located by the method's root finding and handled there. Failures throw std::runtime_error
-/// naming the system, the time and, for SUNDIALS, the flag. One Simulator per
-/// thread; many may share one System, each with its own Context.
+/// crossings are located by the method's root finding and handled there. A witness
+/// handler may end the simulation by returning EventStatus::ReachedTermination():
+/// AdvanceTo() then returns a termination status, which is a value, not an
+/// exception. Failures throw std::runtime_error naming the system, the time and,
+/// for SUNDIALS, the flag. One Simulator per thread; many may share one System,
+/// each with its own Context.
 class Simulator {
  public:
   /// Simulates `system` (which must outlive the Simulator) in `context` (a default
@@ -48,8 +52,20 @@ class Simulator {
   void Initialize();
   /// Advances to time `t_final` (seconds, not before the current time), handling every
   /// event due in [now, t_final], those at t_final included: afterwards the context
-  /// holds the state just after t_final's events.
-  void AdvanceTo(double t_final);
+  /// holds the state just after t_final's events, and the status says
+  /// kReachedTime with time t_final.
+  ///
+  /// If a witness handler requests termination, the simulation stops at the located
+  /// crossing instead and returns kTerminated with that time: the handlers of the
+  /// witnesses that crossed there run in the order of the leaves and their
+  /// declarations up to the first that requests termination (later ones do not run),
+  /// and the context holds the time and state at the crossing as they left it. Neither the
+  /// per-step publishes nor the monitor run at that point, and the periodic events
+  /// due at that time are not handled yet. A further AdvanceTo() continues from
+  /// there (the integrator restarts from the context; the witness that terminated
+  /// triggers again only at a new crossing). An exception thrown by a handler is an
+  /// error and propagates unchanged.
+  SimulatorStatus AdvanceTo(double t_final);
 
   /// The context being simulated.
   const Context& get_context() const;

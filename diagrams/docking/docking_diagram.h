@@ -103,7 +103,7 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
 /// running maximum of |alpha u_funnel| over accepted steps. The seed's per-step reward is
 /// tracking_reward(t_{k+1}) + running_reward(t_{k+1}) - running_reward(t_k).
 /// With the funnel off, `exit_test` kContinuousNorm lets the monitor stop the run at
-/// the exit (a FunnelViolation); kSampledComponents makes it watch only, and the
+/// the exit (a termination with a FunnelExit); kSampledComponents makes it watch only, and the
 /// environment tests the samples.
 DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation,
                                           FunnelExitTest exit_test = FunnelExitTest::kSampledComponents);

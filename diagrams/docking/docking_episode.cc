@@ -7,6 +7,7 @@
 #include "safedock/diagrams/simulator.h"
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/funnel_function.h"
+#include "safedock/systems/control/funnel_exit.h"
 #include "safedock/systems/control/funnel_violation.h"
 #include "safedock/systems/control/sampled_policy.h"
 #include "safedock/systems/primitives/running_maximum_sink.h"
@@ -29,8 +30,18 @@ DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, const Dock
   DockingEpisodeResult r;
   r.seed = seed;
   try {
-    sim.AdvanceTo(scenario.horizon);
+    const SimulatorStatus status = sim.AdvanceTo(scenario.horizon);
+    if (const auto* exit = status.maybe_get_payload<FunnelExit>()) {
+      r.violated = true;
+      r.violation_time = exit->time;
+      r.violation_which = exit->which;
+      r.violation_value = exit->value;
+      r.violation_message = FormatSimulatorStatus(status);
+    }
   } catch (const FunnelViolation& v) {
+    // With the funnel controller in the loop an exit is a singularity (u_funnel is
+    // unbounded there): a method that cannot step across fails at it instead of
+    // letting the witness terminate. Count it as the exit all the same.
     r.violated = true;
     r.violation_time = v.time();
     r.violation_which = std::string(v.which());

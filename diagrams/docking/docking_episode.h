@@ -19,7 +19,7 @@ struct DockingEpisodeResult {
   double violation_time = 0.0;     ///< [s], if violated
   std::string violation_which;     ///< "e1" or "e2", if violated
   double violation_value = 0.0;    ///< |e1| or |e2| there, if violated
-  std::string violation_message;   ///< the FunnelViolation's text, if violated
+  std::string violation_message;   ///< the termination (FormatSimulatorStatus) or FunnelViolation text, if violated
   double max_e1_norm = 0.0;        ///< over every accepted step (and the exit point)
   double max_e2_norm = 0.0;        ///< over every accepted step (and the exit point)
   std::vector<double> onsets;      ///< intervention onsets (alpha leaves 0) [s]

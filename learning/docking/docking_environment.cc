@@ -4,7 +4,9 @@
 #include <stdexcept>
 
 #include "safedock/diagrams/docking/docking_episode.h"
+#include "safedock/diagrams/simulator_status.h"
 #include "safedock/systems/control/dwell_time_activation.h"
+#include "safedock/systems/control/funnel_exit.h"
 #include "safedock/systems/control/funnel_function.h"
 #include "safedock/systems/control/funnel_monitor.h"
 #include "safedock/systems/control/funnel_violation.h"
@@ -90,19 +92,35 @@ bool DockingEnvironment::IsTerminal(const Context& context, double* reward) {
   return true;
 }
 
+void DockingEnvironment::OnTermination(const SimulatorStatus& status, const Context& context, double* reward) {
+  const FunnelExit* exit = status.maybe_get_payload<FunnelExit>();
+  if (exit == nullptr) {
+    DiagramEnvironment::OnTermination(status, context, reward);
+    return;
+  }
+  EndAtFunnelExit(exit->time, exit->which, exit->value, reward);
+}
+
 bool DockingEnvironment::OnStepError(const std::exception& error, const Context&, double* reward) {
+  // With the funnel controller in the loop an exit is a singularity (u_funnel is
+  // unbounded there): a method that cannot step across fails at it with the
+  // controller's FunnelViolation instead of letting its witness terminate.
   const auto* v = dynamic_cast<const FunnelViolation*>(&error);
   if (v == nullptr) return false;
-  const DockingScenario& s = task_->scenario;
-  violation_which_ = std::string(v->which());
+  EndAtFunnelExit(v->time(), std::string(v->which()), v->value(), reward);
+  return true;
+}
+
+void DockingEnvironment::EndAtFunnelExit(double time, const std::string& which, double value, double* reward) {
+  violation_which_ = which;
   // |e| at the exit: |e1| = phi |e| = 1 for an exit through the e1 boundary. An exit
   // through |e2| = 1 (only the funnel controller watches e2, and its theorem rules
   // that out) is charged as if |e| had reached the radius.
-  const double phi = MakeScenarioFunnel(s).phi(v->time());
-  const double e_norm = v->which() == "e1" ? v->value() / phi : 1.0 / phi;
-  violation_e1_ = v->which() == "e1" ? v->value() : 1.0;
-  EndAtExit(v->time(), e_norm, reward);
-  return true;
+  const bool e1 = which == "e1";
+  const double phi = MakeScenarioFunnel(task_->scenario).phi(time);
+  const double e_norm = e1 ? value / phi : 1.0 / phi;
+  violation_e1_ = e1 ? value : 1.0;
+  EndAtExit(time, e_norm, reward);
 }
 
 EpisodeMetrics DockingEnvironment::GetEpisodeMetrics() const {

@@ -68,8 +68,10 @@ class DockingEnvironment final : public DiagramEnvironment {
 
  private:
   void SetInitialConditions(Context* context, std::uint64_t seed) override;
+  void OnTermination(const SimulatorStatus& status, const Context& context, double* reward) override;
   bool OnStepError(const std::exception& error, const Context& context, double* reward) override;
   bool IsTerminal(const Context& context, double* reward) override;
+  void EndAtFunnelExit(double time, const std::string& which, double value, double* reward);
   void EndAtExit(double time, double e_norm, double* reward);
 
   std::shared_ptr<const DockingTask> task_;

@@ -115,6 +115,19 @@ void DiagramEnvironment::SetInitialConditions(Context*, std::uint64_t) {}
 bool DiagramEnvironment::IsTerminal(const Context&, double*) { return false; }
 bool DiagramEnvironment::OnStepError(const std::exception&, const Context&, double*) { return false; }
 
+void DiagramEnvironment::OnTermination(const SimulatorStatus&, const Context& context, double* reward) {
+  *reward = StepReward(context, *reward);
+}
+
+double DiagramEnvironment::StepReward(const Context& c, double reward_before) const {
+  double reward = reward_before;
+  if (config_.reward_timing == RewardTiming::kAfterStep) reward = diagram_->get_output_port(reward_index_).Eval(c)[0];
+  if (running_reward_index_ >= 0) {
+    reward += diagram_->get_output_port(running_reward_index_).Eval(c)[0] - running_before_;
+  }
+  return reward;
+}
+
 void DiagramEnvironment::Reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) {
   if (observation.size() != observation_size_) {
     throw std::invalid_argument(Where(*diagram_) + ": observation buffer has " + std::to_string(observation.size()) +
@@ -145,8 +158,8 @@ StepResult DiagramEnvironment::Step(const Eigen::Ref<const Eigen::VectorXd>& act
   Context& context = simulator_->get_mutable_context();
   context.FixInputPort(action_index_, scaled_action_);
   StepResult result;
-  double running_before = 0.0;
-  if (running_reward_index_ >= 0) running_before = diagram_->get_output_port(running_reward_index_).Eval(context)[0];
+  running_before_ = 0.0;
+  if (running_reward_index_ >= 0) running_before_ = diagram_->get_output_port(running_reward_index_).Eval(context)[0];
   if (config_.reward_timing == RewardTiming::kBeforeStep) {
     result.reward = diagram_->get_output_port(reward_index_).Eval(context)[0];
   }
@@ -154,8 +167,9 @@ StepResult DiagramEnvironment::Step(const Eigen::Ref<const Eigen::VectorXd>& act
   // block updating every step period from t = step_period fires exactly at step ends.
   const double t_next = config_.step_period + static_cast<double>(steps_) * config_.step_period;
   bool ended_by_error = false;
+  SimulatorStatus status;
   try {
-    simulator_->AdvanceTo(t_next);
+    status = simulator_->AdvanceTo(t_next);
   } catch (const std::exception& error) {
     double reward = 0.0;
     if (!OnStepError(error, simulator_->get_context(), &reward)) throw;
@@ -165,13 +179,11 @@ StepResult DiagramEnvironment::Step(const Eigen::Ref<const Eigen::VectorXd>& act
   }
   ++steps_;
   const Context& c = simulator_->get_context();
-  if (!ended_by_error) {
-    if (config_.reward_timing == RewardTiming::kAfterStep) {
-      result.reward = diagram_->get_output_port(reward_index_).Eval(c)[0];
-    }
-    if (running_reward_index_ >= 0) {
-      result.reward += diagram_->get_output_port(running_reward_index_).Eval(c)[0] - running_before;
-    }
+  if (status.terminated()) {
+    OnTermination(status, c, &result.reward);
+    result.terminated = true;
+  } else if (!ended_by_error) {
+    result.reward = StepReward(c, result.reward);
     if (IsTerminal(c, &result.reward)) result.terminated = true;
     if (!result.terminated && steps_ >= max_steps_) {
       if (config_.horizon_is_terminal) {

@@ -3,6 +3,7 @@ target_sources(safedock_systems PRIVATE
   trajectory_source.cc
   funnel_function.cc
   funnel_violation.cc
+  funnel_exit.cc
   funnel_controller.cc
   safety_filter.cc
   policy.cc

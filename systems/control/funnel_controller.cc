@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "safedock/systems/control/funnel_exit.h"
 #include "safedock/systems/control/funnel_violation.h"
 
 namespace safedock {
@@ -45,14 +46,14 @@ FunnelController::FunnelController(int m, FunnelFunction phi, std::string name)
   DeclareWitnessFunction(
       "funnel_e1", WitnessDirection::kPositiveToNegative,
       [this](const Context& c) { return 1.0 - NormsFromInputs(c).e1_norm; },
-      [this](Context* c) { ThrowViolation(*c, NormsFromInputs(*c), false); });
+      [this](Context* c) { return ExitTermination(*c, NormsFromInputs(*c), false); });
   DeclareWitnessFunction(
       "funnel_e2", WitnessDirection::kPositiveToNegative,
       [this](const Context& c) {
         const ErrorNorms n = NormsFromInputs(c);
         return n.e1_norm < 1.0 ? 1.0 - n.e2_norm : -1.0;
       },
-      [this](Context* c) { ThrowViolation(*c, NormsFromInputs(*c), true); });
+      [this](Context* c) { return ExitTermination(*c, NormsFromInputs(*c), true); });
 }
 
 FunnelController::ErrorNorms FunnelController::Compute(double phi, const Eigen::Ref<const Eigen::VectorXd>& e,
@@ -111,10 +112,22 @@ void FunnelController::CalcSignals(const Context& c, Eigen::Ref<Eigen::VectorXd>
   v[3 * m_ + 1] = n.e2_norm;
 }
 
+namespace {
+
+// Which error to report for a witness on e2 (`e2` true) or e1: e2 is undefined once
+// |e1| >= 1, so e1 then.
+bool ReportE2(const FunnelController::ErrorNorms& n, bool e2) { return e2 && n.e1_norm < 1.0; }
+
+}  // namespace
+
 void FunnelController::ThrowViolation(const Context& c, const ErrorNorms& n, bool e2) const {
-  // e2 is undefined once |e1| >= 1: report e1 then.
-  if (e2 && n.e1_norm < 1.0) throw FunnelViolation(GetSystemPathname(), c.get_time(), "e2", n.e2_norm);
+  if (ReportE2(n, e2)) throw FunnelViolation(GetSystemPathname(), c.get_time(), "e2", n.e2_norm);
   throw FunnelViolation(GetSystemPathname(), c.get_time(), "e1", n.e1_norm);
+}
+
+EventStatus FunnelController::ExitTermination(const Context& c, const ErrorNorms& n, bool e2) const {
+  if (ReportE2(n, e2)) return FunnelExitTermination(*this, c.get_time(), "e2", n.e2_norm);
+  return FunnelExitTermination(*this, c.get_time(), "e1", n.e1_norm);
 }
 
 }  // namespace safedock

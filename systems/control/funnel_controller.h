@@ -25,12 +25,14 @@ namespace safedock {
 /// (m), "e1_norm" (1) and "e2_norm" (1), all computed once per context change in one
 /// cache entry; every output depends directly on every input. No state.
 ///
-/// Leaving the funnel stops a simulation: witnesses "funnel_e1" (guard 1 - |e1|) and
+/// Leaving the funnel ends a simulation: witnesses "funnel_e1" (guard 1 - |e1|) and
 /// "funnel_e2" (guard 1 - |e2|, and -1 where |e1| >= 1), both kPositiveToNegative,
-/// locate the exit time and throw FunnelViolation there; computing the outputs at a
-/// point outside the funnel (e.g. at an integrator's trial step) throws
-/// FunnelViolation too (recoverable: an adaptive integrator retries the step
-/// shorter). The Simulator lets it through unchanged, type included.
+/// locate the exit time and request termination there (FunnelExitTermination: the
+/// Simulator's status carries a FunnelExit saying which error and its norm).
+/// Computing the outputs at a point outside the funnel (e.g. at an integrator's
+/// trial step) throws FunnelViolation instead, an error there being undefined
+/// (recoverable: an adaptive integrator retries the step shorter, and the witness
+/// then finds the exit). A method that cannot retry fails with it, type included.
 class FunnelController final : public LeafSystem {
  public:
   /// A controller for outputs of size `m` >= 1 with funnel `phi`.
@@ -77,6 +79,7 @@ class FunnelController final : public LeafSystem {
   ErrorNorms NormsFromInputs(const Context& context) const;
   void CalcSignals(const Context& context, Eigen::Ref<Eigen::VectorXd> signals) const;
   [[noreturn]] void ThrowViolation(const Context& context, const ErrorNorms& norms, bool e2_witness) const;
+  EventStatus ExitTermination(const Context& context, const ErrorNorms& norms, bool e2_witness) const;
 
   int m_;
   FunnelFunction phi_;

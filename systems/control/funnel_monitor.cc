@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "safedock/systems/control/funnel_exit.h"
 #include "safedock/systems/control/funnel_violation.h"
 
 namespace safedock {
@@ -36,7 +37,7 @@ FunnelMonitor::FunnelMonitor(int m, FunnelFunction phi, std::string name, bool s
       [this, &y, &y_ref](const Context& c) { return 1.0 - phi_.phi(c.get_time()) * (y.Eval(c) - y_ref.Eval(c)).norm(); },
       [this, &y, &y_ref](Context* c) {
         const double e1 = phi_.phi(c->get_time()) * (y.Eval(*c) - y_ref.Eval(*c)).norm();
-        throw FunnelViolation(GetSystemPathname(), c->get_time(), "e1", e1);
+        return FunnelExitTermination(*this, c->get_time(), "e1", e1);
       });
 }
 

@@ -12,10 +12,12 @@ namespace safedock {
 /// The funnel's bookkeeping without its control law, for runs with the funnel
 /// controller switched off: inputs "y", "y_dot", "y_ref", "y_ref_dot" (m each);
 /// outputs "e" = y - y_ref (m), "e1_norm" = phi |e| and "e2_norm" = |phi e_dot +
-/// e1 / (1 - |e1|^2)| (1 each). With stop_at_exit (the default), a witness on
-/// 1 - |e1| stops the run where the error leaves the funnel, |e(t)| >= 1/phi(t), with
-/// a FunnelViolation; evaluating outside it (an integrator's trial step) throws one
-/// too, which adaptive integrators retry. Without it the monitor only watches: the
+/// e1 / (1 - |e1|^2)| (1 each). With stop_at_exit (the default), a witness
+/// "funnel_e1" on 1 - |e1| ends the run where the error leaves the funnel,
+/// |e(t)| >= 1/phi(t), with a termination carrying a FunnelExit
+/// (FunnelExitTermination); evaluating the outputs outside it (an integrator's trial
+/// step) throws a FunnelViolation, which adaptive integrators retry shorter. Without
+/// it the monitor only watches: the
 /// error may leave and re-enter, e1_norm may exceed 1, and e2_norm (defined inside
 /// the funnel only) reads 0 outside it; whoever ends the episode decides from the
 /// signals (e.g. the seed's component-wise test at the sampling instants).

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// FunnelViolation: the exception thrown when a funnel controller's error leaves
+/// FunnelViolation: the exception thrown when a funnel block is evaluated outside
 /// its funnel.
 
 #include <stdexcept>
@@ -11,11 +11,14 @@
 
 namespace safedock {
 
-/// Thrown by FunnelController when |e1| >= 1 or |e2| >= 1, i.e. the tracking error
-/// left the funnel. what() reads e.g. "funnel controller 'loop/funnel_controller'
-/// left the funnel at t = 12.3: |e2| = 1.0000 >= 1". Copying never throws. Thrown
-/// from an integrator's trial step it is recoverable (the step is retried shorter,
-/// so the witness can locate the exact exit); thrown by the witness it ends the run.
+/// Thrown by FunnelController (and a stopping FunnelMonitor) asked for its outputs
+/// where |e1| >= 1 or |e2| >= 1, outside the funnel, where they are undefined. what()
+/// reads e.g. "funnel controller 'loop/funnel_controller' left the funnel at t =
+/// 12.3: |e2| = 1.0000 >= 1". Copying never throws. Thrown from an integrator's
+/// trial step it is recoverable: the step is retried shorter, so that the block's
+/// witness can locate the exact exit, which ends the run as a termination status
+/// (FunnelExit), not as this exception. It escapes a simulation only when the method
+/// cannot recover (e.g. a fixed step that crosses the boundary), as an error.
 class FunnelViolation : public RecoverableEvaluationError {
  public:
   /// A violation by the controller at `system_path` at `time` (seconds) of the

@@ -27,6 +27,9 @@ class AbstractValue {
   /// The held value, mutable; throws std::logic_error if it is not of type T.
   template <class T>
   T& get_mutable_value();
+  /// The held value if it is of type T, else null.
+  template <class T>
+  const T* maybe_get_value() const;
 
  protected:
   [[noreturn]] void ThrowBadCast(const std::type_info& requested) const;
@@ -57,6 +60,12 @@ template <class T>
 const T& AbstractValue::get_value() const {
   if (typeid(*this) == typeid(Value<T>)) return static_cast<const Value<T>*>(this)->get();
   ThrowBadCast(typeid(T));
+}
+
+template <class T>
+const T* AbstractValue::maybe_get_value() const {
+  if (typeid(*this) != typeid(Value<T>)) return nullptr;
+  return &static_cast<const Value<T>*>(this)->get();
 }
 
 template <class T>

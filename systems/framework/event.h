@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "safedock/systems/framework/event_status.h"
+
 namespace safedock {
 
 class Context;
@@ -19,6 +21,9 @@ using DiscreteUpdateHandler = std::function<void(const Context&, Eigen::Ref<Eige
 using UnrestrictedUpdateHandler = std::function<void(Context*)>;
 /// Observes a context without changing its state (may write its scratch storage).
 using PublishHandler = std::function<void(const Context&)>;
+/// Handles a witness crossing: may change anything in a leaf's context, and may ask
+/// to end the simulation there by returning EventStatus::ReachedTermination().
+using WitnessHandler = std::function<EventStatus(Context*)>;
 /// A guard function: a witness triggers when its value changes sign.
 using WitnessGuard = std::function<double(const Context&)>;
 
@@ -56,12 +61,13 @@ enum class WitnessDirection {
 };
 
 /// A witness function: the simulator locates the time at which `guard` changes sign
-/// (in `direction`) and then calls `handler` on the context at that time.
+/// (in `direction`) and then calls `handler` (if any) on the context at that time.
+/// A handler returning EventStatus::ReachedTermination() ends the simulation there.
 struct WitnessFunction {
-  std::string name;
+  std::string name;  ///< the event's name, reported in a SimulatorStatus
   WitnessDirection direction = WitnessDirection::kCrossesZero;
   WitnessGuard guard;
-  UnrestrictedUpdateHandler handler;
+  WitnessHandler handler;
 };
 
 }  // namespace safedock

@@ -109,7 +109,7 @@ void LeafSystem::DeclarePerStepPublishEvent(PublishHandler handler) {
 }
 
 void LeafSystem::DeclareWitnessFunction(std::string name, WitnessDirection direction, WitnessGuard guard,
-                                        UnrestrictedUpdateHandler handler) {
+                                        WitnessHandler handler) {
   if (!guard) throw std::invalid_argument("system '" + GetSystemPathname() + "': witness '" + name + "' needs a guard");
   witnesses_.push_back({std::move(name), direction, std::move(guard), std::move(handler)});
 }

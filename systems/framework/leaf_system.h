@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -130,10 +131,23 @@ class LeafSystem : public System {
   void DeclarePeriodicPublishEvent(double period, double offset, PublishHandler handler);
   /// Declares a publish event at initialisation and after every accepted step.
   void DeclarePerStepPublishEvent(PublishHandler handler);
-  /// Declares a witness function: when `guard` changes sign in `direction`, the
-  /// simulator stops at that time and calls `handler`.
+  /// Declares a witness function called `name`: when `guard` changes sign in
+  /// `direction`, the simulator stops at that time and calls `handler` (may be
+  /// null). A handler returning EventStatus::ReachedTermination() ends the
+  /// simulation there: Simulator::AdvanceTo() returns a termination status.
   void DeclareWitnessFunction(std::string name, WitnessDirection direction, WitnessGuard guard,
-                              UnrestrictedUpdateHandler handler);
+                              WitnessHandler handler);
+  /// As above with a handler `void(Context*)` that never ends the simulation (it
+  /// reports EventStatus::Succeeded()).
+  template <class F>
+    requires std::is_void_v<std::invoke_result_t<F&, Context*>>
+  void DeclareWitnessFunction(std::string name, WitnessDirection direction, WitnessGuard guard, F handler) {
+    DeclareWitnessFunction(std::move(name), direction, std::move(guard),
+                           WitnessHandler([h = std::move(handler)](Context* c) mutable {
+                             h(c);
+                             return EventStatus::Succeeded();
+                           }));
+  }
 
   /// Override to give d/dt of the continuous state. The default throws if the system
   /// declared continuous state.

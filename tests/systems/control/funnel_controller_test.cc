@@ -10,6 +10,7 @@
 
 #include "safedock/diagrams/diagram_builder.h"
 #include "safedock/diagrams/simulator.h"
+#include "safedock/systems/control/funnel_exit.h"
 #include "safedock/systems/control/funnel_violation.h"
 #include "safedock/systems/control/trajectory_source.h"
 #include "safedock/systems/primitives/constant_vector_source.h"
@@ -182,24 +183,42 @@ TEST_CASE("FunnelController: outside the funnel the outputs throw FunnelViolatio
     CHECK(v.value() == Approx(0.8 * std::sqrt(2.0)));
     CHECK_THAT(v.what(), Contains("|e2| = 1.1314 >= 1"));
   }
-  // The witnesses' guards stay defined there, and their handlers throw.
+  // The witnesses' guards stay defined there, and their handlers request
+  // termination (no exception) with a FunnelExit saying which error left.
   CHECK(c.witness_functions()[0].guard(*context) == Approx(1.0));
   CHECK(c.witness_functions()[1].guard(*context) == Approx(1.0 - 0.8 * std::sqrt(2.0)));
-  CHECK_THROWS_AS(c.witness_functions()[1].handler(context.get()), FunnelViolation);
+  const EventStatus e2_exit = c.witness_functions()[1].handler(context.get());
+  CHECK(e2_exit.reached_termination());
+  CHECK(e2_exit.system() == &c);
+  CHECK(e2_exit.message() == "|e2| = 1.1314 >= 1");
+  REQUIRE(e2_exit.payload() != nullptr);
+  const FunnelExit* exit = e2_exit.payload()->maybe_get_value<FunnelExit>();
+  REQUIRE(exit != nullptr);
+  CHECK(exit->time == 3.5);
+  CHECK(exit->which == "e2");
+  CHECK(exit->value == Approx(0.8 * std::sqrt(2.0)));
   FixInputs(c, context.get(), Eigen::Vector2d(0.6, 0.0), zero, zero, zero);
   CHECK(c.witness_functions()[0].guard(*context) == Approx(1.0 - 1.2));
   CHECK(c.witness_functions()[1].guard(*context) == -1.0);
-  CHECK_THROWS_AS(c.witness_functions()[0].handler(context.get()), FunnelViolation);
+  for (int w : {0, 1}) {  // e2 is undefined once |e1| >= 1: both report e1
+    INFO("witness " << w);
+    const EventStatus e1_exit = c.witness_functions()[w].handler(context.get());
+    CHECK(e1_exit.reached_termination());
+    CHECK(e1_exit.message() == "|e1| = 1.2000 >= 1");
+    REQUIRE(e1_exit.payload() != nullptr);
+    REQUIRE(e1_exit.payload()->maybe_get_value<FunnelExit>() != nullptr);
+    CHECK(e1_exit.payload()->maybe_get_value<FunnelExit>()->which == "e1");
+    CHECK(e1_exit.payload()->maybe_get_value<FunnelExit>()->value == Approx(1.2));
+  }
 }
 
-// The time in "... at t = <time>: ..." of a message.
-double ReportedTime(const std::string& message) {
-  const size_t at = message.find("t = ");
-  REQUIRE(at != std::string::npos);
-  return std::stod(message.substr(at + 4));
+TEST_CASE("FunnelExitTermination accepts e1 and e2 only") {
+  FunnelController c(1, FunnelFunction::Constant(1.0), "fc");
+  CHECK(FunnelExitTermination(c, 1.0, "e1", 1.0).reached_termination());
+  CHECK_THROWS_AS(FunnelExitTermination(c, 1.0, "e3", 1.0), std::invalid_argument);
 }
 
-TEST_CASE("FunnelController: the e2 witness stops a simulation at the exit time") {
+TEST_CASE("FunnelController: the e2 witness ends a simulation at the exit time") {
   // y = t (an integrator of 1), y_dot = 1, y_ref = y_ref_dot = 0, phi = 1/2:
   // e1 = t/2, e2 = 1/2 + (t/2) / (1 - t^2/4), and |e2| = 1 at t^2 + 4t - 4 = 0,
   // t* = 2 sqrt(2) - 2 (while |e1| = t*/2 < 1).
@@ -224,22 +243,21 @@ TEST_CASE("FunnelController: the e2 witness stops a simulation at the exit time"
     config.atol = 1e-12;
     config.fixed_step = 1e-2;
     Simulator sim(*d, nullptr, config);
-    try {
-      sim.AdvanceTo(5.0);
-      FAIL("the simulation did not stop");
-    } catch (const std::runtime_error& e) {
-      const std::string message = e.what();
-      INFO(message);
-      CHECK_THAT(message, Contains("funnel controller 'ramp/funnel_controller' left the funnel at t = "));
-      CHECK_THAT(message, Contains("|e2| = 1.0000 >= 1"));
-      CHECK(ReportedTime(message) == Approx(t_exit).margin(1e-7));
-      // A Simulator that passes block errors through unchanged keeps the type.
-      if (const auto* v = dynamic_cast<const FunnelViolation*>(&e)) {
-        CHECK(v->which() == "e2");
-        CHECK(v->time() == Approx(t_exit).margin(1e-7));
-        CHECK(v->value() == Approx(1.0).margin(1e-6));
-      }
-    }
+    const SimulatorStatus status = sim.AdvanceTo(5.0);
+    INFO(FormatSimulatorStatus(status));
+    REQUIRE(status.terminated());
+    CHECK(status.system_path == "ramp/funnel_controller");
+    CHECK(status.event_name == "funnel_e2");
+    CHECK(status.message == "|e2| = 1.0000 >= 1");
+    CHECK(status.time == Approx(t_exit).margin(1e-7));
+    CHECK(sim.get_context().get_time() == status.time);
+    CHECK_THAT(FormatSimulatorStatus(status),
+               Contains("terminated at t = ") && Contains(" s by 'ramp/funnel_controller' (funnel_e2): |e2| = 1.0000 >= 1"));
+    const FunnelExit* exit = status.maybe_get_payload<FunnelExit>();
+    REQUIRE(exit != nullptr);
+    CHECK(exit->which == "e2");
+    CHECK(exit->time == status.time);
+    CHECK(exit->value == Approx(1.0).margin(1e-6));
   }
 }
 
@@ -343,23 +361,40 @@ TEST_CASE("FunnelController: a double integrator stays inside a shrinking funnel
 }
 
 TEST_CASE("FunnelController: a plant with the wrong input sign is driven out and the simulation stops") {
-  Loop loop = MakeLoop(true, 2.0, 0.05, 2.0);
-  Simulator sim(*loop.diagram);
-  try {
-    sim.AdvanceTo(15.0);
-    FAIL("the simulation did not stop");
-  } catch (const std::runtime_error& e) {
-    const std::string message = e.what();
-    INFO(message);
-    CHECK_THAT(message, Contains("funnel controller 'loop/funnel_controller' left the funnel at t = "));
-    const double t = ReportedTime(message);
-    CHECK(t > 0.0);
-    CHECK(t < 15.0);
-    CHECK(sim.get_context().get_time() <= t + 1e-9);
-    if (const auto* v = dynamic_cast<const FunnelViolation*>(&e)) {
-      CHECK(v->time() == Approx(t).epsilon(1e-9));  // t as printed, 10 digits
-      CHECK(v->value() >= 1.0 - 1e-6);
+  // In the loop, u_funnel = -e2 / (1 - |e2|^2) is unbounded at the boundary: the
+  // exit is a singularity of the closed loop. A method whose stages stay inside
+  // while the step's end lands outside lets the witness locate it (a termination);
+  // one that cannot step across creeps up to it and fails with the block's
+  // FunnelViolation (an error). Either way the run stops at the exit.
+  for (IntegratorScheme scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams,
+                                  IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4, IntegratorScheme::kDopri5}) {
+    INFO(to_string(scheme));
+    Loop loop = MakeLoop(true, 2.0, 0.05, 2.0);
+    SimulatorConfig config;
+    config.integrator = scheme;
+    Simulator sim(*loop.diagram, nullptr, config);
+    double t_exit = 0.0, value = 0.0;
+    try {
+      const SimulatorStatus status = sim.AdvanceTo(15.0);
+      INFO(FormatSimulatorStatus(status));
+      REQUIRE(status.terminated());
+      CHECK(status.system_path == "loop/funnel_controller");
+      CHECK(sim.get_context().get_time() == status.time);
+      const FunnelExit* exit = status.maybe_get_payload<FunnelExit>();
+      REQUIRE(exit != nullptr);
+      CHECK(exit->time == status.time);
+      CHECK(status.event_name == (exit->which == "e1" ? "funnel_e1" : "funnel_e2"));
+      t_exit = exit->time;
+      value = exit->value;
+    } catch (const FunnelViolation& v) {
+      INFO(v.what());
+      CHECK_THAT(v.what(), Contains("funnel controller 'loop/funnel_controller' left the funnel at t = "));
+      CHECK(sim.get_context().get_time() <= v.time() + 1e-9);
+      t_exit = v.time();
+      value = v.value();
     }
+    CHECK(t_exit == Approx(0.0079).margin(1e-3));
+    CHECK(value >= 1.0 - 1e-6);
   }
 }
 
