@@ -164,5 +164,35 @@ TEST_CASE("Of witnesses crossing together, those after the terminating one do no
   }
 }
 
+TEST_CASE("EventStatus: what a handler reports") {
+  const FallingBall ball(FallingBall::Mode::kTerminate);
+  CHECK(EventStatus::DidNothing().severity() == EventStatus::Severity::kDidNothing);
+  const EventStatus ok = EventStatus::Succeeded();
+  CHECK(ok.severity() == EventStatus::Severity::kSucceeded);
+  CHECK_FALSE(ok.reached_termination());
+  CHECK(ok.system() == nullptr);
+  CHECK(ok.message().empty());
+  CHECK(ok.payload() == nullptr);
+  const EventStatus plain = EventStatus::ReachedTermination(ball, "done");
+  CHECK(plain.reached_termination());
+  CHECK(plain.system() == &ball);
+  CHECK(plain.message() == "done");
+  CHECK(plain.payload() == nullptr);
+  const EventStatus typed = EventStatus::ReachedTermination(ball, "done", std::string("why"));
+  REQUIRE(typed.payload() != nullptr);
+  REQUIRE(typed.payload()->maybe_get_value<std::string>() != nullptr);
+  CHECK(*typed.payload()->maybe_get_value<std::string>() == "why");
+  CHECK(typed.payload()->maybe_get_value<double>() == nullptr);
+}
+
+TEST_CASE("FormatSimulatorStatus without a message") {
+  SimulatorStatus s;
+  s.reason = SimulatorStatus::Reason::kTerminated;
+  s.time = 1.5;
+  s.system_path = "a/b";
+  s.event_name = "stop";
+  CHECK(FormatSimulatorStatus(s) == "terminated at t = 1.5 s by 'a/b' (stop)");
+}
+
 }  // namespace
 }  // namespace safedock
