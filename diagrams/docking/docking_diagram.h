@@ -146,8 +146,8 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
 /// The seed's per-step reward is
 /// tracking_reward(t_{k+1}) + running_reward(t_{k+1}) - running_reward(t_k).
 /// Without a funnel controller, `exit_test` kContinuousNorm lets the monitor stop the
-/// run at the exit; kSampledComponents makes it watch only, and the environment tests
-/// the samples.
+/// run at the exit (a termination with a FunnelExit); kSampledComponents makes it
+/// watch only, and the environment tests the samples.
 DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation,
                                           FunnelExitTest exit_test = FunnelExitTest::kSampledComponents,
                                           std::shared_ptr<const SafetyFilter> filter = nullptr);

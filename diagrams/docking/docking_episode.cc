@@ -7,8 +7,10 @@
 
 #include "safedock/common/csv.h"
 #include "safedock/diagrams/simulator.h"
+#include "safedock/diagrams/simulator_status.h"
 #include "safedock/systems/control/activity_recorder.h"
 #include "safedock/systems/control/dwell_time_activation.h"
+#include "safedock/systems/control/funnel_exit.h"
 #include "safedock/systems/control/funnel_function.h"
 #include "safedock/systems/control/funnel_monitor.h"
 #include "safedock/systems/control/funnel_violation.h"
@@ -49,6 +51,20 @@ bool SampledExit(const DockingDiagram& docking, const Context& root, DockingEpis
   return true;
 }
 
+// Records a funnel exit (a witness's termination or the controller's FunnelViolation)
+// and returns the step's reward, as DockingEnvironment charges it: |e| at the exit is
+// |e1| / phi; an exit through |e2| = 1 is charged as |e| at the radius.
+double RecordFunnelExit(const DockingScenario& s, double time, const std::string& which, double value,
+                        std::string message, DockingEpisodeResult* r) {
+  r->violated = true;
+  r->violation_time = time;
+  r->violation_which = which;
+  r->violation_value = value;
+  r->violation_message = std::move(message);
+  const double phi = MakeScenarioFunnel(s).phi(time);
+  return DockingExitReward(s, time, which == "e1" ? value / phi : 1.0 / phi);
+}
+
 // Runs the policy periods to the horizon, summing the seed's per-step rewards in the
 // order DiagramEnvironment does: r_k = tracking(t_{k+1}) + running(t_{k+1}) - running(t_k).
 void RunPolicySteps(const DockingDiagram& docking, Simulator* sim, DockingEpisodeResult* r) {
@@ -60,20 +76,25 @@ void RunPolicySteps(const DockingDiagram& docking, Simulator* sim, DockingEpisod
   const int steps = static_cast<int>(std::round(s.horizon / s.policy_period));
   for (int k = 0; k < steps; ++k) {
     const double running_before = running.Eval(sim->get_context())[0];
+    SimulatorStatus status;
     try {
-      sim->AdvanceTo(s.policy_period + static_cast<double>(k) * s.policy_period);
+      status = sim->AdvanceTo(s.policy_period + static_cast<double>(k) * s.policy_period);
     } catch (const FunnelViolation& v) {
-      r->violated = true;
-      r->violation_time = v.time();
-      r->violation_which = std::string(v.which());
-      r->violation_value = v.value();
-      r->violation_message = v.what();
-      // |e| at the exit: |e1| = phi |e|; an exit through |e2| = 1 is charged as |e| at the radius.
-      const double phi = MakeScenarioFunnel(s).phi(v.time());
-      const double e_norm = v.which() == "e1" ? v.value() / phi : 1.0 / phi;
-      r->episode_return += DockingExitReward(s, v.time(), e_norm);
+      // With the funnel controller in the loop an exit is a singularity (u_funnel is
+      // unbounded there): a method that cannot step across fails at it instead of
+      // letting the witness terminate. Count it as the exit all the same.
+      r->episode_return += RecordFunnelExit(s, v.time(), std::string(v.which()), v.value(), v.what(), r);
       r->policy_steps = k + 1;
       return;
+    }
+    if (const FunnelExit* exit = status.maybe_get_payload<FunnelExit>()) {
+      r->episode_return += RecordFunnelExit(s, exit->time, exit->which, exit->value, FormatSimulatorStatus(status), r);
+      r->policy_steps = k + 1;
+      return;
+    }
+    if (status.terminated()) {
+      throw std::runtime_error("RunDockingEpisode: the episode ended by an unexpected termination: " +
+                               FormatSimulatorStatus(status));
     }
     const Context& c = sim->get_context();
     double reward = tracking.Eval(c)[0];

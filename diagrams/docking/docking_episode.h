@@ -20,7 +20,7 @@ struct DockingEpisodeResult {
   std::string violation_which;     ///< "e1" or "e2", if violated
   double violation_value = 0.0;    ///< |e1| or |e2| there, if violated
   int violation_component = -1;    ///< the sampled exit test: the first component outside (0-8), else -1
-  std::string violation_message;   ///< what ended the episode, if violated
+  std::string violation_message;   ///< the termination (FormatSimulatorStatus), FunnelViolation or sampled-test text
   double max_e1_norm = 0.0;        ///< over every accepted step (and the exit point)
   double max_e2_norm = 0.0;        ///< over every accepted step (and the exit point)
   std::string filter;              ///< the safety filter's name (DockingDiagram::filter_name())
