@@ -87,7 +87,9 @@ std::string DockingDiagram::filter_name() const {
 DwellTimeActivation::Interventions DockingDiagram::GetInterventions(const Context& context) const {
   if (activation != nullptr) return activation->GetInterventions(diagram->GetSubsystemContext(*activation, context));
   if (this->activity != nullptr) return this->activity->GetInterventions(diagram->GetSubsystemContext(*this->activity, context));
-  return {};
+  DwellTimeActivation::Interventions always;
+  if (funnel != nullptr) always.onsets.push_back(0.0);  // the funnel always on: one intervention, from the start
+  return always;
 }
 
 namespace {

@@ -108,7 +108,8 @@ struct DockingDiagram {
   /// "cbf", "none" or a user filter's name().
   std::string filter_name() const;
   /// The interventions so far in `context` (the diagram's): the activation's exact
-  /// record for the dwell-time funnel, the activity recorder's otherwise; empty if none.
+  /// record for the dwell-time funnel, one onset at t = 0 for the funnel always on, the
+  /// activity recorder's for a SafetyFilterBlock.
   DwellTimeActivation::Interventions GetInterventions(const Context& context) const;
 
   /// Names of the logged columns after t: the 18 state names, u1..u9, the 9

@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/diagrams/docking/user_filter_example.h"
+
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/funnel_controller.h"
 #include "safedock/systems/control/uniform_random_policy.h"
@@ -115,6 +117,98 @@ TEST_CASE("Without the trajectory log (log_period 0, as in training) an episode 
     CHECK(rb.onsets == ra.onsets);
     CHECK(rb.releases == ra.releases);
   }
+}
+
+
+// --- Regressions of RunDockingEpisode used through the public API -------------------
+
+TEST_CASE("RunDockingEpisode refuses a learning diagram (it has no policy) with a clear error") {
+  const DockingDiagram learning = MakeLearningDockingDiagram(DockingScenario(), DockingObservation::kFull);
+  CHECK_THROWS_WITH(RunDockingEpisode(learning, 0),
+                    Catch::Contains("has no policy block") && Catch::Contains("DockingEnvironment"));
+  DockingDiagram empty;
+  CHECK_THROWS_WITH(RunDockingEpisode(empty, 0), Catch::Contains("holds no diagram"));
+}
+
+TEST_CASE("RunDockingEpisode with log_period 0, and a log whose period was edited to 0 after building") {
+  DockingScenario silent;
+  silent.log_period = 0.0;
+  const DockingDiagram a = MakeDockingDiagram(silent, std::make_shared<ZeroPolicy>(18, 9));
+  CHECK(a.logger == nullptr);
+  const DockingEpisodeResult ra = RunDockingEpisode(a, 0);
+  CHECK(ra.log.num_samples() == 0);
+  CHECK(ra.end_time == 60.0);
+  // The diagram keeps its scenario: editing the copy it holds cannot make the log's
+  // reservation divide by zero (the old code reserved horizon / 0 samples).
+  DockingDiagram b = MakeDockingDiagram(DockingScenario(), std::make_shared<ZeroPolicy>(18, 9));
+  REQUIRE(b.logger != nullptr);
+  b.scenario.log_period = 0.0;
+  const DockingEpisodeResult rb = RunDockingEpisode(b, 0);
+  CHECK(rb.max_e1_norm == Approx(ra.max_e1_norm).margin(1e-9));
+  DockingScenario dense;
+  dense.log_period = 1e-9;  // 6e10 samples
+  const DockingDiagram c = MakeDockingDiagram(dense, std::make_shared<ZeroPolicy>(18, 9));
+  CHECK_THROWS_WITH(RunDockingEpisode(c, 0), Catch::Contains("log samples is more than 1e8"));
+}
+
+TEST_CASE("The diagram runs under the scenario it was built from, and says which filter guards it") {
+  DockingScenario off;
+  off.funnel_enabled = false;
+  const DockingDiagram guarded = MakeDockingDiagram(DockingScenario(), std::make_shared<ZeroPolicy>(18, 9));
+  const DockingDiagram unguarded = MakeDockingDiagram(off, std::make_shared<ZeroPolicy>(18, 9));
+  CHECK(guarded.scenario.funnel_enabled);
+  CHECK_FALSE(unguarded.scenario.funnel_enabled);
+  CHECK(guarded.filter_name() == "dwell_time_funnel");
+  CHECK(unguarded.filter_name() == "none");
+  CHECK(RunDockingEpisode(guarded, 0).filter == "dwell_time_funnel");
+  CHECK(RunDockingEpisode(unguarded, 0).filter == "none");
+  CHECK(guarded.funnel != nullptr);
+  CHECK(unguarded.funnel == nullptr);
+  CHECK(unguarded.monitor != nullptr);
+}
+
+TEST_CASE("Every safety filter of the scenario, and a user's, guards the random policy's loop") {
+  // The random policy leaves the funnel unguarded (100 of 100 episodes in docs/control.md);
+  // each filter keeps it inside on these seeds.
+  for (const SafetyFilterKind kind :
+       {SafetyFilterKind::kDwellTimeFunnel, SafetyFilterKind::kFunnel, SafetyFilterKind::kControlBarrier}) {
+    DockingScenario s;
+    s.log_period = 0.0;
+    s.safety_filter = kind;
+    const DockingDiagram d =
+        MakeDockingDiagram(s, std::make_shared<UniformRandomPolicy>(18, s.action_lower, s.action_upper));
+    INFO(d.filter_name());
+    for (std::uint64_t seed = 0; seed < 5; ++seed) {
+      const DockingEpisodeResult r = RunDockingEpisode(d, seed);
+      CHECK_FALSE(r.violated);
+      CHECK(r.max_e1_norm < 1.0);
+      CHECK(r.onsets.size() >= 1);
+      CHECK(r.peak_correction > 0.0);
+    }
+  }
+  DockingScenario s;
+  s.log_period = 0.0;
+  auto user = std::make_shared<example::JointPdFilter>(MakeScenarioFunnel(s), 4.0, 4.0);
+  DockingLoopOptions options;
+  options.filter = user;
+  const DockingDiagram d =
+      MakeDockingDiagram(s, std::make_shared<UniformRandomPolicy>(18, s.action_lower, s.action_upper), options);
+  CHECK(d.filter_name() == "joint_pd");
+  CHECK(d.filter_block != nullptr);
+  const DockingEpisodeResult r = RunDockingEpisode(d, 0);
+  CHECK(r.filter == "joint_pd");
+  CHECK(r.onsets.size() >= 1);  // it acted
+  CHECK(r.intervention_cost > 0.0);
+  struct WrongSize final : SafetyFilter {
+    std::string name() const override { return "wrong"; }
+    int state_size() const override { return 4; }
+    int output_size() const override { return 2; }
+    int input_size() const override { return 2; }
+    double Filter(const SafetyFilterInput&, Eigen::Ref<Eigen::VectorXd>) const override { return 0.0; }
+  };
+  options.filter = std::make_shared<WrongSize>();
+  CHECK_THROWS_WITH(MakeDockingDiagram(s, std::make_shared<ZeroPolicy>(18, 9), options),
+                    Catch::Contains("safety filter 'wrong' has sizes (state 4, output 2, input 2)"));
 }
 
 }  // namespace
