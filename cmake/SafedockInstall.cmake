@@ -8,11 +8,12 @@ install(TARGETS safedock EXPORT safedockTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-# Public headers keep their folder layout below include/safedock/.
+# Public headers keep their folder layout below include/safedock/. Headers in an
+# `internal/` folder are private (their interface uses yaml-cpp etc.): not installed.
 foreach(dir common systems diagrams planning learning)
   if(EXISTS "${PROJECT_SOURCE_DIR}/${dir}")
     install(DIRECTORY "${PROJECT_SOURCE_DIR}/${dir}/" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/safedock/${dir}"
-      FILES_MATCHING PATTERN "*.h" PATTERN "sundials_support.h" EXCLUDE)
+      FILES_MATCHING PATTERN "*.h" PATTERN "sundials_support.h" EXCLUDE PATTERN "internal" EXCLUDE)
   endif()
 endforeach()
 install(FILES "${PROJECT_SOURCE_DIR}/safedock.h" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/safedock")

@@ -1,6 +1,8 @@
 safedock_object_library(safedock_common
   atomic_file.cc
+  internal/yaml_reader.cc
   crc32.cc
+  format.cc
   csv.cc
   thread_pool.cc
   trajectories/quintic_spline.cc

@@ -83,11 +83,4 @@ NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string
   return table;
 }
 
-std::string FormatDouble(double value) {
-  char buf[32];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), value);  // shortest exact form
-  if (ec != std::errc()) throw std::logic_error("FormatDouble: to_chars failed");
-  return std::string(buf, end);
-}
-
 }  // namespace safedock

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "safedock/common/format.h"  // FormatDouble, for the writers of CSV cells
+
 namespace safedock {
 
 /// A numeric table read from a CSV file.
@@ -20,8 +22,5 @@ struct NumericCsv {
 /// for a missing file, a wrong number of columns, a cell that is not a number, NaN
 /// or infinity. If `expected_header` is not empty, the header must equal it.
 NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header = {});
-
-/// Formats `value` in the shortest form that reads back exactly (std::to_chars).
-std::string FormatDouble(double value);
 
 }  // namespace safedock

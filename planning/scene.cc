@@ -1,15 +1,15 @@
 #include "safedock/planning/scene.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
-#include "safedock/common/csv.h"
+#include "safedock/common/format.h"
+#include "safedock/common/internal/yaml_reader.h"
 #include "safedock/systems/satellite/rotations.h"
 
 namespace safedock {
@@ -39,18 +39,16 @@ Eigen::Matrix<double, 9, 1> Scene::Configuration(const Eigen::Vector3d& q2) cons
 
 namespace {
 
-std::string Num(double v) { return FormatDouble(v); }
-
 void RequireFiniteVector(const Eigen::VectorXd& v, const std::string& name) {
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
-      throw std::invalid_argument(name + "[" + std::to_string(i) + "] = " + Num(v[i]) + " is not finite");
+      throw std::invalid_argument(name + "[" + std::to_string(i) + "] = " + FormatDouble(v[i]) + " is not finite");
     }
   }
 }
 
 void RequirePositive(double v, const std::string& name) {
-  if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(name + " = " + Num(v) + " must be > 0 and finite");
+  if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(name + " = " + FormatDouble(v) + " must be > 0 and finite");
 }
 
 }  // namespace
@@ -64,12 +62,12 @@ void Scene::Validate() const {
   for (int j = 0; j < 3; ++j) {
     const std::string index = "[" + std::to_string(j) + "]";
     if (!(joint_lower[j] < joint_upper[j])) {
-      throw std::invalid_argument("chaser.joint_lower" + index + " = " + Num(joint_lower[j]) +
-                                  " is not below chaser.joint_upper" + index + " = " + Num(joint_upper[j]));
+      throw std::invalid_argument("chaser.joint_lower" + index + " = " + FormatDouble(joint_lower[j]) +
+                                  " is not below chaser.joint_upper" + index + " = " + FormatDouble(joint_upper[j]));
     }
     if (start[j] < joint_lower[j] || start[j] > joint_upper[j]) {
-      throw std::invalid_argument("chaser.start" + index + " = " + Num(start[j]) + " is outside the joint limits [" +
-                                  Num(joint_lower[j]) + ", " + Num(joint_upper[j]) + "]");
+      throw std::invalid_argument("chaser.start" + index + " = " + FormatDouble(start[j]) + " is outside the joint limits [" +
+                                  FormatDouble(joint_lower[j]) + ", " + FormatDouble(joint_upper[j]) + "]");
     }
   }
   RequireFiniteVector(target_pose, "target.pose");
@@ -125,140 +123,99 @@ Scene DefaultDockingScene() {
 
 namespace {
 
-[[noreturn]] void Fail(const std::string& source, const YAML::Node& node, const std::string& message) {
-  const int line = node.IsDefined() && node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
-  throw std::invalid_argument(source + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message);
+using internal::Finiteness;
+using internal::YamlMapReader;
+using internal::YamlValue;
+
+// A size that must be > 0 (finite already).
+void RequirePositive(const YamlValue& value, double v) {
+  if (!(v > 0.0)) value.Fail(value.path() + " = " + value.node().Scalar() + " must be > 0");
 }
 
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+double PositiveNumber(const YamlValue& value) {
+  const double v = value.Number(Finiteness::kFinite);
+  RequirePositive(value, v);
+  return v;
+}
 
-  void Keys(const YAML::Node& map, const std::string& path, const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) Fail(source_, map, (path.empty() ? "the scene" : path) + " is not a map");
-    for (const auto& entry : map) {
-      const std::string key = entry.first.as<std::string>();
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(source_, entry.first, "unknown key '" + (path.empty() ? key : path + "." + key) + "', expected one of " + list);
-      }
+void ReadChaser(YamlMapReader c, Scene* s) {
+  c.OptionalNumbers("body_pose", &s->body_pose, Finiteness::kFinite);
+  const std::optional<YamlValue> start = c.Find("start");
+  if (start) start->Numbers(&s->start, Finiteness::kFinite);
+  c.OptionalNumbers("joint_lower", &s->joint_lower, Finiteness::kFinite);
+  c.OptionalNumbers("joint_upper", &s->joint_upper, Finiteness::kFinite);
+  c.RefuseUnknownKeys();
+  if (!start) return;
+  const std::vector<YamlValue> angles = start->Elements(3, "a sequence of 3 finite numbers");
+  for (int j = 0; j < 3; ++j) {
+    if (s->start[j] < s->joint_lower[j] || s->start[j] > s->joint_upper[j]) {
+      const YamlValue& angle = angles[static_cast<size_t>(j)];
+      angle.Fail(angle.path() + " = " + angle.node().Scalar() + " is outside the joint limits [" +
+                 FormatDouble(s->joint_lower[j]) + ", " + FormatDouble(s->joint_upper[j]) + "]");
     }
   }
+}
 
-  double Number(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(source_, node, key + " is not a number");
-    try {
-      const double v = node.as<double>();
-      if (!std::isfinite(v)) Fail(source_, node, key + " = " + node.Scalar() + " is not finite");
-      return v;
-    } catch (const YAML::Exception&) {
-      Fail(source_, node, key + " = '" + node.Scalar() + "' is not a number");
-    }
+SceneObstacle ReadPart(const YamlValue& part, const std::vector<SceneObstacle>& earlier) {
+  YamlMapReader p = part.Map();
+  const std::string& key = part.path();
+  SceneObstacle o;
+  const YamlValue name = p.Get("name", "a string");
+  o.name = name.String();
+  const std::optional<YamlValue> box = p.Find("box");
+  const std::optional<YamlValue> cylinder = p.Find("cylinder");
+  if (box && cylinder) p.Fail(key + " has both box and cylinder, expected one shape");
+  if (box) {
+    o.shape = SceneObstacle::Shape::kBox;
+    const std::vector<YamlValue> edges = box->Elements(3, "a sequence of 3 finite numbers");
+    for (int j = 0; j < 3; ++j) o.size[j] = PositiveNumber(edges[static_cast<size_t>(j)]);
+  } else if (cylinder) {
+    o.shape = SceneObstacle::Shape::kCylinder;
+    YamlMapReader cyl = cylinder->Map();
+    if (!cyl.Has("radius") || !cyl.Has("length")) cyl.Fail(key + ".cylinder needs radius and length");
+    o.radius = PositiveNumber(cyl.Get("radius", "a number"));
+    o.length = PositiveNumber(cyl.Get("length", "a number"));
+    cyl.RefuseUnknownKeys();
+  } else {
+    p.Fail(key + " has no shape, expected box: [lx, ly, lz] or cylinder: {radius, length}");
   }
-
-  template <int N>
-  Eigen::Matrix<double, N, 1> Vector(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() != N) {
-      Fail(source_, node, key + " is not a list of " + std::to_string(N) + " numbers");
-    }
-    Eigen::Matrix<double, N, 1> v;
-    for (int i = 0; i < N; ++i) v[i] = Number(node[i], key + "[" + std::to_string(i) + "]");
-    return v;
+  p.OptionalNumbers("center", &o.center, Finiteness::kFinite);
+  p.OptionalNumbers("rpy", &o.rpy, Finiteness::kFinite);
+  p.RefuseUnknownKeys();
+  for (const SceneObstacle& other : earlier) {
+    if (other.name == o.name) name.Fail(key + ".name = '" + o.name + "' is used twice");
   }
+  return o;
+}
 
-  std::string String(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(source_, node, key + " is not a string");
-    return node.Scalar();
+void ReadTarget(YamlMapReader t, Scene* s) {
+  t.OptionalNumbers("pose", &s->target_pose, Finiteness::kFinite);
+  if (const auto parts = t.Find("parts")) {
+    s->obstacles.clear();
+    for (const YamlValue& part : parts->Elements("a list of parts")) s->obstacles.push_back(ReadPart(part, s->obstacles));
   }
+  t.RefuseUnknownKeys();
+}
 
-  void Positive(const YAML::Node& node, const std::string& key, double v) const {
-    if (!(v > 0.0)) Fail(source_, node, key + " = " + node.Scalar() + " must be > 0");
-  }
-
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-};
+void ReadGrasp(YamlMapReader g, Scene* s) {
+  g.OptionalNumbers("point", &s->grasp_point, Finiteness::kFinite);
+  const std::optional<YamlValue> approach = g.Find("approach");
+  if (approach) approach->Numbers(&s->approach, Finiteness::kFinite);
+  if (const auto standoff = g.Find("standoff")) s->standoff = PositiveNumber(*standoff);
+  g.RefuseUnknownKeys();
+  if (approach && !(s->approach.norm() > 1e-12)) approach->Fail("grasp.approach is the zero vector");
+}
 
 }  // namespace
 
 Scene ParseScene(const std::string& yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
-  }
+  internal::YamlDocument document(source, "the scene");
+  YamlMapReader root = document.Root(yaml);
   Scene s = DefaultDockingScene();
-  if (root.IsNull()) return s;
-  const Reader r(source);
-  r.Keys(root, "", {"chaser", "target", "grasp"});
-  if (const YAML::Node c = root["chaser"]) {
-    r.Keys(c, "chaser", {"body_pose", "start", "joint_lower", "joint_upper"});
-    if (c["body_pose"]) s.body_pose = r.Vector<6>(c["body_pose"], "chaser.body_pose");
-    if (c["start"]) s.start = r.Vector<3>(c["start"], "chaser.start");
-    if (c["joint_lower"]) s.joint_lower = r.Vector<3>(c["joint_lower"], "chaser.joint_lower");
-    if (c["joint_upper"]) s.joint_upper = r.Vector<3>(c["joint_upper"], "chaser.joint_upper");
-    if (c["start"]) {
-      for (int j = 0; j < 3; ++j) {
-        if (s.start[j] < s.joint_lower[j] || s.start[j] > s.joint_upper[j]) {
-          Fail(source, c["start"][j], "chaser.start[" + std::to_string(j) + "] = " + c["start"][j].Scalar() +
-                                          " is outside the joint limits [" + Num(s.joint_lower[j]) + ", " +
-                                          Num(s.joint_upper[j]) + "]");
-        }
-      }
-    }
-  }
-  if (const YAML::Node t = root["target"]) {
-    r.Keys(t, "target", {"pose", "parts"});
-    if (t["pose"]) s.target_pose = r.Vector<6>(t["pose"], "target.pose");
-    if (const YAML::Node parts = t["parts"]) {
-      if (!parts.IsSequence()) Fail(source, parts, "target.parts is not a list");
-      s.obstacles.clear();
-      for (size_t i = 0; i < parts.size(); ++i) {
-        const YAML::Node p = parts[i];
-        const std::string key = "target.parts[" + std::to_string(i) + "]";
-        r.Keys(p, key, {"name", "box", "cylinder", "center", "rpy"});
-        SceneObstacle o;
-        if (!p["name"]) Fail(source, p, key + ".name is missing");
-        o.name = r.String(p["name"], key + ".name");
-        if (p["box"] && p["cylinder"]) Fail(source, p, key + " has both box and cylinder, expected one shape");
-        if (p["box"]) {
-          o.shape = SceneObstacle::Shape::kBox;
-          o.size = r.Vector<3>(p["box"], key + ".box");
-          for (int j = 0; j < 3; ++j) r.Positive(p["box"][j], key + ".box[" + std::to_string(j) + "]", o.size[j]);
-        } else if (const YAML::Node cyl = p["cylinder"]) {
-          o.shape = SceneObstacle::Shape::kCylinder;
-          r.Keys(cyl, key + ".cylinder", {"radius", "length"});
-          if (!cyl["radius"] || !cyl["length"]) Fail(source, cyl, key + ".cylinder needs radius and length");
-          o.radius = r.Number(cyl["radius"], key + ".cylinder.radius");
-          o.length = r.Number(cyl["length"], key + ".cylinder.length");
-          r.Positive(cyl["radius"], key + ".cylinder.radius", o.radius);
-          r.Positive(cyl["length"], key + ".cylinder.length", o.length);
-        } else {
-          Fail(source, p, key + " has no shape, expected box: [lx, ly, lz] or cylinder: {radius, length}");
-        }
-        if (p["center"]) o.center = r.Vector<3>(p["center"], key + ".center");
-        if (p["rpy"]) o.rpy = r.Vector<3>(p["rpy"], key + ".rpy");
-        for (const SceneObstacle& other : s.obstacles) {
-          if (other.name == o.name) Fail(source, p["name"], key + ".name = '" + o.name + "' is used twice");
-        }
-        s.obstacles.push_back(o);
-      }
-    }
-  }
-  if (const YAML::Node g = root["grasp"]) {
-    r.Keys(g, "grasp", {"point", "approach", "standoff"});
-    if (g["point"]) s.grasp_point = r.Vector<3>(g["point"], "grasp.point");
-    if (g["approach"]) s.approach = r.Vector<3>(g["approach"], "grasp.approach");
-    if (g["standoff"]) {
-      s.standoff = r.Number(g["standoff"], "grasp.standoff");
-      r.Positive(g["standoff"], "grasp.standoff", s.standoff);
-    }
-    if (g["approach"] && !(s.approach.norm() > 1e-12)) Fail(source, g["approach"], "grasp.approach is the zero vector");
-  }
+  ReadChaser(root.Map("chaser"), &s);
+  ReadTarget(root.Map("target"), &s);
+  ReadGrasp(root.Map("grasp"), &s);
+  root.RefuseUnknownKeys();
   try {
     s.Validate();
   } catch (const std::invalid_argument& e) {
@@ -279,7 +236,7 @@ std::string SceneToYaml(const Scene& s) {
   std::ostringstream out;
   const auto list = [&](const Eigen::VectorXd& v) {
     std::string t = "[";
-    for (Eigen::Index i = 0; i < v.size(); ++i) t += (i ? ", " : "") + Num(v[i]);
+    for (Eigen::Index i = 0; i < v.size(); ++i) t += (i ? ", " : "") + FormatDouble(v[i]);
     return t + "]";
   };
   out << "chaser:\n"
@@ -295,14 +252,14 @@ std::string SceneToYaml(const Scene& s) {
     if (o.shape == SceneObstacle::Shape::kBox) {
       out << "      box: " << list(o.size) << "  # edge lengths [m]\n";
     } else {
-      out << "      cylinder: {radius: " << Num(o.radius) << ", length: " << Num(o.length) << "}  # axis: own z\n";
+      out << "      cylinder: {radius: " << FormatDouble(o.radius) << ", length: " << FormatDouble(o.length) << "}  # axis: own z\n";
     }
     out << "      center: " << list(o.center) << "\n      rpy: " << list(o.rpy) << "\n";
   }
   out << "grasp:\n"
       << "  point: " << list(s.grasp_point) << "  # in T [m]\n"
       << "  approach: " << list(s.approach) << "  # direction of the gripper's motion onto the point, in T\n"
-      << "  standoff: " << Num(s.standoff) << "  # tip distance from the point at the goal [m]\n";
+      << "  standoff: " << FormatDouble(s.standoff) << "  # tip distance from the point at the goal [m]\n";
   return out.str();
 }
 

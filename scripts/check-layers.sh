@@ -4,7 +4,8 @@
 # planning/ and learning/, every "safedock/..." include must start with one of the
 # prefixes its folder may use (the table below, the same as the architecture doc's),
 # and no public header may include a heavy library (SUNDIALS, Boost, yaml-cpp,
-# CLI11, OMPL, Ipopt, FCL, nlohmann-json). apps/, bench/ and tests/ may use
+# CLI11, OMPL, Ipopt, FCL, nlohmann-json). Headers under an `internal/` folder are
+# private (not installed): their includes are layer-checked, the heavy ones allowed. apps/, bench/ and tests/ may use
 # everything. Prints each offending include as file:line and exits 1 if any.
 # Usage: check-layers.sh [SOURCE_DIR]
 set -euo pipefail
@@ -63,7 +64,7 @@ while IFS= read -r file; do
       status=1
     fi
   done < <(grep -n -o -E '^#include "safedock/[^"]+"' "$file" | sed -E 's/^([0-9]+):#include "safedock\/([^"]+)"/\1:\2/')
-  if [[ "$file" == *.h ]] && [ "$(basename "$file")" != sundials_support.h ]; then
+  if [[ "$file" == *.h ]] && [ "$(basename "$file")" != sundials_support.h ] && [[ "/$file" != */internal/* ]]; then
     while IFS= read -r hit; do
       echo "check-layers: $file:${hit%%:*} is a public header and includes a private dependency: ${hit#*:}" >&2
       status=1

@@ -1,23 +1,17 @@
 #include "safedock/diagrams/docking/docking_scenario.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <limits>
-#include <map>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <string_view>
-#include <system_error>
 #include <utility>
 #include <vector>
 
+#include "safedock/common/format.h"
+#include "safedock/common/internal/yaml_reader.h"
 #include "safedock/systems/control/funnel_controller.h"
 #include "safedock/systems/control/funnel_function.h"
 #include "safedock/systems/docking/paper_reference.h"
@@ -37,79 +31,13 @@ DockingScenario::DockingScenario() {
 
 namespace {
 
-// The shortest text that reads back as exactly `v` (std::to_chars' round-trip form).
-std::string ShortestText(double v) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  return std::string(buffer, result.ptr);
-}
-
-// `v` as a YAML float that reads back exactly: always with a '.' (or .inf/.nan), so
-// that YAML 1.1 readers (e.g. PyYAML) also see a float, never an int or a string.
-std::string YamlDouble(double v) {
-  if (std::isnan(v)) return ".nan";
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  std::string text = ShortestText(v);
-  const auto e = text.find('e');
-  if (text.find('.') == std::string::npos) text.insert(e == std::string::npos ? text.size() : e, ".0");
-  return text;
-}
-
-// Six significant digits: for derived quantities (|e1|, phi(0)) in messages.
-std::string ShortText(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
-// Reads a YAML float scalar: decimal or scientific notation with an optional sign,
-// or YAML's .inf, -.inf, .nan. Returns nothing for any other text, setting
-// `out_of_range` if it is a number beyond a double's range (e.g. 1e400).
-std::optional<double> ParseDouble(std::string_view text, bool* out_of_range) {
-  *out_of_range = false;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  static constexpr std::pair<std::string_view, double> kSpecial[] = {
-      {".inf", kInf},   {".Inf", kInf},   {".INF", kInf},   {"+.inf", kInf}, {"+.Inf", kInf}, {"+.INF", kInf},
-      {"-.inf", -kInf}, {"-.Inf", -kInf}, {"-.INF", -kInf}, {".nan", kNaN},  {".NaN", kNaN},  {".NAN", kNaN}};
-  for (const auto& [name, value] : kSpecial) {
-    if (text == name) return value;
-  }
-  // std::from_chars takes no leading '+'.
-  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
-  if (text.empty()) return std::nullopt;
-  double value = 0.0;
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), value, std::chars_format::general);
-  if (result.ptr != text.data() + text.size()) return std::nullopt;
-  *out_of_range = result.ec == std::errc::result_out_of_range;
-  if (result.ec != std::errc()) return std::nullopt;
-  return value;
-}
-
-// "a.b" + "c" -> "a.b.c"; "" + "c" -> "c".
-std::string Join(const std::string& path, std::string_view key) {
-  return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-
-// What a node is, for "is <kind>, expected ..." messages.
-std::string Describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Scalar: return "a scalar ('" + node.Scalar() + "')";
-    case YAML::NodeType::Sequence: return "a sequence";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined: break;
-  }
-  return "empty";
-}
-
 // Turns a check's message into the exception: `paths` name the keys the message is
 // about, most relevant first (the parser uses them to find a line).
 using Reporter = std::function<void(std::initializer_list<std::string> paths, const std::string& message)>;
 
 // Checks one value; `condition` is the expected range, as in "0 < lambda < 1".
 void Require(bool ok, double value, const std::string& path, const std::string& condition, const Reporter& fail) {
-  if (!ok) fail({path}, path + " = " + ShortestText(value) + " is out of range, expected " + condition);
+  if (!ok) fail({path}, path + " = " + FormatDouble(value) + " is out of range, expected " + condition);
 }
 
 // The short name of a key path ("activation.lambda" -> "lambda").
@@ -131,7 +59,7 @@ void RequireFinite(const Eigen::Matrix<double, N, 1>& v, const std::string& path
     if (!std::isfinite(v[i])) {
       const std::string element = path + "[" + std::to_string(i) + "]";
       fail({element},
-           element + " = " + ShortestText(v[i]) + " is not finite, expected " + std::to_string(N) + " finite numbers");
+           element + " = " + FormatDouble(v[i]) + " is not finite, expected " + std::to_string(N) + " finite numbers");
     }
   }
 }
@@ -145,8 +73,8 @@ void Check(const DockingScenario& s, const Reporter& fail) {
     // Only the parameters of the chosen type are checked; the others are unused.
     RequirePositive(f.r_inf, "funnel.phi.r_inf", fail);
     if (!(f.r0 >= f.r_inf) || !std::isfinite(f.r0)) {
-      fail({"funnel.phi.r0", "funnel.phi.r_inf"}, "funnel.phi.r0 = " + ShortestText(f.r0) +
-                                                      " is out of range, expected r_inf (" + ShortestText(f.r_inf) +
+      fail({"funnel.phi.r0", "funnel.phi.r_inf"}, "funnel.phi.r0 = " + FormatDouble(f.r0) +
+                                                      " is out of range, expected r_inf (" + FormatDouble(f.r_inf) +
                                                       ") <= r0 < inf");
     }
     RequireNonNegative(f.c, "funnel.phi.c", fail);
@@ -164,8 +92,8 @@ void Check(const DockingScenario& s, const Reporter& fail) {
     if (!(s.action_lower[i] <= s.action_upper[i])) {
       const std::string index = "[" + std::to_string(i) + "]";
       fail({"policy.action_lower" + index, "policy.action_upper" + index},
-           "policy.action_lower" + index + " = " + ShortestText(s.action_lower[i]) + " is above policy.action_upper" +
-               index + " = " + ShortestText(s.action_upper[i]) + ", expected action_lower <= action_upper elementwise");
+           "policy.action_lower" + index + " = " + FormatDouble(s.action_lower[i]) + " is above policy.action_upper" +
+               index + " = " + FormatDouble(s.action_upper[i]) + ", expected action_lower <= action_upper elementwise");
     }
   }
 
@@ -190,9 +118,9 @@ void Check(const DockingScenario& s, const Reporter& fail) {
   RequireNonNegative(c.max_step, "integrator.max_step", fail);
   RequireNonNegative(c.min_step, "integrator.min_step", fail);
   if (c.max_step > 0.0 && c.min_step > c.max_step) {
-    fail({"integrator.min_step", "integrator.max_step"}, "integrator.min_step = " + ShortestText(c.min_step) +
+    fail({"integrator.min_step", "integrator.max_step"}, "integrator.min_step = " + FormatDouble(c.min_step) +
                                                              " is out of range, expected min_step <= max_step (" +
-                                                             ShortestText(c.max_step) + ") when max_step > 0");
+                                                             FormatDouble(c.max_step) + ") when max_step > 0");
   }
   RequirePositive(c.fixed_step, "integrator.fixed_step", fail);
   RequirePositive(c.witness_tolerance, "integrator.witness_tolerance", fail);
@@ -218,133 +146,10 @@ void Check(const DockingScenario& s, const Reporter& fail) {
     const bool e1 = !(norms.e1_norm < 1.0);
     fail({"initial_state", "funnel.phi"},
          std::string("initial_state breaks the funnel precondition: |") + (e1 ? "e1" : "e2") +
-             "(0)| = " + ShortText(e1 ? norms.e1_norm : norms.e2_norm) + " (needs < 1); phi(0) = " + ShortText(phi0) +
+             "(0)| = " + FormatForMessage(e1 ? norms.e1_norm : norms.e2_norm) + " (needs < 1); phi(0) = " + FormatForMessage(phi0) +
              ", e(0) = y(0) - y_ref(0) with the paper reference");
   }
 }
-
-// Reads a YAML document into a scenario, remembering each key's line for messages.
-class Reader {
- public:
-  using Handler = std::function<void(const YAML::Node& value, const std::string& path, const YAML::Mark& mark)>;
-  struct Field {
-    const char* key;
-    Handler read;
-  };
-
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& message) const {
-    if (mark.is_null()) throw std::invalid_argument(source_ + ": " + message);
-    throw std::invalid_argument(source_ + ":" + std::to_string(mark.line + 1) + ": " + message);
-  }
-
-  // Fails on the line of the first of `paths` that the document names, else of the
-  // nearest enclosing key it names, else without a line.
-  [[noreturn]] void Fail(std::initializer_list<std::string> paths, const std::string& message) const {
-    for (const std::string& path : paths) {
-      if (const auto it = lines_.find(path); it != lines_.end()) Fail(it->second, message);
-    }
-    for (std::string path : paths) {
-      while (!path.empty()) {
-        if (const auto it = lines_.find(path); it != lines_.end()) Fail(it->second, message);
-        const auto cut = path.find_last_of(".[");
-        path = cut == std::string::npos ? std::string() : path.substr(0, cut);
-      }
-    }
-    Fail(YAML::Mark::null_mark(), message);
-  }
-
-  // A map of the `fields` (each optional; a null node is an empty map).
-  void ReadMap(const YAML::Node& node, const std::string& path, const YAML::Mark& mark,
-               const std::vector<Field>& fields) {
-    std::string keys;
-    for (const Field& f : fields) keys += (keys.empty() ? "" : ", ") + std::string(f.key);
-    if (node.IsNull()) return;
-    if (!node.IsMap()) {
-      Fail(mark, (path.empty() ? std::string("the scenario") : path) + " is " + Describe(node) +
-                     ", expected a map with keys " + keys);
-    }
-    std::map<std::string, YAML::Mark> seen;
-    for (const auto& entry : node) {
-      const YAML::Node& key = entry.first;
-      const YAML::Mark key_mark = key.Mark();
-      if (!key.IsScalar()) Fail(key_mark, "a key of " + (path.empty() ? "the scenario" : path) + " is not a string");
-      const std::string full = Join(path, key.Scalar());
-      const Field* field = nullptr;
-      for (const Field& f : fields) {
-        if (key.Scalar() == f.key) field = &f;
-      }
-      if (field == nullptr) Fail(key_mark, "unknown key '" + full + "'; expected one of " + keys);
-      if (const auto it = seen.find(full); it != seen.end()) {
-        Fail(key_mark,
-             "duplicate key '" + full + "' (first given at line " + std::to_string(it->second.line + 1) + ")");
-      }
-      seen.emplace(full, key_mark);
-      lines_[full] = key_mark;
-      field->read(entry.second, full, key_mark);
-    }
-  }
-
-  // The scalar's text; fails naming `expected` for anything else.
-  const std::string& Scalar(const YAML::Node& node, const std::string& path, const YAML::Mark& mark,
-                            const std::string& expected) const {
-    if (node.IsNull()) Fail(mark, path + " has no value, expected " + expected);
-    if (!node.IsScalar()) Fail(mark, path + " is " + Describe(node) + ", expected " + expected);
-    return node.Scalar();
-  }
-
-  double Number(const YAML::Node& node, const std::string& path, const YAML::Mark& mark) const {
-    const std::string& text = Scalar(node, path, mark, "a number");
-    bool out_of_range = false;
-    const std::optional<double> value = ParseDouble(text, &out_of_range);
-    if (out_of_range) Fail(mark, path + " = '" + text + "' is beyond the range of a double");
-    if (!value) Fail(mark, path + " = '" + text + "' is not a number");
-    return *value;
-  }
-
-  Handler Number(double* out) {
-    return [this, out](const YAML::Node& n, const std::string& p, const YAML::Mark& m) { *out = Number(n, p, m); };
-  }
-
-  Handler Bool(bool* out) {
-    return [this, out](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      const std::string& text = Scalar(n, p, m, "true or false");
-      if (!YAML::convert<bool>::decode(n, *out))
-        Fail(m, p + " = '" + text + "' is not a boolean, expected true or false");
-    };
-  }
-
-  Handler String(std::string* out) {
-    return [this, out](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      *out = Scalar(n, p, m, "a string");
-    };
-  }
-
-  template <int N>
-  Handler Vector(Eigen::Matrix<double, N, 1>* out) {
-    return [this, out](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      const std::string expected = "a sequence of " + std::to_string(N) + " numbers";
-      if (n.IsNull()) Fail(m, p + " has no value, expected " + expected);
-      if (!n.IsSequence()) Fail(m, p + " is " + Describe(n) + ", expected " + expected);
-      if (n.size() != static_cast<std::size_t>(N)) {
-        Fail(m, p + " has " + std::to_string(n.size()) + " entries, expected " + std::to_string(N));
-      }
-      for (int i = 0; i < N; ++i) {
-        const YAML::Node element = n[i];
-        // A missing element's mark points past it: use the key's line then.
-        const YAML::Mark element_mark = element.IsNull() || element.Mark().is_null() ? m : element.Mark();
-        const std::string element_path = p + "[" + std::to_string(i) + "]";
-        lines_[element_path] = element_mark;
-        (*out)[i] = Number(element, element_path, element_mark);
-      }
-    };
-  }
-
- private:
-  std::string source_;
-  std::map<std::string, YAML::Mark> lines_;  // key path -> where the document names it
-};
 
 // `text` as a YAML scalar: plain if it is a word that reads back as that string,
 // else double-quoted with escapes.
@@ -371,83 +176,93 @@ std::string YamlString(const std::string& text) {
 template <int N>
 std::string YamlVector(const Eigen::Matrix<double, N, 1>& v) {
   std::string out = "[";
-  for (int i = 0; i < N; ++i) out += (i > 0 ? ", " : "") + YamlDouble(v[i]);
+  for (int i = 0; i < N; ++i) out += (i > 0 ? ", " : "") + FormatYamlDouble(v[i]);
   return out + "]";
 }
 
 }  // namespace
 
-DockingScenario ParseDockingScenario(const std::string& yaml, const std::string& source) {
-  Reader reader(source);
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(yaml);
-  } catch (const YAML::Exception& e) {
-    reader.Fail(e.mark, "malformed YAML" +
-                            (e.mark.is_null() ? std::string() : " at column " + std::to_string(e.mark.column + 1)) +
-                            ": " + e.msg);
-  }
-  if (documents.size() > 1) {
-    reader.Fail(documents[1].Mark(),
-                "the scenario holds " + std::to_string(documents.size()) + " YAML documents, expected one");
-  }
+namespace {
 
-  DockingScenario s;
-  if (!documents.empty()) {
-    using F = Reader::Field;
-    auto phi_type = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      const std::string& type = reader.Scalar(n, p, m, "constant or exponential");
-      if (type == "constant") {
-        s.funnel.kind = FunnelSpec::Kind::kConstant;
-      } else if (type == "exponential") {
-        s.funnel.kind = FunnelSpec::Kind::kExponential;
-      } else {
-        reader.Fail(m, p + " = '" + type + "' is not a valid type, expected constant or exponential");
-      }
-    };
-    auto phi = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      reader.ReadMap(
-          n, p, m,
-          {F{"type", phi_type}, F{"value", reader.Number(&s.funnel.phi)}, F{"r0", reader.Number(&s.funnel.r0)},
-           F{"r_inf", reader.Number(&s.funnel.r_inf)}, F{"c", reader.Number(&s.funnel.c)}});
-    };
-    auto funnel = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      reader.ReadMap(n, p, m, {F{"enabled", reader.Bool(&s.funnel_enabled)}, F{"phi", phi}});
-    };
-    auto activation = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      reader.ReadMap(n, p, m, {F{"lambda", reader.Number(&s.lambda)}, F{"dwell_time", reader.Number(&s.dwell_time)}});
-    };
-    auto policy = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      reader.ReadMap(n, p, m,
-                     {F{"period", reader.Number(&s.policy_period)}, F{"action_lower", reader.Vector(&s.action_lower)},
-                      F{"action_upper", reader.Vector(&s.action_upper)}});
-    };
-    auto scheme = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      const std::string& name = reader.Scalar(n, p, m, "one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5");
-      try {
-        s.integrator.integrator = ParseIntegratorScheme(name);
-      } catch (const std::invalid_argument&) {
-        reader.Fail(
-            m, p + " = '" + name + "' is not a valid scheme, expected one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5");
-      }
-    };
-    auto integrator = [&](const YAML::Node& n, const std::string& p, const YAML::Mark& m) {
-      SimulatorConfig& c = s.integrator;
-      reader.ReadMap(
-          n, p, m,
-          {F{"scheme", scheme}, F{"rtol", reader.Number(&c.rtol)}, F{"atol", reader.Number(&c.atol)},
-           F{"max_step", reader.Number(&c.max_step)}, F{"min_step", reader.Number(&c.min_step)},
-           F{"fixed_step", reader.Number(&c.fixed_step)}, F{"witness_tolerance", reader.Number(&c.witness_tolerance)}});
-    };
-    const YAML::Node& root = documents.front();
-    reader.ReadMap(
-        root, "", root.Mark(),
-        {F{"funnel", funnel}, F{"activation", activation}, F{"policy", policy}, F{"horizon", reader.Number(&s.horizon)},
-         F{"reference", reader.String(&s.reference)}, F{"initial_state", reader.Vector(&s.initial_state)},
-         F{"integrator", integrator}, F{"log_period", reader.Number(&s.log_period)}});
+using internal::YamlMapReader;
+using internal::YamlValue;
+
+constexpr const char* kSchemes = "one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5";
+
+// Each Read* reads one map of the scenario into `s`: the keys it names, in the
+// order messages list them. Keys left out keep their values.
+void ReadPhi(YamlMapReader r, FunnelSpec* f) {
+  if (const auto type = r.Find("type")) {
+    f->kind = type->Choice<FunnelSpec::Kind>(
+        {{"constant", FunnelSpec::Kind::kConstant}, {"exponential", FunnelSpec::Kind::kExponential}}, "type",
+        "constant or exponential");
   }
-  Check(s, [&reader](std::initializer_list<std::string> paths, const std::string& message) {
-    reader.Fail(paths, message);
+  f->phi = r.Optional("value", f->phi);
+  f->r0 = r.Optional("r0", f->r0);
+  f->r_inf = r.Optional("r_inf", f->r_inf);
+  f->c = r.Optional("c", f->c);
+  r.RefuseUnknownKeys();
+}
+
+void ReadFunnel(YamlMapReader r, DockingScenario* s) {
+  s->funnel_enabled = r.Optional("enabled", s->funnel_enabled);
+  ReadPhi(r.Map("phi"), &s->funnel);
+  r.RefuseUnknownKeys();
+}
+
+void ReadActivation(YamlMapReader r, DockingScenario* s) {
+  s->lambda = r.Optional("lambda", s->lambda);
+  s->dwell_time = r.Optional("dwell_time", s->dwell_time);
+  r.RefuseUnknownKeys();
+}
+
+void ReadPolicy(YamlMapReader r, DockingScenario* s) {
+  s->policy_period = r.Optional("period", s->policy_period);
+  r.OptionalNumbers("action_lower", &s->action_lower);
+  r.OptionalNumbers("action_upper", &s->action_upper);
+  r.RefuseUnknownKeys();
+}
+
+void ReadIntegrator(YamlMapReader r, SimulatorConfig* c) {
+  if (const auto scheme = r.Find("scheme")) {
+    const std::string& name = scheme->Scalar(kSchemes);
+    try {
+      c->integrator = ParseIntegratorScheme(name);
+    } catch (const std::invalid_argument&) {
+      scheme->Fail(scheme->path() + " = '" + name + "' is not a valid scheme, expected " + kSchemes);
+    }
+  }
+  c->rtol = r.Optional("rtol", c->rtol);
+  c->atol = r.Optional("atol", c->atol);
+  c->max_step = r.Optional("max_step", c->max_step);
+  c->min_step = r.Optional("min_step", c->min_step);
+  c->fixed_step = r.Optional("fixed_step", c->fixed_step);
+  c->witness_tolerance = r.Optional("witness_tolerance", c->witness_tolerance);
+  r.RefuseUnknownKeys();
+}
+
+// The scenario's top-level keys. Numbers may be non-finite here: Check() refuses
+// them with their range.
+void ReadScenario(YamlMapReader r, DockingScenario* s) {
+  ReadFunnel(r.Map("funnel"), s);
+  ReadActivation(r.Map("activation"), s);
+  ReadPolicy(r.Map("policy"), s);
+  s->horizon = r.Optional("horizon", s->horizon);
+  s->reference = r.Optional("reference", s->reference);
+  r.OptionalNumbers("initial_state", &s->initial_state);
+  ReadIntegrator(r.Map("integrator"), &s->integrator);
+  s->log_period = r.Optional("log_period", s->log_period);
+  r.RefuseUnknownKeys();
+}
+
+}  // namespace
+
+DockingScenario ParseDockingScenario(const std::string& yaml, const std::string& source) {
+  internal::YamlDocument document(source, "the scenario");
+  DockingScenario s;
+  ReadScenario(document.Root(yaml), &s);
+  Check(s, [&document](std::initializer_list<std::string> paths, const std::string& message) {
+    document.Fail(paths, message);
   });
   return s;
 }
@@ -476,32 +291,32 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "  phi:  # funnel function: |e(t)| < 1/phi(t), e = y - y_ref (m, rad)\n"
       << "    type: " << (f.kind == FunnelSpec::Kind::kExponential ? "exponential" : "constant")
       << "  # constant: phi = value; exponential: 1/phi = (r0 - r_inf) exp(-c t) + r_inf\n"
-      << "    value: " << YamlDouble(f.phi) << "  # constant: phi [1/(m, rad)], > 0 (the seed: 8/pi)\n"
-      << "    r0: " << YamlDouble(f.r0) << "  # exponential: funnel radius at t = 0 [m, rad], >= r_inf\n"
-      << "    r_inf: " << YamlDouble(f.r_inf) << "  # exponential: funnel radius as t -> inf [m, rad], > 0\n"
-      << "    c: " << YamlDouble(f.c) << "  # exponential: decay rate of the radius [1/s], >= 0\n"
+      << "    value: " << FormatYamlDouble(f.phi) << "  # constant: phi [1/(m, rad)], > 0 (the seed: 8/pi)\n"
+      << "    r0: " << FormatYamlDouble(f.r0) << "  # exponential: funnel radius at t = 0 [m, rad], >= r_inf\n"
+      << "    r_inf: " << FormatYamlDouble(f.r_inf) << "  # exponential: funnel radius as t -> inf [m, rad], > 0\n"
+      << "    c: " << FormatYamlDouble(f.c) << "  # exponential: decay rate of the radius [1/s], >= 0\n"
       << "activation:  # dwell-time activation of the funnel controller\n"
-      << "  lambda: " << YamlDouble(s.lambda) << "  # activation threshold on |e2|, in (0, 1)\n"
-      << "  dwell_time: " << YamlDouble(s.dwell_time) << "  # dwell time t_d of the activation [s], > 0\n"
+      << "  lambda: " << FormatYamlDouble(s.lambda) << "  # activation threshold on |e2|, in (0, 1)\n"
+      << "  dwell_time: " << FormatYamlDouble(s.dwell_time) << "  # dwell time t_d of the activation [s], > 0\n"
       << "policy:  # sampled RL policy\n"
-      << "  period: " << YamlDouble(s.policy_period) << "  # sampling period Delta h of the RL policy [s], > 0\n"
+      << "  period: " << FormatYamlDouble(s.policy_period) << "  # sampling period Delta h of the RL policy [s], > 0\n"
       << "  action_lower: " << YamlVector(s.action_lower)
       << "  # lower bounds of u_RL: 6 body, 3 joint inputs (plant input units)\n"
       << "  action_upper: " << YamlVector(s.action_upper) << "  # upper bounds of u_RL, >= action_lower\n"
-      << "horizon: " << YamlDouble(s.horizon) << "  # episode length T [s], > 0\n"
+      << "horizon: " << FormatYamlDouble(s.horizon) << "  # episode length T [s], > 0\n"
       << "reference: " << YamlString(s.reference) << "  # y_ref: paper (the seed's) or a planned reference file\n"
       << "initial_state: " << YamlVector(s.initial_state)
       << "  # q = (x, y, z [m], phi, theta, psi, theta1, psi1, theta2 [rad]), then qdot [m/s, rad/s]\n"
       << "integrator:  # integration method and tolerances\n"
       << "  scheme: " << to_string(c.integrator) << "  # cvode-bdf | cvode-adams | arkode-erk | rk4 | dopri5\n"
-      << "  rtol: " << YamlDouble(c.rtol) << "  # relative tolerance (adaptive schemes), > 0\n"
-      << "  atol: " << YamlDouble(c.atol) << "  # absolute tolerance (adaptive schemes), > 0\n"
-      << "  max_step: " << YamlDouble(c.max_step) << "  # largest step [s] (adaptive schemes); 0 = no limit\n"
-      << "  min_step: " << YamlDouble(c.min_step) << "  # smallest step [s] (adaptive schemes), >= 0\n"
-      << "  fixed_step: " << YamlDouble(c.fixed_step) << "  # step of rk4 [s], > 0\n"
-      << "  witness_tolerance: " << YamlDouble(c.witness_tolerance)
+      << "  rtol: " << FormatYamlDouble(c.rtol) << "  # relative tolerance (adaptive schemes), > 0\n"
+      << "  atol: " << FormatYamlDouble(c.atol) << "  # absolute tolerance (adaptive schemes), > 0\n"
+      << "  max_step: " << FormatYamlDouble(c.max_step) << "  # largest step [s] (adaptive schemes); 0 = no limit\n"
+      << "  min_step: " << FormatYamlDouble(c.min_step) << "  # smallest step [s] (adaptive schemes), >= 0\n"
+      << "  fixed_step: " << FormatYamlDouble(c.fixed_step) << "  # step of rk4 [s], > 0\n"
+      << "  witness_tolerance: " << FormatYamlDouble(c.witness_tolerance)
       << "  # width of rk4's bracket of a witness crossing [s], > 0\n"
-      << "log_period: " << YamlDouble(s.log_period) << "  # trajectory CSV sample period [s], >= 0 (0: no trajectory log, for training)\n";
+      << "log_period: " << FormatYamlDouble(s.log_period) << "  # trajectory CSV sample period [s], >= 0 (0: no trajectory log, for training)\n";
   return out.str();
 }
 

@@ -1,15 +1,14 @@
 #include "safedock/learning/docking/docking_training_config.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include "safedock/common/format.h"
+#include "safedock/common/internal/yaml_reader.h"
 
 namespace safedock::rl {
 
@@ -19,22 +18,10 @@ DockingTrainingConfig::DockingTrainingConfig() {
 
 namespace {
 
-std::string Exact(double v) {
-  char buffer[64];
-  const auto r = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  std::string s(buffer, r.ptr);
-  if (s.find_first_of(".en") == std::string::npos) s += ".0";
-  return s;
-}
-
-[[noreturn]] void Fail(const std::string& source, int line, const std::string& message) {
-  throw std::invalid_argument(source + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message);
-}
-
-// The checks, with the key each is about; `line_of` gives that key's line (0 if unknown).
-void Check(const DockingTrainingConfig& c, const std::string& source, const std::function<int(const char*)>& line_of) {
+// The checks; `fail(key, message)` throws, naming the key's line if it can.
+void Check(const DockingTrainingConfig& c, const std::function<void(const char*, const std::string&)>& fail) {
   auto require = [&](bool ok, const char* key, const std::string& value, const char* expected) {
-    if (!ok) Fail(source, line_of(key), std::string(key) + " = " + value + " is out of range, expected " + expected);
+    if (!ok) fail(key, std::string(key) + " = " + value + " is out of range, expected " + expected);
   };
   const PpoTrainerConfig& p = c.ppo;
   require(c.iterations >= 1, "iterations", std::to_string(c.iterations), ">= 1");
@@ -43,175 +30,121 @@ void Check(const DockingTrainingConfig& c, const std::string& source, const std:
   require(c.evaluate_every >= 0, "evaluate_every", std::to_string(c.evaluate_every), ">= 0");
   require(c.evaluation_episodes >= 1, "evaluation_episodes", std::to_string(c.evaluation_episodes), ">= 1");
   require(c.checkpoint_every >= 1, "checkpoint_every", std::to_string(c.checkpoint_every), ">= 1");
-  require(p.gamma >= 0.0 && p.gamma <= 1.0, "gamma", Exact(p.gamma), "0 <= gamma <= 1");
-  require(p.lambda >= 0.0 && p.lambda <= 1.0, "lambda", Exact(p.lambda), "0 <= lambda <= 1");
+  require(p.gamma >= 0.0 && p.gamma <= 1.0, "gamma", FormatYamlDouble(p.gamma), "0 <= gamma <= 1");
+  require(p.lambda >= 0.0 && p.lambda <= 1.0, "lambda", FormatYamlDouble(p.lambda), "0 <= lambda <= 1");
   require(!p.model.hidden.empty(), "hidden", "[]", "at least one layer width");
   for (int h : p.model.hidden) require(h >= 1, "hidden", std::to_string(h), "widths >= 1");
   require(p.update.num_epochs >= 1, "num_epochs", std::to_string(p.update.num_epochs), ">= 1");
   require(p.update.minibatch_size >= 1, "minibatch_size", std::to_string(p.update.minibatch_size), ">= 1");
   require(p.update.learning_rate >= 0.0 && std::isfinite(p.update.learning_rate), "learning_rate",
-          Exact(p.update.learning_rate), "0 <= learning_rate < inf");
+          FormatYamlDouble(p.update.learning_rate), "0 <= learning_rate < inf");
   require(p.update.max_grad_norm >= 0.0 && std::isfinite(p.update.max_grad_norm), "max_grad_norm",
-          Exact(p.update.max_grad_norm), "0 <= max_grad_norm < inf (0: off)");
-  require(p.update.kl_target > 0.0 && std::isfinite(p.update.kl_target), "kl_target", Exact(p.update.kl_target),
+          FormatYamlDouble(p.update.max_grad_norm), "0 <= max_grad_norm < inf (0: off)");
+  require(p.update.kl_target > 0.0 && std::isfinite(p.update.kl_target), "kl_target", FormatYamlDouble(p.update.kl_target),
           "0 < kl_target < inf");
   require(p.update.loss.kl_coeff >= 0.0 && std::isfinite(p.update.loss.kl_coeff), "kl_coeff",
-          Exact(p.update.loss.kl_coeff), "0 <= kl_coeff < inf");
+          FormatYamlDouble(p.update.loss.kl_coeff), "0 <= kl_coeff < inf");
   require(p.update.loss.clip_param >= 0.0 && std::isfinite(p.update.loss.clip_param), "clip_param",
-          Exact(p.update.loss.clip_param), "0 <= clip_param < inf");
-  require(p.update.loss.vf_clip_param > 0.0, "vf_clip_param", Exact(p.update.loss.vf_clip_param), "> 0");
+          FormatYamlDouble(p.update.loss.clip_param), "0 <= clip_param < inf");
+  require(p.update.loss.vf_clip_param > 0.0, "vf_clip_param", FormatYamlDouble(p.update.loss.vf_clip_param), "> 0");
   require(p.update.loss.vf_loss_coeff >= 0.0 && std::isfinite(p.update.loss.vf_loss_coeff), "vf_loss_coeff",
-          Exact(p.update.loss.vf_loss_coeff), "0 <= vf_loss_coeff < inf");
+          FormatYamlDouble(p.update.loss.vf_loss_coeff), "0 <= vf_loss_coeff < inf");
   require(p.update.loss.entropy_coeff >= 0.0 && std::isfinite(p.update.loss.entropy_coeff), "entropy_coeff",
-          Exact(p.update.loss.entropy_coeff), "0 <= entropy_coeff < inf");
+          FormatYamlDouble(p.update.loss.entropy_coeff), "0 <= entropy_coeff < inf");
   const double steps = c.scenario.horizon / c.scenario.policy_period;
-  require(std::abs(steps - std::round(steps)) <= 1e-9 * steps, "scenario", "(horizon " + Exact(c.scenario.horizon) +
-          " s, policy period " + Exact(c.scenario.policy_period) + " s)", "a horizon of whole policy periods");
+  require(std::abs(steps - std::round(steps)) <= 1e-9 * steps, "scenario", "(horizon " + FormatYamlDouble(c.scenario.horizon) +
+          " s, policy period " + FormatYamlDouble(c.scenario.policy_period) + " s)", "a horizon of whole policy periods");
 }
 
 }  // namespace
 
 void ValidateDockingTrainingConfig(const DockingTrainingConfig& config) {
   ValidateDockingScenario(config.scenario);
-  Check(config, "training config", [](const char*) { return 0; });
+  Check(config, [](const char*, const std::string& message) {
+    throw std::invalid_argument("training config: " + message);
+  });
 }
+
+namespace {
+
+using internal::YamlMapReader;
+using internal::YamlValue;
+
+// The task: which scenario, what the policy sees, how an exit is detected.
+void ReadTask(YamlMapReader& r, DockingTrainingConfig* c) {
+  c->scenario_file = r.Optional("scenario", c->scenario_file);
+  if (const auto v = r.Find("observation")) {
+    c->observation = v->Choice<DockingObservation>({{"full", DockingObservation::kFull}, {"seed", DockingObservation::kSeed}},
+                                                   "observation", "full (state, e, e_dot, t/T) or seed (state only)");
+  }
+  if (const auto v = r.Find("violation_test")) {
+    c->exit_test = v->Choice<FunnelExitTest>(
+        {{"sampled", FunnelExitTest::kSampledComponents}, {"continuous", FunnelExitTest::kContinuousNorm}},
+        "violation test",
+        "sampled (the seed's: each component at the sampling instants) or continuous (the Euclidean norm, between "
+        "samples too)");
+  }
+}
+
+// The run's layout and bookkeeping.
+void ReadRun(YamlMapReader& r, DockingTrainingConfig* c) {
+  c->iterations = r.Optional("iterations", c->iterations);
+  c->num_environments = r.Optional("num_environments", c->num_environments);
+  c->steps_per_environment = r.Optional("steps_per_environment", c->steps_per_environment);
+  c->evaluate_every = r.Optional("evaluate_every", c->evaluate_every);
+  c->evaluation_episodes = r.Optional("evaluation_episodes", c->evaluation_episodes);
+  c->checkpoint_every = r.Optional("checkpoint_every", c->checkpoint_every);
+  c->ppo.seed = r.Optional<std::uint64_t>("seed", c->ppo.seed);
+}
+
+// PPO's model and update hyperparameters.
+void ReadPpo(YamlMapReader& r, PpoTrainerConfig* p) {
+  p->gamma = r.Optional("gamma", p->gamma);
+  p->lambda = r.Optional("lambda", p->lambda);
+  if (const auto hidden = r.Find("hidden")) {
+    p->model.hidden.clear();
+    for (const YamlValue& width : hidden->Elements("a list of layer widths, e.g. [256, 256]")) {
+      p->model.hidden.push_back(width.Int());
+    }
+  }
+  if (const auto v = r.Find("activation")) {
+    p->model.activation =
+        v->Choice<nn::Activation>({{"tanh", nn::Activation::kTanh}, {"relu", nn::Activation::kRelu}}, "activation",
+                                  "tanh or relu");
+  }
+  p->model.normalize_observations = r.Optional("normalize_observations", p->model.normalize_observations);
+  PpoUpdateConfig& u = p->update;
+  u.num_epochs = r.Optional("num_epochs", u.num_epochs);
+  u.minibatch_size = r.Optional("minibatch_size", u.minibatch_size);
+  u.learning_rate = r.Optional("learning_rate", u.learning_rate);
+  u.max_grad_norm = r.Optional("max_grad_norm", u.max_grad_norm);
+  u.kl_target = r.Optional("kl_target", u.kl_target);
+  u.loss.kl_coeff = r.Optional("kl_coeff", u.loss.kl_coeff);
+  u.loss.clip_param = r.Optional("clip_param", u.loss.clip_param);
+  u.loss.vf_clip_param = r.Optional("vf_clip_param", u.loss.vf_clip_param);
+  u.loss.vf_loss_coeff = r.Optional("vf_loss_coeff", u.loss.vf_loss_coeff);
+  u.loss.entropy_coeff = r.Optional("entropy_coeff", u.loss.entropy_coeff);
+  u.standardize_advantages = r.Optional("standardize_advantages", u.standardize_advantages);
+}
+
+}  // namespace
 
 DockingTrainingConfig ParseDockingTrainingConfig(const std::string& yaml, const std::string& source,
                                                  const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    Fail(source, e.mark.is_null() ? 0 : e.mark.line + 1, "not valid YAML: " + e.msg);
-  }
+  internal::YamlDocument document(source, "the training config");
+  YamlMapReader root = document.Root(yaml);
   DockingTrainingConfig c;
-  std::map<std::string, int> lines;
-  if (root.IsNull()) return c;
-  if (!root.IsMap()) Fail(source, root.Mark().line + 1, "expected a map of training settings");
-  using Setter = std::function<void(const YAML::Node&, const std::string&, int)>;
-  auto as_int = [&](int* out) -> Setter {
-    return [&, out](const YAML::Node& n, const std::string& key, int line) {
-      try {
-        const long long v = n.as<long long>();
-        if (v < -(1LL << 31) || v > (1LL << 31) - 1) throw YAML::BadConversion(n.Mark());
-        *out = static_cast<int>(v);
-      } catch (const YAML::Exception&) {
-        Fail(source, line, key + " is " + (n.IsScalar() ? "'" + n.Scalar() + "'" : std::string("not a scalar")) +
-                               ", expected an integer");
-      }
-    };
-  };
-  auto as_double = [&](double* out) -> Setter {
-    return [&, out](const YAML::Node& n, const std::string& key, int line) {
-      try {
-        *out = n.as<double>();
-      } catch (const YAML::Exception&) {
-        Fail(source, line, key + " is " + (n.IsScalar() ? "'" + n.Scalar() + "'" : std::string("not a scalar")) +
-                               ", expected a number");
-      }
-    };
-  };
-  auto as_bool = [&](bool* out) -> Setter {
-    return [&, out](const YAML::Node& n, const std::string& key, int line) {
-      try {
-        *out = n.as<bool>();
-      } catch (const YAML::Exception&) {
-        Fail(source, line, key + " is " + (n.IsScalar() ? "'" + n.Scalar() + "'" : std::string("not a scalar")) +
-                               ", expected true or false");
-      }
-    };
-  };
-  std::uint64_t seed = 0;
-  const std::map<std::string, Setter> fields = {
-      {"scenario",
-       [&](const YAML::Node& n, const std::string& key, int line) {
-         if (!n.IsScalar()) Fail(source, line, key + " must be the path of a scenario YAML file");
-         c.scenario_file = n.Scalar();
-       }},
-      {"observation",
-       [&](const YAML::Node& n, const std::string& key, int line) {
-         const std::string v = n.IsScalar() ? n.Scalar() : "";
-         if (v == "full") c.observation = DockingObservation::kFull;
-         else if (v == "seed") c.observation = DockingObservation::kSeed;
-         else Fail(source, line, key + " is '" + v + "', expected full (state, e, e_dot, t/T) or seed (state only)");
-       }},
-      {"violation_test",
-       [&](const YAML::Node& n, const std::string& key, int line) {
-         const std::string v = n.IsScalar() ? n.Scalar() : "";
-         if (v == "sampled") c.exit_test = FunnelExitTest::kSampledComponents;
-         else if (v == "continuous") c.exit_test = FunnelExitTest::kContinuousNorm;
-         else Fail(source, line, key + " is '" + v + "', expected sampled (the seed's: each component at the "
-                                 "sampling instants) or continuous (the Euclidean norm, between samples too)");
-       }},
-      {"iterations", as_int(&c.iterations)},
-      {"num_environments", as_int(&c.num_environments)},
-      {"steps_per_environment", as_int(&c.steps_per_environment)},
-      {"evaluate_every", as_int(&c.evaluate_every)},
-      {"evaluation_episodes", as_int(&c.evaluation_episodes)},
-      {"checkpoint_every", as_int(&c.checkpoint_every)},
-      {"seed",
-       [&](const YAML::Node& n, const std::string& key, int line) {
-         try {
-           seed = n.as<std::uint64_t>();
-         } catch (const YAML::Exception&) {
-           Fail(source, line, key + " is '" + (n.IsScalar() ? n.Scalar() : "") + "', expected an integer >= 0");
-         }
-       }},
-      {"gamma", as_double(&c.ppo.gamma)},
-      {"lambda", as_double(&c.ppo.lambda)},
-      {"hidden",
-       [&](const YAML::Node& n, const std::string& key, int line) {
-         if (!n.IsSequence()) Fail(source, line, key + " must be a list of layer widths, e.g. [256, 256]");
-         c.ppo.model.hidden.clear();
-         for (const auto& w : n) {
-           int width = 0;
-           as_int(&width)(w, key, line);
-           c.ppo.model.hidden.push_back(width);
-         }
-       }},
-      {"activation",
-       [&](const YAML::Node& n, const std::string& key, int line) {
-         const std::string v = n.IsScalar() ? n.Scalar() : "";
-         if (v == "tanh") c.ppo.model.activation = nn::Activation::kTanh;
-         else if (v == "relu") c.ppo.model.activation = nn::Activation::kRelu;
-         else Fail(source, line, key + " is '" + v + "', expected tanh or relu");
-       }},
-      {"normalize_observations", as_bool(&c.ppo.model.normalize_observations)},
-      {"num_epochs", as_int(&c.ppo.update.num_epochs)},
-      {"minibatch_size", as_int(&c.ppo.update.minibatch_size)},
-      {"learning_rate", as_double(&c.ppo.update.learning_rate)},
-      {"max_grad_norm", as_double(&c.ppo.update.max_grad_norm)},
-      {"kl_target", as_double(&c.ppo.update.kl_target)},
-      {"kl_coeff", as_double(&c.ppo.update.loss.kl_coeff)},
-      {"clip_param", as_double(&c.ppo.update.loss.clip_param)},
-      {"vf_clip_param", as_double(&c.ppo.update.loss.vf_clip_param)},
-      {"vf_loss_coeff", as_double(&c.ppo.update.loss.vf_loss_coeff)},
-      {"entropy_coeff", as_double(&c.ppo.update.loss.entropy_coeff)},
-      {"standardize_advantages", as_bool(&c.ppo.update.standardize_advantages)},
-  };
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    const int line = kv.first.Mark().line + 1;
-    const auto it = fields.find(key);
-    if (it == fields.end()) {
-      std::string known;
-      for (const auto& [k, f] : fields) known += (known.empty() ? "" : ", ") + k;
-      Fail(source, line, "unknown key '" + key + "', expected one of: " + known);
-    }
-    lines[key] = line;
-    it->second(kv.second, key, line);
-  }
-  c.ppo.seed = seed;
+  ReadTask(root, &c);
+  ReadRun(root, &c);
+  ReadPpo(root, &c.ppo);
+  root.RefuseUnknownKeys();
   if (!c.scenario_file.empty()) {
     std::filesystem::path path(c.scenario_file);
     if (path.is_relative() && !base_dir.empty()) path = std::filesystem::path(base_dir) / path;
     c.scenario = LoadDockingScenario(path.string());
     c.scenario_file = path.string();
   }
-  Check(c, source, [&](const char* key) {
-    const auto it = lines.find(key);
-    return it == lines.end() ? 0 : it->second;
-  });
+  Check(c, [&document](const char* key, const std::string& message) { document.Fail({key}, message); });
   return c;
 }
 
@@ -240,8 +173,8 @@ std::string DockingTrainingConfigToYaml(const DockingTrainingConfig& c) {
   o << "evaluation_episodes: " << c.evaluation_episodes << "\n";
   o << "checkpoint_every: " << c.checkpoint_every << "\n";
   o << "seed: " << p.seed << "\n";
-  o << "gamma: " << Exact(p.gamma) << "\n";
-  o << "lambda: " << Exact(p.lambda) << "\n";
+  o << "gamma: " << FormatYamlDouble(p.gamma) << "\n";
+  o << "lambda: " << FormatYamlDouble(p.lambda) << "\n";
   o << "hidden: [";
   for (std::size_t i = 0; i < p.model.hidden.size(); ++i) o << (i ? ", " : "") << p.model.hidden[i];
   o << "]\n";
@@ -249,14 +182,14 @@ std::string DockingTrainingConfigToYaml(const DockingTrainingConfig& c) {
   o << "normalize_observations: " << (p.model.normalize_observations ? "true" : "false") << "\n";
   o << "num_epochs: " << p.update.num_epochs << "\n";
   o << "minibatch_size: " << p.update.minibatch_size << "\n";
-  o << "learning_rate: " << Exact(p.update.learning_rate) << "\n";
-  o << "max_grad_norm: " << Exact(p.update.max_grad_norm) << "\n";
-  o << "kl_target: " << Exact(p.update.kl_target) << "\n";
-  o << "kl_coeff: " << Exact(p.update.loss.kl_coeff) << "   # initial; adapted x1.5 / x0.5\n";
-  o << "clip_param: " << Exact(p.update.loss.clip_param) << "\n";
-  o << "vf_clip_param: " << Exact(p.update.loss.vf_clip_param) << "\n";
-  o << "vf_loss_coeff: " << Exact(p.update.loss.vf_loss_coeff) << "\n";
-  o << "entropy_coeff: " << Exact(p.update.loss.entropy_coeff) << "\n";
+  o << "learning_rate: " << FormatYamlDouble(p.update.learning_rate) << "\n";
+  o << "max_grad_norm: " << FormatYamlDouble(p.update.max_grad_norm) << "\n";
+  o << "kl_target: " << FormatYamlDouble(p.update.kl_target) << "\n";
+  o << "kl_coeff: " << FormatYamlDouble(p.update.loss.kl_coeff) << "   # initial; adapted x1.5 / x0.5\n";
+  o << "clip_param: " << FormatYamlDouble(p.update.loss.clip_param) << "\n";
+  o << "vf_clip_param: " << FormatYamlDouble(p.update.loss.vf_clip_param) << "\n";
+  o << "vf_loss_coeff: " << FormatYamlDouble(p.update.loss.vf_loss_coeff) << "\n";
+  o << "entropy_coeff: " << FormatYamlDouble(p.update.loss.entropy_coeff) << "\n";
   o << "standardize_advantages: " << (p.update.standardize_advantages ? "true" : "false") << "\n";
   return o.str();
 }

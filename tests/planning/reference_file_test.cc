@@ -77,9 +77,22 @@ TEST_CASE("Reference file: malformed files are refused with the line and key") {
                     Catch::Contains("spline.values[1][6] = 'abc' is not a number"));
   std::string short_row = good;
   short_row.replace(short_row.find("0.3, "), 5, "");
-  CHECK_THROWS_WITH(ParseReferenceFile(short_row, "ref.yaml"), Catch::Contains("spline.values[1] is not a row of 9"));
+  CHECK_THROWS_WITH(ParseReferenceFile(short_row, "ref.yaml"), Catch::Contains("spline.values[1] has 8 entries, expected 9"));
   CHECK_THROWS_WITH(ParseReferenceFile("format: safedock-reference-1\n", "ref.yaml"),
                     Catch::Contains("spline is missing"));
+}
+
+TEST_CASE("Reference file: a key given twice is refused, at the top and inside the spline") {
+  const std::string good = ReferenceFileYaml(Example());
+  CHECK_THROWS_WITH(ParseReferenceFile(good + "format: safedock-reference-1\n", "ref.yaml"),
+                    Catch::StartsWith("ref.yaml:") && Catch::Contains("duplicate key 'format' (first given at line 1)"));
+  std::string twice = good;
+  const auto knots = twice.find("  knots:");
+  twice.insert(knots, "  knots: [0, 1, 2]\n");
+  CHECK_THROWS_WITH(ParseReferenceFile(twice, "ref.yaml"), Catch::Contains("duplicate key 'spline.knots'"));
+  // Informational blocks too: nothing in the file is read twice or half.
+  CHECK_THROWS_WITH(ParseReferenceFile(good + "plan: {x: 1}\nplan: {x: 2}\n", "ref.yaml"),
+                    Catch::Contains("duplicate key 'plan'"));
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ TEST_CASE("Scene: malformed YAML is refused with the file, line, key and value")
   CHECK_THROWS_WITH(ParseScene("grasp:\n  standoff: far\n", "s.yaml"),
                     Catch::Contains("s.yaml:2: grasp.standoff = 'far' is not a number"));
   CHECK_THROWS_WITH(ParseScene("chaser:\n  start: [0, 1]\n", "s.yaml"),
-                    Catch::Contains("s.yaml:2: chaser.start is not a list of 3 numbers"));
+                    Catch::Contains("s.yaml:2: chaser.start has 2 entries, expected 3"));
   CHECK_THROWS_WITH(ParseScene("target:\n  parts:\n    - {name: a, box: [1, -1, 1]}\n", "s.yaml"),
                     Catch::Contains("s.yaml:3: target.parts[0].box[1] = -1 must be > 0"));
   CHECK_THROWS_WITH(ParseScene("target:\n  parts:\n    - {name: a}\n", "s.yaml"),
@@ -66,6 +66,20 @@ TEST_CASE("Scene: malformed YAML is refused with the file, line, key and value")
   CHECK_THROWS_WITH(ParseScene("chaser: {start: [4, 0, 0]}\n", "s.yaml"),
                     Catch::Contains("s.yaml:1: chaser.start[0] = 4 is outside the joint limits"));
   CHECK_THROWS_WITH(LoadScene("/nonexistent/scene.yaml"), Catch::Contains("cannot be read"));
+}
+
+TEST_CASE("Scene: a key given twice is refused, not silently resolved to one of them") {
+  // The known bug: the second standoff was ignored (yaml-cpp finds the first).
+  CHECK_THROWS_WITH(ParseScene("grasp:\n  standoff: 0.35\n  standoff: -5\n", "s.yaml"),
+                    "s.yaml:3: duplicate key 'grasp.standoff' (first given at line 2)");
+  CHECK_THROWS_WITH(ParseScene("grasp: {standoff: 0.3}\ntarget: {pose: [0, 0, 0, 0, 0, 0]}\ngrasp: {standoff: 0.4}\n",
+                               "s.yaml"),
+                    "s.yaml:3: duplicate key 'grasp' (first given at line 1)");
+  CHECK_THROWS_WITH(ParseScene("target:\n  parts:\n    - {name: a, box: [1, 1, 1], box: [2, 2, 2]}\n", "s.yaml"),
+                    "s.yaml:3: duplicate key 'target.parts[0].box' (first given at line 3)");
+  CHECK_THROWS_WITH(
+      ParseScene("target:\n  parts:\n    - name: c\n      cylinder: {radius: 0.1, length: 1, radius: 0.2}\n", "s.yaml"),
+      "s.yaml:4: duplicate key 'target.parts[0].cylinder.radius' (first given at line 4)");
 }
 
 TEST_CASE("Scene: a start overlapping an obstacle is a clear error naming the pair") {

@@ -16,3 +16,20 @@ grep -q 'systems/control/bad.h:3 includes safedock/learning/rl/ppo_trainer.h' <<
 if grep -q 'ok.h' <<<"$out"; then echo "check-layers flagged a legal include:"; echo "$out"; exit 1; fi
 rm "$tree/systems/control/bad.h"
 bash "$script" "$tree"
+# A private header under internal/ may include a heavy library; a public one may not,
+# and an internal header's safedock includes still go down the layers.
+mkdir -p "$tree/common/internal"
+printf '#pragma once\n#include <yaml-cpp/yaml.h>\n' > "$tree/common/internal/reader.h"
+bash "$script" "$tree"
+printf '#pragma once\n#include <yaml-cpp/yaml.h>\n' > "$tree/common/public.h"
+if out=$(bash "$script" "$tree" 2>&1); then
+  echo "check-layers accepted yaml-cpp in a public header:"; echo "$out"; exit 1
+fi
+grep -q 'common/public.h:2 is a public header' <<<"$out" || { echo "$out"; exit 1; }
+if grep -q 'internal/reader.h' <<<"$out"; then echo "check-layers flagged a private header:"; echo "$out"; exit 1; fi
+rm "$tree/common/public.h"
+printf '#pragma once\n#include "safedock/systems/control/policy.h"\n' > "$tree/common/internal/up.h"
+if out=$(bash "$script" "$tree" 2>&1); then
+  echo "check-layers accepted an upward include from internal/:"; echo "$out"; exit 1
+fi
+grep -q 'common/internal/up.h:2 includes safedock/systems/control/policy.h' <<<"$out" || { echo "$out"; exit 1; }

@@ -217,6 +217,10 @@ TEST_CASE("Unknown and duplicate keys are reported with their path and line") {
              "expected one of type, value, r0, r_inf, c");
   CheckError("integrator: {scheme: rk4, step: 0.1}\n", 1, "unknown key 'integrator.step'");
   CheckError("activation:\n  lambda: 0.5\n  lambda: 0.6\n", 3, "duplicate key 'activation.lambda'", "line 2");
+  // Duplicates are refused at every level, also when the second would be valid.
+  CheckError("horizon: 60\npolicy: {period: 1}\nhorizon: 30\n", 3, "duplicate key 'horizon'", "line 1");
+  CheckError("funnel:\n  phi:\n    type: constant\n    value: 3\n    value: -3\n", 5,
+             "duplicate key 'funnel.phi.value'", "line 4");
 }
 
 TEST_CASE("Wrong types are reported with their path, value and line") {
@@ -279,8 +283,8 @@ TEST_CASE("Arrays of the wrong length are reported with their entry count") {
 }
 
 TEST_CASE("Malformed YAML is reported with its line") {
-  CheckError("horizon: 60\nactivation: {lambda: 0.8\nlog_period: 0.1\n", 3, "malformed YAML");
-  CheckError("funnel:\n  enabled: true\n   phi: 3\n", 3, "malformed YAML");
+  CheckError("horizon: 60\nactivation: {lambda: 0.8\nlog_period: 0.1\n", 3, "YAML syntax error");
+  CheckError("funnel:\n  enabled: true\n   phi: 3\n", 3, "YAML syntax error");
   CheckError("horizon: 1\n---\nhorizon: 2\n", 3, "2 YAML documents, expected one");
 }
 
