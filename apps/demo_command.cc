@@ -11,6 +11,7 @@
 #include "open_loop.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
+#include "safedock/common/format.h"
 
 namespace safedock::apps {
 
@@ -67,15 +68,15 @@ int RunDemo(const DemoOptions& options) {
   WriteFileAtomically(dir + "/trajectory.csv", TrajectoryCsv(rows));
   WriteFileAtomically(dir + "/momentum.csv", momentum);
   const Eigen::Matrix<double, 18, 1>& last = rows.back().state;
+  const auto num = [](double v) { return FormatJsonNumber(v); };  // null if not finite
   std::ostringstream json;
-  json.precision(17);
   json << "{\n  \"scenario\": \"arm rest-to-rest manoeuvre, no body force or torque\",\n"
-       << "  \"t_final\": " << t_final << ",\n  \"integrator\": \"" << options.integrator << "\",\n"
-       << "  \"wall_time_s\": " << seconds << ",\n"
-       << "  \"final_arm\": [" << last[6] << ", " << last[7] << ", " << last[8] << "],\n"
-       << "  \"final_body_attitude\": [" << last[3] << ", " << last[4] << ", " << last[5] << "],\n"
-       << "  \"max_linear_momentum\": " << max_p << ",\n  \"max_angular_momentum\": " << max_l << ",\n"
-       << "  \"max_center_of_mass_displacement\": " << max_com << "\n}\n";
+       << "  \"t_final\": " << num(t_final) << ",\n  \"integrator\": \"" << options.integrator << "\",\n"
+       << "  \"wall_time_s\": " << num(seconds) << ",\n"
+       << "  \"final_arm\": [" << num(last[6]) << ", " << num(last[7]) << ", " << num(last[8]) << "],\n"
+       << "  \"final_body_attitude\": [" << num(last[3]) << ", " << num(last[4]) << ", " << num(last[5]) << "],\n"
+       << "  \"max_linear_momentum\": " << num(max_p) << ",\n  \"max_angular_momentum\": " << num(max_l) << ",\n"
+       << "  \"max_center_of_mass_displacement\": " << num(max_com) << "\n}\n";
   WriteFileAtomically(dir + "/summary.json", json.str());
 
   const std::string traj = GnuplotQuote(dir + "/trajectory.csv");

@@ -12,18 +12,12 @@
 #include <stdexcept>
 #include <vector>
 
+#include "safedock/common/format.h"
 #include "safedock/planning/planning_error.h"
 
 namespace safedock {
 
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(6);
-  out << v;
-  return out.str();
-}
 
 const char* const kJoints[3] = {"theta1", "psi1", "theta2"};
 
@@ -477,20 +471,20 @@ std::string Violation(const CollisionWorld& world, const Eigen::VectorXd& margin
   std::vector<std::pair<double, std::string>> v;
   if (c.min_slack < 0.0) {
     v.push_back({-c.min_slack / std::max(1e-9, margins.maxCoeff()),
-                 "clearance of " + world.pairs()[c.slack_pair].name + " at t = " + Num(c.slack_time) + " s: distance " +
-                     Num(c.min_slack + margins[c.slack_pair]) + " m < margin " + Num(margins[c.slack_pair]) + " m"});
+                 "clearance of " + world.pairs()[c.slack_pair].name + " at t = " + FormatForMessage(c.slack_time) + " s: distance " +
+                     FormatForMessage(c.min_slack + margins[c.slack_pair]) + " m < margin " + FormatForMessage(margins[c.slack_pair]) + " m"});
   }
   if (c.max_velocity > o.max_velocity) {
     v.push_back({c.max_velocity / o.max_velocity - 1.0, "velocity of " + std::string(kJoints[c.velocity_joint]) +
-                                                            " at t = " + Num(c.velocity_time) + " s: " +
-                                                            Num(c.max_velocity) + " rad/s > bound " +
-                                                            Num(o.max_velocity) + " rad/s"});
+                                                            " at t = " + FormatForMessage(c.velocity_time) + " s: " +
+                                                            FormatForMessage(c.max_velocity) + " rad/s > bound " +
+                                                            FormatForMessage(o.max_velocity) + " rad/s"});
   }
   if (c.max_acceleration > o.max_acceleration) {
     v.push_back({c.max_acceleration / o.max_acceleration - 1.0,
                  "acceleration of " + std::string(kJoints[c.acceleration_joint]) + " at t = " +
-                     Num(c.acceleration_time) + " s: " + Num(c.max_acceleration) + " rad/s^2 > bound " +
-                     Num(o.max_acceleration) + " rad/s^2"});
+                     FormatForMessage(c.acceleration_time) + " s: " + FormatForMessage(c.max_acceleration) + " rad/s^2 > bound " +
+                     FormatForMessage(o.max_acceleration) + " rad/s^2"});
   }
   if (v.empty()) return "";
   return std::max_element(v.begin(), v.end())->second;
@@ -502,7 +496,7 @@ SplineSmoother::SplineSmoother(const CollisionWorld& world, SmootherOptions opti
     : world_(world), options_(std::move(options)) {
   const SmootherOptions& o = options_;
   const auto positive = [](double v, const char* name) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("smoother ") + name + " = " + Num(v) + " must be > 0");
+    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("smoother ") + name + " = " + FormatForMessage(v) + " must be > 0");
   };
   positive(o.duration, "duration");
   positive(o.max_velocity, "max_velocity");
@@ -593,7 +587,7 @@ SmoothingResult SplineSmoother::Smooth(const PlannedPath& path) const {
     }
     if (!converged || attempt >= o.refinements) {
       throw PlanningError(PlanningError::Kind::kSmoothingFailed,
-                          "smoothing failed over " + Num(o.duration) + " s (Ipopt: " + result.status + ", " +
+                          "smoothing failed over " + FormatForMessage(o.duration) + " s (Ipopt: " + result.status + ", " +
                               std::to_string(layout.segments) + " pieces, " + std::to_string(samples) +
                               " samples per piece): " +
                               (violation.empty() ? std::string("no constraint is violated at the final iterate")

@@ -6,28 +6,23 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "safedock/common/format.h"
+
 namespace safedock {
 
 namespace {
 
 constexpr double kDistanceAccuracy = 2e-6;  // [m], FCL's (libccd GJK) distance accuracy
 
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(6);
-  out << v;
-  return out.str();
-}
-
 }  // namespace
 
 std::string CertificateResult::Summary() const {
   if (certified) {
-    return "certified on [" + Num(t_begin) + ", " + Num(t_end) + "] s: smallest slack " + Num(min_slack) +
-           " m at t = " + Num(min_slack_time) + " s";
+    return "certified on [" + FormatForMessage(t_begin) + ", " + FormatForMessage(t_end) + "] s: smallest slack " + FormatForMessage(min_slack) +
+           " m at t = " + FormatForMessage(min_slack_time) + " s";
   }
-  return "NOT certified: first failure at t = " + Num(failure_time) + " s, " + failure_pair + ": clearance " +
-         Num(failure_distance) + " m <= needed " + Num(failure_needed) + " m";
+  return "NOT certified: first failure at t = " + FormatForMessage(failure_time) + " s, " + failure_pair + ": clearance " +
+         FormatForMessage(failure_distance) + " m <= needed " + FormatForMessage(failure_needed) + " m";
 }
 
 TubeCertificate::TubeCertificate(const SatelliteParameters& p) {

@@ -2,23 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numeric>
 #include <stdexcept>
+
+#include "safedock/common/format.h"
 
 namespace safedock::rl {
 namespace {
 
-std::string Number(double x, int digits = 3) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, x);
-  std::string s(buffer);
-  if (s.find('.') != std::string::npos) {
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.pop_back();
-  }
-  return s;
-}
+std::string Number(double x, int digits = 3) { return FormatFixed(x, digits, /*trim_zeros=*/true); }
 
 void CheckArm(const ArmSeries& a, const char* which) {
   const std::string w = which;

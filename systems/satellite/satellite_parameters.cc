@@ -1,19 +1,18 @@
 #include "safedock/systems/satellite/satellite_parameters.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "safedock/common/format.h"
 
 namespace safedock {
 namespace {
 
 void RequirePositiveFinite(const char* name, double value) {
   if (!std::isfinite(value) || !(value > 0.0)) {
-    std::ostringstream msg;
-    msg.precision(17);
-    msg << "SatelliteParameters: " << name << " must be positive and finite, got " << value;
-    throw std::invalid_argument(msg.str());
+    throw std::invalid_argument(std::string("SatelliteParameters: ") + name + " must be positive and finite, got " +
+                                FormatDouble(value));
   }
 }
 
@@ -30,11 +29,8 @@ void SatelliteParameters::Validate() const {
   RequirePositiveFinite("link1_length", link1_length);
   RequirePositiveFinite("link2_length", link2_length);
   if (!shoulder.allFinite()) {
-    std::ostringstream msg;
-    msg.precision(17);
-    msg << "SatelliteParameters: shoulder must be finite, got (" << shoulder.x() << ", "
-        << shoulder.y() << ", " << shoulder.z() << ")";
-    throw std::invalid_argument(msg.str());
+    throw std::invalid_argument("SatelliteParameters: shoulder must be finite, got (" + FormatDouble(shoulder.x()) +
+                                ", " + FormatDouble(shoulder.y()) + ", " + FormatDouble(shoulder.z()) + ")");
   }
 }
 
