@@ -46,6 +46,7 @@ int RunPlan(const PlanOptions& o) {
   options.planner.planner = o.planner;
   options.planner.seed = o.seed;
   options.planner.time_limit = o.time_limit;
+  options.planner.max_iterations = o.iterations;
   options.smoother.duration = o.duration;
   options.smoother.max_velocity = o.max_velocity;
   options.smoother.max_acceleration = o.max_acceleration;

@@ -16,6 +16,7 @@ struct PlanOptions {
   std::string planner = "rrtconnect";  ///< rrtconnect | rrtstar | bitstar | prmstar
   std::uint64_t seed = 1;            ///< OMPL seed
   double time_limit = 1.0;           ///< planning time limit [s]
+  int iterations = 0;                ///< planner iteration budget (0: until the time limit)
   double phi = 30.0;                 ///< constant funnel phi [1/rad] (ignored with `scenario`)
   std::string scenario;              ///< docking scenario YAML: its funnel and horizon are used
   double max_velocity = 0.2;         ///< joint speed bound [rad/s]

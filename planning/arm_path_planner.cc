@@ -1,6 +1,9 @@
 #include "safedock/planning/arm_path_planner.h"
 
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/InformedStateSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
@@ -9,12 +12,16 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "safedock/common/format.h"
 #include "safedock/common/csv.h"
 #include "safedock/planning/arm_inverse_kinematics.h"
 #include "safedock/planning/planning_error.h"
@@ -27,15 +34,8 @@ namespace og = ompl::geometric;
 
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(6);
-  out << v;
-  return out.str();
-}
-
 std::string Q(const Eigen::Vector3d& q) {
-  return "(" + Num(q[0]) + ", " + Num(q[1]) + ", " + Num(q[2]) + ")";
+  return "(" + FormatForMessage(q[0]) + ", " + FormatForMessage(q[1]) + ", " + FormatForMessage(q[2]) + ")";
 }
 
 // Smallest slack along the segment a -> b, checked every `step` rad (both ends included).
@@ -49,6 +49,126 @@ double SegmentSlack(const CollisionWorld& world, const Eigen::VectorXd& margins,
   return slack;
 }
 
+// OMPL's log level, changed for one scope and restored after it (also when an
+// exception leaves it): a plan never changes what the rest of the process logs.
+class OmplLogLevelGuard {
+ public:
+  // At least `quietest` (OMPL's levels grow from LOG_DEV2 to LOG_NONE).
+  explicit OmplLogLevelGuard(ompl::msg::LogLevel quietest) : saved_(ompl::msg::getLogLevel()) {
+    if (saved_ < quietest) ompl::msg::setLogLevel(quietest);
+  }
+  OmplLogLevelGuard(const OmplLogLevelGuard&) = delete;
+  OmplLogLevelGuard& operator=(const OmplLogLevelGuard&) = delete;
+  ~OmplLogLevelGuard() { ompl::msg::setLogLevel(saved_); }
+
+ private:
+  ompl::msg::LogLevel saved_;
+};
+
+// The local seeds of one plan: the k-th RNG the plan seeds gets the k-th value of a
+// SplitMix64 stream started at the user's seed (never 0).
+class SeedStream {
+ public:
+  explicit SeedStream(std::uint64_t seed) : state_(seed) {}
+  std::uint_fast32_t Next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return static_cast<std::uint_fast32_t>(z % 4294967295ULL + 1);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+// OMPL's uniform sampler of the joint box with a local seed instead of one drawn
+// from OMPL's process-wide seed generator.
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed) : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+// Informed sampling (BIT*'s) from a seeded uniform sampler: rejection sampling of
+// the joint box against the path-length heuristic (OMPL's own informed sampler
+// draws from an RNG with a process-wide seed).
+class SeededInformedSampler : public ob::InformedSampler {
+ public:
+  SeededInformedSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls, ob::StateSamplerPtr uniform)
+      : ob::InformedSampler(pdef, max_calls), uniform_(std::move(uniform)) {}
+
+  bool sampleUniform(ob::State* state, const ob::Cost& max_cost) override {
+    for (unsigned int i = 0; i < numIters_; ++i) {
+      uniform_->sampleUniform(state);
+      if (opt_->isCostBetterThan(heuristicSolnCost(state), max_cost)) return true;
+    }
+    return false;
+  }
+  bool sampleUniform(ob::State* state, const ob::Cost& min_cost, const ob::Cost& max_cost) override {
+    for (unsigned int i = 0; i < numIters_; ++i) {
+      uniform_->sampleUniform(state);
+      const ob::Cost cost = heuristicSolnCost(state);
+      if (opt_->isCostBetterThan(cost, max_cost) && !opt_->isCostBetterThan(cost, min_cost)) return true;
+    }
+    return false;
+  }
+  bool hasInformedMeasure() const override { return false; }
+  double getInformedMeasure(const ob::Cost&) const override { return space_->getMeasure(); }
+
+ private:
+  ob::StateSamplerPtr uniform_;
+};
+
+// The path-length objective, with informed samplers drawn from the plan's seeds.
+class SeededPathLength : public ob::PathLengthOptimizationObjective {
+ public:
+  explicit SeededPathLength(const ob::SpaceInformationPtr& si) : ob::PathLengthOptimizationObjective(si) {}
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
+                                                   unsigned int max_calls) const override {
+    return std::make_shared<SeededInformedSampler>(pdef, max_calls, si_->allocStateSampler());
+  }
+};
+
+// A planner whose own RNG (goal bias, PRM's neighbour choices) has a local seed.
+template <class Planner>
+class Seeded : public Planner {
+ public:
+  template <class... Args>
+  explicit Seeded(std::uint_fast32_t seed, Args&&... args) : Planner(std::forward<Args>(args)...) {
+    this->rng_.setLocalSeed(seed);
+  }
+};
+
+// OMPL's path simplifier with a local seed (its shortcuts pick random points).
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const og::SimpleSetup& ss, std::uint_fast32_t seed)
+      : og::PathSimplifier(ss.getSpaceInformation(), ss.getProblemDefinition()->getGoal(),
+                           ss.getProblemDefinition()->getOptimizationObjective()) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si, SeedStream& seeds) {
+  if (name == "rrtconnect") return std::make_shared<Seeded<og::RRTConnect>>(seeds.Next(), si);
+  if (name == "rrtstar") return std::make_shared<Seeded<og::RRTstar>>(seeds.Next(), si);
+  if (name == "prmstar") return std::make_shared<Seeded<og::PRMstar>>(seeds.Next(), si);
+  return std::make_shared<og::BITstar>(si, "kBITstar");  // its RNGs are internal to OMPL
+}
+
+// Stops after `budget` evaluations (one per planner iteration; 0: no budget), or at
+// the time limit; counts them in *used (atomic: PRM* evaluates it on two threads).
+ob::PlannerTerminationCondition Termination(int budget, double time_limit, std::shared_ptr<std::atomic<int>> used) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(time_limit);
+  return ob::PlannerTerminationCondition([budget, deadline, used] {
+    if (budget > 0 && *used >= budget) return true;
+    ++*used;
+    return std::chrono::steady_clock::now() >= deadline;
+  });
+}
+
 }  // namespace
 
 ArmPathPlanner::ArmPathPlanner(const CollisionWorld& world, PlannerOptions options)
@@ -60,9 +180,13 @@ ArmPathPlanner::ArmPathPlanner(const CollisionWorld& world, PlannerOptions optio
     throw std::invalid_argument("planner '" + options_.planner + "' is unknown, expected rrtconnect, rrtstar, bitstar or prmstar");
   }
   if (!(options_.time_limit > 0.0) || !std::isfinite(options_.time_limit)) {
-    throw std::invalid_argument("planner time_limit = " + Num(options_.time_limit) + " must be > 0");
+    throw std::invalid_argument("planner time_limit = " + FormatForMessage(options_.time_limit) + " must be > 0");
   }
-  if (!(options_.check_step > 0.0)) throw std::invalid_argument("planner check_step = " + Num(options_.check_step) + " must be > 0");
+  if (options_.max_iterations < 0) {
+    throw std::invalid_argument("planner max_iterations = " + std::to_string(options_.max_iterations) +
+                                " must be >= 0 (0: run until the time limit)");
+  }
+  if (!(options_.check_step > 0.0)) throw std::invalid_argument("planner check_step = " + FormatForMessage(options_.check_step) + " must be > 0");
   const auto pairs = static_cast<Eigen::Index>(world_.pairs().size());
   if (options_.margins.size() == 0) {
     margins_ = Eigen::VectorXd::Constant(pairs, options_.clearance_margin);
@@ -84,9 +208,9 @@ Eigen::Vector3d ArmPathPlanner::GoalFromGrasp(const Eigen::Vector3d& start) cons
     const double d = (rb.transpose() * (tip - scene.body_pose.head<3>()) - p.shoulder).norm();
     throw PlanningError(PlanningError::Kind::kGoalUnreachable,
                         "the grasp is unreachable: the pre-grasp tip point " + Q(tip) + " m (grasp point minus " +
-                            Num(scene.standoff) + " m along the approach) is " + Num(d) +
-                            " m from the shoulder, the arm reaches from " + Num(std::abs(p.link1_length - p.link2_length)) +
-                            " to " + Num(p.link1_length + p.link2_length) + " m");
+                            FormatForMessage(scene.standoff) + " m along the approach) is " + FormatForMessage(d) +
+                            " m from the shoulder, the arm reaches from " + FormatForMessage(std::abs(p.link1_length - p.link2_length)) +
+                            " to " + FormatForMessage(p.link1_length + p.link2_length) + " m");
   }
   const Eigen::Vector3d approach = scene.ApproachInN();
   std::string rejected;
@@ -102,8 +226,8 @@ Eigen::Vector3d ArmPathPlanner::GoalFromGrasp(const Eigen::Vector3d& start) cons
     int pair = 0;
     const double slack = world_.MinSlack(q2, margins_, &pair);
     if (slack < 0.0) {
-      rejected += "\n  " + Q(q2) + ": " + world_.pairs()[pair].name + " at distance " + Num(slack + margins_[pair]) +
-                  " m < margin " + Num(margins_[pair]) + " m";
+      rejected += "\n  " + Q(q2) + ": " + world_.pairs()[pair].name + " at distance " + FormatForMessage(slack + margins_[pair]) +
+                  " m < margin " + FormatForMessage(margins_[pair]) + " m";
       continue;
     }
     const SatelliteKinematics k = world_.dynamics().ForwardKinematics(scene.Configuration(q2));
@@ -141,17 +265,14 @@ PlannedPath ArmPathPlanner::Plan(const Eigen::Vector3d& start, const Eigen::Vect
                                                        : PlanningError::Kind::kGoalInCollision,
                           std::string("the ") + what + " configuration " + Q(q) + " rad is " +
                               (d < 0.0 ? "in collision" : "too close") + ": " + world_.pairs()[pair].name +
-                              " at signed distance " + Num(d) + " m, margin " + Num(margins_[pair]) + " m");
+                              " at signed distance " + FormatForMessage(d) + " m, margin " + FormatForMessage(margins_[pair]) + " m");
     }
   }
 
-  // OMPL reseeds its generator of per-instance seeds; every RNG created from here on
-  // (this planner's, its samplers') is then determined by the seed. After the first
-  // RNG of the process it logs an error that this "will not lead to deterministic
-  // sampling" (true only for RNGs that already exist), hence the silence around it.
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options_.seed % 4294967295ULL + 1));
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  // Everything random in the plan has a local seed from `seeds` (OMPL's process-wide
+  // seed is left alone), and OMPL's info messages are silenced for the plan only.
+  const OmplLogLevelGuard quiet(ompl::msg::LOG_WARN);
+  auto seeds = std::make_shared<SeedStream>(options_.seed);
 
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
@@ -160,6 +281,8 @@ PlannedPath ArmPathPlanner::Plan(const Eigen::Vector3d& start, const Eigen::Vect
     bounds.setHigh(j, scene.joint_upper[j]);
   }
   space->setBounds(bounds);
+  space->setStateSamplerAllocator(
+      [seeds](const ob::StateSpace* sp) { return std::make_shared<SeededSampler>(sp, seeds->Next()); });
   og::SimpleSetup ss(space);
   const Eigen::VectorXd margins = margins_;
   const CollisionWorld& world = world_;
@@ -175,24 +298,38 @@ PlannedPath ArmPathPlanner::Plan(const Eigen::Vector3d& start, const Eigen::Vect
   }
   ss.setStartAndGoalStates(s0, s1);
   const auto si = ss.getSpaceInformation();
-  if (options_.planner == "rrtconnect") ss.setPlanner(std::make_shared<og::RRTConnect>(si));
-  else if (options_.planner == "rrtstar") ss.setPlanner(std::make_shared<og::RRTstar>(si));
-  else if (options_.planner == "bitstar") ss.setPlanner(std::make_shared<og::BITstar>(si, "kBITstar"));
-  else ss.setPlanner(std::make_shared<og::PRMstar>(si));
+  ss.setOptimizationObjective(std::make_shared<SeededPathLength>(si));
+  ss.setPlanner(MakePlanner(options_.planner, si, *seeds));
   ss.setup();
 
   PlannedPath out;
   out.planner = options_.planner;
   const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status = ss.solve(options_.time_limit);
+  const auto used = std::make_shared<std::atomic<int>>(0);
+  const ob::PlannerStatus status = ss.solve(Termination(options_.max_iterations, options_.time_limit, used));
   const auto t1 = std::chrono::steady_clock::now();
+  out.iterations = *used;
+  const bool budget_spent = options_.max_iterations > 0 && out.iterations >= options_.max_iterations;
+  out.stopped_by_time = !budget_spent && std::chrono::duration<double>(t1 - t0).count() >= options_.time_limit;
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !ss.haveExactSolutionPath()) {
+    const std::string budget = options_.max_iterations > 0 && !out.stopped_by_time
+                                   ? std::to_string(options_.max_iterations) + " iterations"
+                                   : FormatForMessage(options_.time_limit) + " s";
     throw PlanningError(PlanningError::Kind::kNoPath,
-                        "no collision-free path from " + Q(start) + " to " + Q(goal) + " rad within " +
-                            Num(options_.time_limit) + " s with " + options_.planner + " (OMPL status: " +
-                            status.asString() + ")");
+                        "no collision-free path from " + Q(start) + " to " + Q(goal) + " rad within " + budget +
+                            " with " + options_.planner + " (OMPL status: " + status.asString() + ")");
   }
-  if (options_.simplify) ss.simplifySolution(options_.simplify_time);
+  if (options_.simplify) {
+    // The same shortcuts as SimpleSetup::simplifySolution, from the plan's seeds; with
+    // an iteration budget, until no shortcut helps (no clock: reproducible).
+    SeededSimplifier simplifier(ss, seeds->Next());
+    og::PathGeometric& solution = ss.getSolutionPath();
+    if (options_.max_iterations > 0) {
+      simplifier.simplifyMax(solution);
+    } else {
+      simplifier.simplify(solution, options_.simplify_time);
+    }
+  }
   const auto t2 = std::chrono::steady_clock::now();
   out.solve_time = std::chrono::duration<double>(t2 - t0).count();
   out.simplify_time = std::chrono::duration<double>(t2 - t1).count();

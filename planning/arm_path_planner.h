@@ -15,13 +15,21 @@ namespace safedock {
 /// How the arm's path is planned.
 struct PlannerOptions {
   /// OMPL planner: "rrtconnect" (default), "rrtstar", "bitstar" or "prmstar".
-  /// The asymptotically optimal ones (RRT*, BIT*, PRM*) refine the path length
-  /// until the time limit.
+  /// RRTConnect stops at its first path; the asymptotically optimal ones (RRT*,
+  /// BIT*, PRM*) refine the path length until `max_iterations` or the time limit.
   std::string planner = "rrtconnect";
-  /// Planning time limit [s] (wall clock).
+  /// Planning time limit [s] (wall clock); with `max_iterations` a ceiling only.
   double time_limit = 1.0;
-  /// Seed of OMPL's random numbers (ompl::RNG::setSeed(seed % (2^32 - 1) + 1),
-  /// since OMPL ignores 0); the same seed gives the same path in a fresh process.
+  /// Iteration budget of the planner (OMPL termination-condition checks, about one
+  /// per sample); 0: run until the time limit. With a budget the result does not
+  /// depend on the machine's speed: the same seed gives the same path (rrtconnect,
+  /// rrtstar, bitstar; not prmstar, which OMPL runs on two threads with internal
+  /// timers), and the simplifier runs until no shortcut helps instead of for
+  /// `simplify_time`.
+  int max_iterations = 0;
+  /// Seed of this plan's random numbers: every sampler, planner and simplifier RNG
+  /// of the plan gets a local seed drawn from it (OMPL's process-wide seed is not
+  /// touched), so plans with the same seed agree, in one process or several.
   std::uint64_t seed = 1;
   /// Required clearance of each pair (CollisionWorld::pairs() order) [m]: a
   /// configuration is valid iff distance_p >= margins[p] for every pair. Empty:
@@ -54,12 +62,17 @@ struct PlannedPath {
   double solve_time = 0.0;
   /// Time spent simplifying [s].
   double simplify_time = 0.0;
+  /// Planner iterations used (termination-condition checks).
+  int iterations = 0;
+  /// True if the time limit, not the iteration budget or the planner, ended the
+  /// search (then an anytime planner's result depends on the machine's speed).
+  bool stopped_by_time = false;
 };
 
 /// Plans in the arm's joint space (theta1, psi1, theta2) within the scene's joint
 /// limits, the body held at the scene's body pose, with a clearance margin per pair.
-/// OMPL is used in the .cc only. Plan() is const, but OMPL's seed is process-wide:
-/// plans running at the same time on several threads are not reproducible.
+/// OMPL is used in the .cc only. Plan() is const and leaves no global state behind:
+/// its random numbers have local seeds and OMPL's log level is restored after it.
 class ArmPathPlanner {
  public:
   /// A planner for `world` (kept by reference: it must outlive the planner). Throws

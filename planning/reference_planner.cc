@@ -76,6 +76,8 @@ std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& w
   out << "plan:\n"
       << "  planner: " << plan.path.planner << "\n"
       << "  seed: " << options.planner.seed << "\n"
+      << "  max_iterations: " << options.planner.max_iterations << "  # 0: until the time limit\n"
+      << "  iterations: " << plan.path.iterations << "\n"
       << "  start: " << v3(plan.start) << "  # rad\n"
       << "  goal: " << v3(plan.goal) << "  # rad\n"
       << "  path_waypoints: " << plan.path.waypoints.size() << "\n"

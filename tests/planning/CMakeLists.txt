@@ -4,6 +4,8 @@ safedock_add_test(planning_reference_file_test reference_file_test.cc)
 safedock_add_test(planning_scene_test scene_test.cc)
 safedock_add_test(planning_collision_test collision_world_test.cc)
 safedock_add_test(planning_planner_test arm_path_planner_test.cc)
+# It reads OMPL's log level and seed itself: the planner must leave both alone.
+target_link_libraries(planning_planner_test PRIVATE safedock_planning_deps)
 safedock_add_test(planning_smoother_test spline_smoother_test.cc)
 safedock_add_test(planning_certificate_test tube_certificate_test.cc)
 safedock_add_test(planning_closed_loop_test closed_loop_test.cc)

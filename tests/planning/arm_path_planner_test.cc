@@ -4,6 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
 #include <random>
 
 #include "safedock/planning/arm_inverse_kinematics.h"
@@ -119,6 +122,74 @@ TEST_CASE("ArmPathPlanner: the same seed gives the same path in one process") {
   const PlannedPath b = planner.Plan(scene.start, test::WallGoal());
   REQUIRE(a.waypoints.size() == b.waypoints.size());
   for (size_t i = 0; i < a.waypoints.size(); ++i) CHECK(a.waypoints[i] == b.waypoints[i]);
+}
+
+// Plans the wall scene with `planner`, `seed` and an iteration budget.
+PlannedPath PlanWall(const CollisionWorld& world, const std::string& planner, std::uint64_t seed, int iterations) {
+  PlannerOptions options;
+  options.planner = planner;
+  options.seed = seed;
+  options.max_iterations = iterations;
+  options.time_limit = 60.0;  // a ceiling only: the budget ends the search
+  return ArmPathPlanner(world, options).Plan(world.scene().start, test::WallGoal());
+}
+
+TEST_CASE("ArmPathPlanner: with an iteration budget each planner's path depends only on its seed") {
+  const Scene scene = test::WallScene();
+  const CollisionWorld world(scene);
+  for (const char* name : {"rrtconnect", "rrtstar", "bitstar"}) {
+    INFO(name);
+    const int budget = std::string(name) == "rrtconnect" ? 100000 : 400;
+    const PlannedPath a = PlanWall(world, name, 11, budget);
+    CHECK_FALSE(a.stopped_by_time);
+    CHECK(a.iterations > 0);
+    // Other plans in between (another planner, another seed) leave nothing behind.
+    PlanWall(world, "rrtstar", 99, 200);
+    PlanWall(world, "rrtconnect", 5, 100000);
+    const PlannedPath b = PlanWall(world, name, 11, budget);
+    CHECK(b.iterations == a.iterations);
+    REQUIRE(a.waypoints.size() == b.waypoints.size());
+    for (size_t i = 0; i < a.waypoints.size(); ++i) CHECK(a.waypoints[i] == b.waypoints[i]);
+    CHECK(a.length == b.length);
+    // Another seed explores differently.
+    const PlannedPath c = PlanWall(world, name, 12, budget);
+    CHECK((c.waypoints.size() != a.waypoints.size() || c.length != a.length));
+  }
+  // PRM* (two threads and internal timers in OMPL) is not reproducible, but the budget bounds it.
+  const PlannedPath prm = PlanWall(world, "prmstar", 11, 300);
+  CHECK(DensePathClearance(scene, prm.waypoints, 0.005) > 0.0);
+}
+
+TEST_CASE("ArmPathPlanner: planning leaves OMPL's log level and process-wide seed as they were") {
+  const Scene scene = test::WallScene();
+  const CollisionWorld world(scene);
+  const std::uint_fast32_t seed = ompl::RNG::getSeed();
+  const ompl::msg::LogLevel before = ompl::msg::getLogLevel();
+  for (const ompl::msg::LogLevel level : {ompl::msg::LOG_DEBUG, ompl::msg::LOG_NONE}) {
+    ompl::msg::setLogLevel(level);
+    for (const char* name : {"rrtconnect", "rrtstar", "bitstar", "prmstar"}) {
+      INFO(name << " at log level " << level);
+      try {
+        PlanWall(world, name, 3, 100);
+      } catch (const PlanningError&) {
+        // A budget this small may find no path; the log level is what is checked.
+      }
+      CHECK(ompl::msg::getLogLevel() == level);
+    }
+  }
+  // Also when the plan fails (one iteration finds no way around the wall).
+  ompl::msg::setLogLevel(ompl::msg::LOG_INFO);
+  CHECK_THROWS_WITH(PlanWall(world, "rrtconnect", 3, 1), Catch::Contains("within 1 iterations"));
+  CHECK(ompl::msg::getLogLevel() == ompl::msg::LOG_INFO);
+  ompl::msg::setLogLevel(before);
+  CHECK(ompl::RNG::getSeed() == seed);
+}
+
+TEST_CASE("ArmPathPlanner: a negative iteration budget is refused") {
+  const CollisionWorld world(test::WallScene());
+  PlannerOptions options;
+  options.max_iterations = -1;
+  CHECK_THROWS_WITH(ArmPathPlanner(world, options), Catch::Contains("max_iterations = -1 must be >= 0"));
 }
 
 TEST_CASE("ArmInverseKinematics: every solution puts the tip on the target (forward kinematics, 1e-9 m)") {
