@@ -123,7 +123,8 @@ class YamlValue {
   template <class Vector>
   void Numbers(Vector* out, Finiteness finiteness = Finiteness::kAnyDouble) const;
 
-  /// The value as a map (null: an empty map); fails for a scalar or a sequence.
+  /// The value as a map (null: an empty map); a scalar or a sequence is refused by
+  /// the map's Get() or RefuseUnknownKeys(), which then list the keys asked for.
   YamlMapReader Map() const;
 
  private:
