@@ -13,8 +13,6 @@ namespace safedock {
 
 namespace {
 
-using PortGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
-
 std::string ShortTypeName(const System& s) {
   std::string name = boost::core::demangle(typeid(s).name());
   const auto colon = name.rfind("::");
@@ -135,14 +133,20 @@ std::vector<System*> DiagramBuilder::GetSystems() const {
   return out;
 }
 
-std::unique_ptr<Diagram> DiagramBuilder::Build() {
-  ThrowIfBuilt();
-  const int n = static_cast<int>(systems_.size());
-  if (n == 0) throw std::logic_error("DiagramBuilder '" + name_ + "': nothing to build, no system was added");
+struct DiagramBuilder::PortGraph {
+  explicit PortGraph(int n, int vertices)
+      : graph(vertices), in_base(n), out_base(n), vertex_names(vertices), vertex_system(vertices),
+        num_vertices(vertices) {}
+  boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS> graph;
+  std::vector<int> in_base, out_base;    // [system]: vertex of its first input / output port
+  std::vector<std::string> vertex_names;  // "input 'u' of 'gain'", for messages
+  std::vector<int> vertex_system;         // [vertex]: the system the port belongs to
+  int num_vertices;
+};
 
-  // Names unique among siblings.
+void DiagramBuilder::CheckUniqueNames() const {
   std::map<std::string, int> names;
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < static_cast<int>(systems_.size()); ++k) {
     auto [it, fresh] = names.emplace(systems_[k]->get_name(), k);
     if (!fresh) {
       throw std::invalid_argument("DiagramBuilder '" + name_ + "': two systems are called '" + it->first +
@@ -150,8 +154,11 @@ std::unique_ptr<Diagram> DiagramBuilder::Build() {
                                   "); names must be unique within a diagram");
     }
   }
+}
 
-  // Every input connected or exported.
+// Every input connected or exported.
+std::vector<std::vector<Diagram::InputSource>> DiagramBuilder::InputSources() const {
+  const int n = static_cast<int>(systems_.size());
   std::vector<std::vector<Diagram::InputSource>> sources(n);
   for (int k = 0; k < n; ++k) {
     const System& s = *systems_[k];
@@ -171,52 +178,59 @@ std::unique_ptr<Diagram> DiagramBuilder::Build() {
       sources[k].push_back(src);
     }
   }
+  return sources;
+}
 
-  // Port graph: a vertex per subsystem port; edges along connections and along each
-  // subsystem's direct feedthrough. An algebraic loop is a strongly connected
-  // component with more than one vertex.
-  std::vector<int> in_base(n), out_base(n);
-  int num_vertices = 0;
-  for (int k = 0; k < n; ++k) {
-    in_base[k] = num_vertices;
-    num_vertices += systems_[k]->num_input_ports();
-    out_base[k] = num_vertices;
-    num_vertices += systems_[k]->num_output_ports();
+// Edges along connections and along each subsystem's direct feedthrough.
+DiagramBuilder::PortGraph DiagramBuilder::MakePortGraph(
+    const std::vector<std::vector<Diagram::InputSource>>& sources) const {
+  const int n = static_cast<int>(systems_.size());
+  int vertices = 0;
+  for (const auto& s : systems_) vertices += s->num_input_ports() + s->num_output_ports();
+  PortGraph g(n, vertices);
+  for (int k = 0, next = 0; k < n; ++k) {
+    g.in_base[k] = next;
+    next += systems_[k]->num_input_ports();
+    g.out_base[k] = next;
+    next += systems_[k]->num_output_ports();
   }
-  std::vector<std::string> vertex_names(num_vertices);
-  std::vector<int> vertex_system(num_vertices);
-  PortGraph graph(num_vertices);
   for (int k = 0; k < n; ++k) {
     const System& s = *systems_[k];
     for (int p = 0; p < s.num_input_ports(); ++p) {
-      vertex_names[in_base[k] + p] = "input '" + s.get_input_port(p).get_name() + "' of '" + s.get_name() + "'";
-      vertex_system[in_base[k] + p] = k;
+      g.vertex_names[g.in_base[k] + p] = "input '" + s.get_input_port(p).get_name() + "' of '" + s.get_name() + "'";
+      g.vertex_system[g.in_base[k] + p] = k;
       if (!sources[k][p].from_diagram_input) {
-        boost::add_edge(out_base[sources[k][p].system] + sources[k][p].port, in_base[k] + p, graph);
+        boost::add_edge(g.out_base[sources[k][p].system] + sources[k][p].port, g.in_base[k] + p, g.graph);
       }
     }
     for (int o = 0; o < s.num_output_ports(); ++o) {
-      vertex_names[out_base[k] + o] = "output '" + s.get_output_port(o).get_name() + "' of '" + s.get_name() + "'";
-      vertex_system[out_base[k] + o] = k;
+      g.vertex_names[g.out_base[k] + o] = "output '" + s.get_output_port(o).get_name() + "' of '" + s.get_name() + "'";
+      g.vertex_system[g.out_base[k] + o] = k;
       const std::vector<bool> through = s.DirectFeedthroughInputs(o);
       for (int p = 0; p < s.num_input_ports(); ++p) {
-        if (through[p]) boost::add_edge(in_base[k] + p, out_base[k] + o, graph);
+        if (through[p]) boost::add_edge(g.in_base[k] + p, g.out_base[k] + o, g.graph);
       }
     }
   }
-  std::vector<int> component(num_vertices);
-  const int num_components = boost::strong_components(graph, component.data());
+  return g;
+}
+
+// An algebraic loop is a strongly connected component with more than one vertex;
+// the message names the shortest cycle through its first vertex.
+void DiagramBuilder::ThrowIfAlgebraicLoop(const PortGraph& g) const {
+  std::vector<int> component(g.num_vertices);
+  const int num_components = boost::strong_components(g.graph, component.data());
   std::vector<int> component_size(num_components, 0);
-  for (int v = 0; v < num_vertices; ++v) ++component_size[component[v]];
-  for (int v = 0; v < num_vertices; ++v) {
+  for (int v = 0; v < g.num_vertices; ++v) ++component_size[component[v]];
+  for (int v = 0; v < g.num_vertices; ++v) {
     if (component_size[component[v]] < 2) continue;
-    // The shortest cycle through v inside its component (breadth first), for the message.
-    std::vector<int> parent(num_vertices, -1);
+    // The shortest cycle through v inside its component (breadth first).
+    std::vector<int> parent(g.num_vertices, -1);
     std::vector<int> queue{v};
     for (size_t head = 0; head < queue.size() && parent[v] < 0; ++head) {
       const int u = queue[head];
-      for (auto [e, end] = boost::out_edges(u, graph); e != end; ++e) {
-        const int w = static_cast<int>(boost::target(*e, graph));
+      for (auto [e, end] = boost::out_edges(u, g.graph); e != end; ++e) {
+        const int w = static_cast<int>(boost::target(*e, g.graph));
         if (component[w] != component[v] || parent[w] >= 0) continue;
         parent[w] = u;
         if (w == v) break;
@@ -225,51 +239,71 @@ std::unique_ptr<Diagram> DiagramBuilder::Build() {
     }
     std::vector<int> path{v};
     for (int u = parent[v]; u != v; u = parent[u]) path.push_back(u);
-    std::string cycle = vertex_names[v];
-    for (auto it = path.rbegin(); it != path.rend(); ++it) cycle += " -> " + vertex_names[*it];
+    std::string cycle = g.vertex_names[v];
+    for (auto it = path.rbegin(); it != path.rend(); ++it) cycle += " -> " + g.vertex_names[*it];
     throw std::invalid_argument("DiagramBuilder '" + name_ + "': algebraic loop (a cycle of direct feedthrough): " +
                                 cycle);
   }
+}
 
-  // Evaluation order: systems by the first appearance of their ports in a
-  // topological order of the (now acyclic) port graph.
+// Systems by the first appearance of their ports in a topological order of the
+// (acyclic) port graph; systems without ports last.
+std::vector<int> DiagramBuilder::EvaluationOrder(const PortGraph& g) const {
+  const int n = static_cast<int>(systems_.size());
   std::vector<int> reverse_topological;
-  boost::topological_sort(graph, std::back_inserter(reverse_topological));
+  boost::topological_sort(g.graph, std::back_inserter(reverse_topological));
   std::vector<int> order;
   std::vector<bool> placed(n, false);
   for (auto it = reverse_topological.rbegin(); it != reverse_topological.rend(); ++it) {
-    const int k = vertex_system[*it];
+    const int k = g.vertex_system[*it];
     if (!placed[k]) {
       placed[k] = true;
       order.push_back(k);
     }
   }
   for (int k = 0; k < n; ++k) if (!placed[k]) order.push_back(k);
+  return order;
+}
 
-  // The diagram's own feedthrough: which exported inputs reach which exported outputs.
-  std::vector<std::vector<bool>> reaches(inputs_.size(), std::vector<bool>(num_vertices, false));
+// [exported output][exported input]: whether the input reaches the output.
+std::vector<std::vector<bool>> DiagramBuilder::DiagramFeedthrough(const PortGraph& g) const {
+  std::vector<std::vector<bool>> reaches(inputs_.size(), std::vector<bool>(g.num_vertices, false));
   for (size_t i = 0; i < inputs_.size(); ++i) {
     std::vector<int> stack;
-    for (const PortRef& d : inputs_[i].destinations) stack.push_back(in_base[d.system] + d.port);
+    for (const PortRef& d : inputs_[i].destinations) stack.push_back(g.in_base[d.system] + d.port);
     while (!stack.empty()) {
       const int u = stack.back();
       stack.pop_back();
       if (reaches[i][u]) continue;
       reaches[i][u] = true;
-      for (auto [e, end] = boost::out_edges(u, graph); e != end; ++e) stack.push_back(static_cast<int>(boost::target(*e, graph)));
+      for (auto [e, end] = boost::out_edges(u, g.graph); e != end; ++e) {
+        stack.push_back(static_cast<int>(boost::target(*e, g.graph)));
+      }
     }
   }
   std::vector<std::vector<bool>> feedthrough(outputs_.size(), std::vector<bool>(inputs_.size(), false));
-  std::vector<Diagram::OutputSource> output_sources;
   for (size_t o = 0; o < outputs_.size(); ++o) {
-    const int v = out_base[outputs_[o].source.system] + outputs_[o].source.port;
+    const int v = g.out_base[outputs_[o].source.system] + outputs_[o].source.port;
     for (size_t i = 0; i < inputs_.size(); ++i) feedthrough[o][i] = reaches[i][v];
-    output_sources.push_back({outputs_[o].source.system, outputs_[o].source.port});
   }
+  return feedthrough;
+}
 
+std::unique_ptr<Diagram> DiagramBuilder::Build() {
+  ThrowIfBuilt();
+  if (systems_.empty()) throw std::logic_error("DiagramBuilder '" + name_ + "': nothing to build, no system was added");
+  CheckUniqueNames();
+  std::vector<std::vector<Diagram::InputSource>> sources = InputSources();
+  const PortGraph graph = MakePortGraph(sources);
+  ThrowIfAlgebraicLoop(graph);
+  std::vector<int> order = EvaluationOrder(graph);
+  std::vector<std::vector<bool>> feedthrough = DiagramFeedthrough(graph);
+
+  std::vector<Diagram::OutputSource> output_sources;
   std::vector<std::pair<std::string, int>> input_ports, output_ports;
   for (const auto& e : inputs_) input_ports.emplace_back(e.name, e.size);
   for (const auto& e : outputs_) {
+    output_sources.push_back({e.source.system, e.source.port});
     output_ports.emplace_back(e.name, systems_[e.source.system]->get_output_port(e.source.port).size());
   }
   built_ = true;

@@ -73,9 +73,20 @@ class DiagramBuilder {
     PortRef source;
   };
 
+  // Build()'s port graph: a vertex per subsystem port (Boost.Graph, defined in the .cc).
+  struct PortGraph;
+
   void AddSystemImpl(std::unique_ptr<System> system);
   int IndexOf(const System& system, const char* what) const;
   void ThrowIfBuilt() const;
+
+  // The steps of Build(), in order; each throws naming what is wrong.
+  void CheckUniqueNames() const;
+  std::vector<std::vector<Diagram::InputSource>> InputSources() const;
+  PortGraph MakePortGraph(const std::vector<std::vector<Diagram::InputSource>>& sources) const;
+  void ThrowIfAlgebraicLoop(const PortGraph& graph) const;
+  std::vector<int> EvaluationOrder(const PortGraph& graph) const;
+  std::vector<std::vector<bool>> DiagramFeedthrough(const PortGraph& graph) const;
 
   std::string name_;
   bool built_ = false;
