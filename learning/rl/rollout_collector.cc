@@ -51,6 +51,145 @@ struct Slot {
   std::uint64_t episode_seed = 0;
 };
 
+void CheckModelFits(const ActorCritic& model, const VectorEnvironment& envs) {
+  const int d_obs = envs.observation_size();
+  const int d_act = envs.action_size();
+  if (model.observation_size() != d_obs || model.action_size() != d_act) {
+    throw std::invalid_argument("VectorRolloutCollector: the model maps " + std::to_string(model.observation_size()) +
+                                " -> " + std::to_string(model.action_size()) + ", the environments " +
+                                std::to_string(d_obs) + " -> " + std::to_string(d_act));
+  }
+}
+
+// One slot per environment with buffers for `steps` samples, its first episode's
+// seed in `seeds`, and one noise stream per environment in `noise`.
+std::vector<Slot> MakeSlots(const VectorEnvironment& envs, int steps, std::uint64_t seed, std::uint64_t iteration,
+                            std::vector<std::uint64_t>* seeds, std::vector<std::mt19937_64>* noise) {
+  const int n = envs.num_environments();
+  const int d_obs = envs.observation_size();
+  const int d_act = envs.action_size();
+  std::vector<Slot> slots(static_cast<std::size_t>(n));
+  seeds->assign(static_cast<std::size_t>(n), 0);
+  noise->clear();
+  for (int i = 0; i < n; ++i) {
+    noise->emplace_back(DeriveSeed({seed, iteration, static_cast<std::uint64_t>(i), kNoiseStream}));
+    Slot& s = slots[static_cast<std::size_t>(i)];
+    s.input.resize(d_obs, steps);
+    s.raw.resize(d_obs, steps);
+    s.actions.resize(d_act, steps);
+    s.mean.resize(d_act, steps);
+    s.log_std.resize(d_act, steps);
+    s.logp.resize(static_cast<std::size_t>(steps));
+    s.transitions.resize(static_cast<std::size_t>(steps));
+    s.episode_seed = DeriveSeed({seed, iteration, static_cast<std::uint64_t>(i), 0});
+    (*seeds)[static_cast<std::size_t>(i)] = s.episode_seed;
+    s.episode = 1;
+  }
+  return slots;
+}
+
+// Stores step t's decision in every slot; the previous transition of a continuing
+// episode bootstraps from this step's value.
+void RecordDecision(const Decision& decision, const Eigen::MatrixXd& observations, int t, std::vector<Slot>* slots) {
+  for (std::size_t i = 0; i < slots->size(); ++i) {
+    Slot& s = (*slots)[i];
+    const auto c = static_cast<Eigen::Index>(i);
+    if (t > 0 && !s.transitions[static_cast<std::size_t>(t - 1)].terminated &&
+        !s.transitions[static_cast<std::size_t>(t - 1)].truncated) {
+      s.transitions[static_cast<std::size_t>(t - 1)].next_value = decision.values[c];
+    }
+    s.input.col(t) = decision.input.col(c);
+    s.raw.col(t) = observations.col(c);
+    s.actions.col(t) = decision.actions.col(c);
+    s.mean.col(t) = decision.mean.col(c);
+    s.log_std.col(t) = decision.log_std.col(c);
+    s.logp[static_cast<std::size_t>(t)] = decision.logp[c];
+    s.transitions[static_cast<std::size_t>(t)].value = decision.values[c];
+  }
+}
+
+// The record of the episode of slot `s` that ended at step t: return and length
+// from the slot's own transitions of this episode (summed in time order, as the
+// environment does).
+EpisodeRecord EndedEpisode(const Slot& s, int t, const StepResult& r, const Environment& env) {
+  EpisodeRecord record;
+  record.seed = s.episode_seed;
+  record.terminated = r.terminated;
+  record.metrics = env.GetEpisodeMetrics();
+  int start = t;
+  while (start > 0 && !s.transitions[static_cast<std::size_t>(start - 1)].terminated &&
+         !s.transitions[static_cast<std::size_t>(start - 1)].truncated) {
+    --start;
+  }
+  double ret = 0.0;
+  for (int k = start; k <= t; ++k) ret += s.transitions[static_cast<std::size_t>(k)].reward;
+  record.episode_return = ret;
+  record.length = t - start + 1;
+  return record;
+}
+
+// Episodes cut by the time limit at step t bootstrap from V of their final observation.
+void BootstrapTruncated(ActorCritic& model, const Eigen::MatrixXd& next_observations,
+                        const std::vector<int>& truncated_slots, int t, std::vector<Slot>* slots,
+                        Eigen::MatrixXd* final_inputs, Eigen::VectorXd* final_values) {
+  if (truncated_slots.empty()) return;
+  final_inputs->resize(next_observations.rows(), static_cast<Eigen::Index>(truncated_slots.size()));
+  for (std::size_t k = 0; k < truncated_slots.size(); ++k) {
+    Eigen::MatrixXd one;
+    model.Preprocess(next_observations.col(truncated_slots[k]), &one);
+    final_inputs->col(static_cast<Eigen::Index>(k)) = one.col(0);
+  }
+  model.Values(*final_inputs, final_values);
+  for (std::size_t k = 0; k < truncated_slots.size(); ++k) {
+    (*slots)[static_cast<std::size_t>(truncated_slots[k])].transitions[static_cast<std::size_t>(t)].next_value =
+        (*final_values)[static_cast<Eigen::Index>(k)];
+  }
+}
+
+// Episodes still running after the last step are cut there: they bootstrap from V
+// of the last observation.
+void BootstrapRunning(ActorCritic& model, const Eigen::MatrixXd& observations, std::vector<Slot>* slots,
+                      Eigen::MatrixXd* final_inputs, Eigen::VectorXd* final_values) {
+  model.Preprocess(observations, final_inputs);
+  model.Values(*final_inputs, final_values);
+  for (std::size_t i = 0; i < slots->size(); ++i) {
+    Transition& last = (*slots)[i].transitions.back();
+    if (!last.terminated && !last.truncated) {
+      last.truncated = true;
+      last.next_value = (*final_values)[static_cast<Eigen::Index>(i)];
+    }
+  }
+}
+
+// The slots' samples concatenated environment by environment into the rollout.
+void Concatenate(const std::vector<Slot>& slots, int steps, Rollout* rollout) {
+  const Eigen::Index d_obs = slots.front().input.rows();
+  const Eigen::Index d_act = slots.front().actions.rows();
+  const Eigen::Index total = static_cast<Eigen::Index>(slots.size()) * steps;
+  PpoBatch& b = rollout->batch;
+  b.observations.resize(d_obs, total);
+  b.actions.resize(d_act, total);
+  b.old_logp.resize(total);
+  b.old_mean.resize(d_act, total);
+  b.old_log_std.resize(d_act, total);
+  b.advantages.setZero(total);
+  b.returns.setZero(total);
+  rollout->raw_observations.resize(d_obs, total);
+  rollout->transitions.clear();
+  rollout->transitions.reserve(static_cast<std::size_t>(total));
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const Slot& s = slots[i];
+    const Eigen::Index c = static_cast<Eigen::Index>(i) * steps;
+    b.observations.middleCols(c, steps) = s.input;
+    rollout->raw_observations.middleCols(c, steps) = s.raw;
+    b.actions.middleCols(c, steps) = s.actions;
+    b.old_mean.middleCols(c, steps) = s.mean;
+    b.old_log_std.middleCols(c, steps) = s.log_std;
+    for (int t = 0; t < steps; ++t) b.old_logp[c + t] = s.logp[static_cast<std::size_t>(t)];
+    rollout->transitions.insert(rollout->transitions.end(), s.transitions.begin(), s.transitions.end());
+  }
+}
+
 }  // namespace
 
 VectorRolloutCollector::VectorRolloutCollector(VectorEnvironment& environments, int steps_per_environment,
@@ -63,61 +202,24 @@ VectorRolloutCollector::VectorRolloutCollector(VectorEnvironment& environments, 
 }
 
 void VectorRolloutCollector::Collect(ActorCritic& model, std::uint64_t iteration, Rollout* rollout) {
+  CheckModelFits(model, envs_);
   const int n = envs_.num_environments();
-  const int d_obs = envs_.observation_size();
-  const int d_act = envs_.action_size();
-  if (model.observation_size() != d_obs || model.action_size() != d_act) {
-    throw std::invalid_argument("VectorRolloutCollector: the model maps " + std::to_string(model.observation_size()) +
-                                " -> " + std::to_string(model.action_size()) + ", the environments " +
-                                std::to_string(d_obs) + " -> " + std::to_string(d_act));
-  }
+  std::vector<std::uint64_t> seeds;
   std::vector<std::mt19937_64> noise;
-  std::vector<Slot> slots(static_cast<std::size_t>(n));
-  std::vector<std::uint64_t> seeds(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    noise.emplace_back(DeriveSeed({seed_, iteration, static_cast<std::uint64_t>(i), kNoiseStream}));
-    Slot& s = slots[static_cast<std::size_t>(i)];
-    s.input.resize(d_obs, steps_);
-    s.raw.resize(d_obs, steps_);
-    s.actions.resize(d_act, steps_);
-    s.mean.resize(d_act, steps_);
-    s.log_std.resize(d_act, steps_);
-    s.logp.resize(static_cast<std::size_t>(steps_));
-    s.transitions.resize(static_cast<std::size_t>(steps_));
-    s.episode_seed = DeriveSeed({seed_, iteration, static_cast<std::uint64_t>(i), 0});
-    seeds[static_cast<std::size_t>(i)] = s.episode_seed;
-    s.episode = 1;
-  }
+  std::vector<Slot> slots = MakeSlots(envs_, steps_, seed_, iteration, &seeds, &noise);
   rollout->episodes.clear();
-  Eigen::MatrixXd observations;
+  Eigen::MatrixXd observations, next_observations, final_inputs;
+  Eigen::VectorXd final_values;
   envs_.ResetAll(seeds, &observations);
   Decision decision;
   std::vector<StepResult> results;
   const std::vector<char> all(static_cast<std::size_t>(n), 1);
   std::vector<char> reset(static_cast<std::size_t>(n), 0);
-  Eigen::MatrixXd next_observations;
-  Eigen::MatrixXd final_inputs;
-  Eigen::VectorXd final_values;
   for (int t = 0; t < steps_; ++t) {
     Decide(model, observations, noise, explore_, &decision);
-    for (int i = 0; i < n; ++i) {
-      Slot& s = slots[static_cast<std::size_t>(i)];
-      // The previous transition of a continuing episode bootstraps from this value.
-      if (t > 0 && !s.transitions[static_cast<std::size_t>(t - 1)].terminated &&
-          !s.transitions[static_cast<std::size_t>(t - 1)].truncated) {
-        s.transitions[static_cast<std::size_t>(t - 1)].next_value = decision.values[i];
-      }
-      s.input.col(t) = decision.input.col(i);
-      s.raw.col(t) = observations.col(i);
-      s.actions.col(t) = decision.actions.col(i);
-      s.mean.col(t) = decision.mean.col(i);
-      s.log_std.col(t) = decision.log_std.col(i);
-      s.logp[static_cast<std::size_t>(t)] = decision.logp[i];
-      s.transitions[static_cast<std::size_t>(t)].value = decision.values[i];
-    }
+    RecordDecision(decision, observations, t, &slots);
     next_observations = observations;
     envs_.Step(decision.actions, all, &next_observations, &results);
-    // Episodes cut by the time limit bootstrap from V of their final observation.
     std::vector<int> truncated_slots;
     for (int i = 0; i < n; ++i) {
       Slot& s = slots[static_cast<std::size_t>(i)];
@@ -128,84 +230,23 @@ void VectorRolloutCollector::Collect(ActorCritic& model, std::uint64_t iteration
       tr.truncated = r.truncated;
       tr.next_value = 0.0;
       reset[static_cast<std::size_t>(i)] = 0;
-      if (r.done()) {
-        const Environment& env = envs_.environment(i);
-        EpisodeRecord record;
-        record.seed = s.episode_seed;
-        record.terminated = r.terminated;
-        record.metrics = env.GetEpisodeMetrics();
-        // Return and length from the slot's own transitions of this episode.
-        int start = t;
-        while (start > 0 && !s.transitions[static_cast<std::size_t>(start - 1)].terminated &&
-               !s.transitions[static_cast<std::size_t>(start - 1)].truncated) {
-          --start;
-        }
-        double ret = 0.0;  // summed in time order, as the environment does
-        for (int k = start; k <= t; ++k) ret += s.transitions[static_cast<std::size_t>(k)].reward;
-        const int len = t - start + 1;
-        record.episode_return = ret;
-        record.length = len;
-        rollout->episodes.push_back(std::move(record));
-        if (r.truncated) truncated_slots.push_back(i);
-        if (t + 1 < steps_) {
-          reset[static_cast<std::size_t>(i)] = 1;
-          s.episode_seed = DeriveSeed({seed_, iteration, static_cast<std::uint64_t>(i),
-                                       static_cast<std::uint64_t>(s.episode)});
-          seeds[static_cast<std::size_t>(i)] = s.episode_seed;
-          ++s.episode;
-        }
+      if (!r.done()) continue;
+      rollout->episodes.push_back(EndedEpisode(s, t, r, envs_.environment(i)));
+      if (r.truncated) truncated_slots.push_back(i);
+      if (t + 1 < steps_) {  // the next episode of this slot
+        reset[static_cast<std::size_t>(i)] = 1;
+        s.episode_seed =
+            DeriveSeed({seed_, iteration, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(s.episode)});
+        seeds[static_cast<std::size_t>(i)] = s.episode_seed;
+        ++s.episode;
       }
     }
-    if (!truncated_slots.empty()) {
-      final_inputs.resize(d_obs, static_cast<Eigen::Index>(truncated_slots.size()));
-      for (std::size_t k = 0; k < truncated_slots.size(); ++k) {
-        Eigen::MatrixXd one;
-        model.Preprocess(next_observations.col(truncated_slots[k]), &one);
-        final_inputs.col(static_cast<Eigen::Index>(k)) = one.col(0);
-      }
-      model.Values(final_inputs, &final_values);
-      for (std::size_t k = 0; k < truncated_slots.size(); ++k) {
-        slots[static_cast<std::size_t>(truncated_slots[k])].transitions[static_cast<std::size_t>(t)].next_value =
-            final_values[static_cast<Eigen::Index>(k)];
-      }
-    }
+    BootstrapTruncated(model, next_observations, truncated_slots, t, &slots, &final_inputs, &final_values);
     envs_.ResetSome(reset, seeds, &next_observations);
     observations.swap(next_observations);
   }
-  // Episodes still running are cut here: bootstrap from V of the last observation.
-  model.Preprocess(observations, &final_inputs);
-  model.Values(final_inputs, &final_values);
-  for (int i = 0; i < n; ++i) {
-    Transition& last = slots[static_cast<std::size_t>(i)].transitions.back();
-    if (!last.terminated && !last.truncated) {
-      last.truncated = true;
-      last.next_value = final_values[i];
-    }
-  }
-  // Concatenate environment by environment.
-  const Eigen::Index total = static_cast<Eigen::Index>(n) * steps_;
-  PpoBatch& b = rollout->batch;
-  b.observations.resize(d_obs, total);
-  b.actions.resize(d_act, total);
-  b.old_logp.resize(total);
-  b.old_mean.resize(d_act, total);
-  b.old_log_std.resize(d_act, total);
-  b.advantages.setZero(total);
-  b.returns.setZero(total);
-  rollout->raw_observations.resize(d_obs, total);
-  rollout->transitions.clear();
-  rollout->transitions.reserve(static_cast<std::size_t>(total));
-  for (int i = 0; i < n; ++i) {
-    const Slot& s = slots[static_cast<std::size_t>(i)];
-    const Eigen::Index c = static_cast<Eigen::Index>(i) * steps_;
-    b.observations.middleCols(c, steps_) = s.input;
-    rollout->raw_observations.middleCols(c, steps_) = s.raw;
-    b.actions.middleCols(c, steps_) = s.actions;
-    b.old_mean.middleCols(c, steps_) = s.mean;
-    b.old_log_std.middleCols(c, steps_) = s.log_std;
-    for (int t = 0; t < steps_; ++t) b.old_logp[c + t] = s.logp[static_cast<std::size_t>(t)];
-    rollout->transitions.insert(rollout->transitions.end(), s.transitions.begin(), s.transitions.end());
-  }
+  BootstrapRunning(model, observations, &slots, &final_inputs, &final_values);
+  Concatenate(slots, steps_, rollout);
 }
 
 std::vector<EpisodeRecord> RunEpisodes(ActorCritic& model, VectorEnvironment& environments, int num_episodes,
