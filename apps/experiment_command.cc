@@ -15,6 +15,7 @@
 #include "learning_commands.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
+#include "safedock/common/format.h"
 #include "safedock/learning/docking/docking_training.h"
 #include "safedock/learning/docking/seed_claims.h"
 
@@ -22,7 +23,6 @@ namespace safedock::apps {
 namespace {
 
 namespace fs = std::filesystem;
-using detail::Fixed;
 using detail::Print;
 using rl::DockingTrainingConfig;
 
@@ -331,44 +331,38 @@ std::string ReportHeader(const DockingTrainingConfig& on, const std::vector<std:
      << (on.exit_test == FunnelExitTest::kSampledComponents
              ? "the seed's: some component |e_i| > 1/phi at a sampling instant"
              : "the stricter variant: |e| = 1/phi at any instant")
-     << "). Wall time " << Fixed(minutes, 1) << " min with " << threads << " thread(s).\n"
+     << "). Wall time " << FormatFixed(minutes, 1) << " min with " << threads << " thread(s).\n"
      << "Settings: `experiment.yaml`; per-run data: `" << (seeds.size() == 1 ? "" : "seed_S/")
      << "funnel_on/`, `funnel_off/` (progress.csv, evaluation.csv, evaluation_episodes.csv, psi1_before.csv, "
         "psi1_after.csv, checkpoints/).\n\n";
   return md.str();
 }
 
-}  // namespace
-
-int RunExperiment(const TrainOptions& options) {
-  detail::CheckThreads(options.threads);
-  if (!options.resume.empty()) throw std::invalid_argument("experiment does not resume; use train --resume per run");
-  if (options.seeds < 1 || options.seeds > 100) {
-    throw std::invalid_argument("--seeds must be in [1, 100], got " + std::to_string(options.seeds));
-  }
-  const DockingTrainingConfig on = detail::ConfigFrom(options);
+// The training seeds: `count` consecutive ones from the config's seed.
+std::vector<std::uint64_t> ExperimentSeeds(int count, const DockingTrainingConfig& on) {
   std::vector<std::uint64_t> seeds;
-  for (int k = 0; k < options.seeds; ++k) seeds.push_back(on.ppo.seed + static_cast<std::uint64_t>(k));
-  const std::string dir = options.out_dir;
-  ClaimFolder(dir, SettingsText(on, seeds));
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, options.threads);
-  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
+  for (int k = 0; k < count; ++k) seeds.push_back(on.ppo.seed + static_cast<std::uint64_t>(k));
+  return seeds;
+}
 
+// Each seed's two runs as the series CheckSeedClaims judges.
+std::vector<rl::ExperimentSeries> PerSeedSeries(const std::vector<SeedRun>& runs, int evaluation_episodes) {
   std::vector<rl::ExperimentSeries> per_seed;
   for (const SeedRun& r : runs) {
     rl::ExperimentSeries s;
     s.funnel_on = ToSeries(r.on);
     s.funnel_off = ToSeries(r.off);
-    s.evaluation_episodes = on.evaluation_episodes;
+    s.evaluation_episodes = evaluation_episodes;
     per_seed.push_back(std::move(s));
   }
-  const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
-  WriteSeriesFigures(dir, runs, on.evaluation_episodes);
-  WritePsi1Figures(dir, runs.front());
+  return per_seed;
+}
 
+// The report's claims table (on the mean series), and one row per seed if several.
+std::string ClaimsSection(const std::vector<rl::ClaimVerdict>& verdicts, const std::vector<SeedRun>& runs,
+                          const std::vector<rl::ExperimentSeries>& per_seed) {
   std::ostringstream md;
-  md << ReportHeader(on, seeds, minutes, options.threads) << "## The seed's claims\n\n"
+  md << "## The seed's claims\n\n"
      << (runs.size() > 1 ? "Judged on the mean over the seeds of each series (rl::CheckSeedClaims).\n\n" : "")
      << "| claim | numbers | verdict |\n|---|---|---|\n";
   for (const auto& v : verdicts) md << VerdictRow(v);
@@ -382,14 +376,45 @@ int RunExperiment(const TrainOptions& options) {
       md << " |\n";
     }
   }
+  return md.str();
+}
+
+// The report's figures section (the PNGs WriteSeriesFigures and WritePsi1Figures write).
+std::string FiguresSection(int evaluation_episodes) {
+  std::ostringstream md;
   md << "\n## Figures\n\nReturn per iteration (seed's Fig. 2b; `series_return.csv`):\n\n![return](fig2b_return.png)\n\n"
-     << "Violations in " << on.evaluation_episodes
+     << "Violations in " << evaluation_episodes
      << " evaluation episodes (seed's Fig. 3a; `series_evaluation.csv`):\n\n![violations](fig3a_violations.png)\n\n"
      << "Funnel interventions (seed's Fig. 3b; `series_interventions.csv`):\n\n![interventions](fig3b_interventions.png)"
      << "\n\npsi1 of the evaluation episodes with the funnel bounds, before and after training (seed's Figs. 4a, 4b; "
-        "first seed, `funnel_on/psi1_*.csv`):\n\n![before](fig4a_psi1_before.png)\n\n![after](fig4b_psi1_after.png)\n\n"
-     << Diagnostics(dir, runs, static_cast<int>(std::lround(on.scenario.horizon)));
-  WriteFileAtomically(dir + "/report.md", md.str());
+        "first seed, `funnel_on/psi1_*.csv`):\n\n![before](fig4a_psi1_before.png)\n\n![after](fig4b_psi1_after.png)\n\n";
+  return md.str();
+}
+
+}  // namespace
+
+int RunExperiment(const TrainOptions& options) {
+  detail::CheckThreads(options.threads);
+  if (!options.resume.empty()) throw std::invalid_argument("experiment does not resume; use train --resume per run");
+  if (options.seeds < 1 || options.seeds > 100) {
+    throw std::invalid_argument("--seeds must be in [1, 100], got " + std::to_string(options.seeds));
+  }
+  const DockingTrainingConfig on = detail::ConfigFrom(options);
+  const std::vector<std::uint64_t> seeds = ExperimentSeeds(options.seeds, on);
+  const std::string dir = options.out_dir;
+  ClaimFolder(dir, SettingsText(on, seeds));
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, options.threads);
+  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
+
+  const std::vector<rl::ExperimentSeries> per_seed = PerSeedSeries(runs, on.evaluation_episodes);
+  const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
+  WriteSeriesFigures(dir, runs, on.evaluation_episodes);
+  WritePsi1Figures(dir, runs.front());
+  WriteFileAtomically(dir + "/report.md", ReportHeader(on, seeds, minutes, options.threads) +
+                                              ClaimsSection(verdicts, runs, per_seed) +
+                                              FiguresSection(on.evaluation_episodes) +
+                                              Diagnostics(dir, runs, static_cast<int>(std::lround(on.scenario.horizon))));
   Print("report: " + dir + "/report.md");
   for (const auto& v : verdicts) Print("  " + v.claim + ": " + rl::VerdictName(v.verdict) + " (" + v.evidence + ")");
   return 0;
