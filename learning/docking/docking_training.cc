@@ -10,6 +10,7 @@
 
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
+#include "safedock/common/format.h"
 #include "safedock/learning/environments/vector_environment.h"
 #include "safedock/learning/docking/docking_environment.h"
 #include "safedock/learning/rl/checkpoint.h"
@@ -231,9 +232,8 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log)
     if (with_trajectories) WriteFileAtomically(out_dir_ + "/" + psi1_file, psi1);
     std::ostringstream line;
     line << "evaluation after " << ev.iteration << " iterations: " << ev.episodes << " episodes, mean return "
-         << std::fixed << std::setprecision(3) << ev.mean_return << ", " << ev.violations << " violations, "
-         << std::setprecision(0) << ev.interventions << " interventions, peak funnel input " << std::setprecision(3)
-         << ev.peak_funnel_input;
+         << FormatFixed(ev.mean_return, 3) << ", " << ev.violations << " violations, " << FormatFixed(ev.interventions, 0)
+         << " interventions, peak funnel input " << FormatFixed(ev.peak_funnel_input, 3);
     log(line.str());
   };
   if (trainer_->iteration() == 0) {
@@ -265,14 +265,14 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log)
     const int done = s.iteration - first;
     const double eta = elapsed / done * (config_.iterations - s.iteration);
     std::ostringstream line;
-    line << "iteration " << s.iteration << "/" << config_.iterations << "  return " << std::fixed
-         << std::setprecision(3) << s.mean_return << "  episodes " << s.episodes << "  "
-         << (funnel ? "interventions/episode " : "violations ") << std::setprecision(funnel ? 2 : 0)
-         << (funnel ? interventions : static_cast<double>(violations));
+    line << "iteration " << s.iteration << "/" << config_.iterations << "  return " << FormatFixed(s.mean_return, 3)
+         << "  episodes " << s.episodes << "  "
+         << (funnel ? "interventions/episode " + FormatFixed(interventions, 2)
+                    : "violations " + FormatFixed(static_cast<double>(violations), 0));
     if (funnel) line << "  violations " << violations;
-    line << "  KL " << std::setprecision(4) << s.update.final_kl << "  entropy " << std::setprecision(2)
-         << s.update.mean_entropy << "  " << std::setprecision(0)
-         << s.samples / std::max(1e-9, s.collect_seconds + s.update_seconds) << " steps/s  ETA " << Duration(eta);
+    line << "  KL " << FormatFixed(s.update.final_kl, 4) << "  entropy " << FormatFixed(s.update.mean_entropy, 2) << "  "
+         << FormatFixed(s.samples / std::max(1e-9, s.collect_seconds + s.update_seconds), 0) << " steps/s  ETA "
+         << Duration(eta);
     log(line.str());
     const bool last = s.iteration == config_.iterations;
     if (last) {
