@@ -17,4 +17,17 @@ foreach(step
     message(FATAL_ERROR "step '${step}' failed (${rc}):\n${out}\n${err}")
   endif()
 endforeach()
+# Private headers (internal/ folders: their interfaces use yaml-cpp etc.) are not
+# installed, and no installed header includes a library the user does not link.
+file(GLOB_RECURSE installed_internal "${WORK_DIR}/prefix/include/safedock/*/internal/*")
+if(installed_internal)
+  message(FATAL_ERROR "private headers were installed: ${installed_internal}")
+endif()
+file(GLOB_RECURSE installed_headers "${WORK_DIR}/prefix/include/safedock/*.h")
+foreach(header IN LISTS installed_headers)
+  file(STRINGS "${header}" heavy REGEX "^#include <(yaml-cpp|boost|ompl|fcl|coin|CLI|sundials|cvode|arkode)/")
+  if(heavy)
+    message(FATAL_ERROR "installed header ${header} includes a private dependency: ${heavy}")
+  endif()
+endforeach()
 message(STATUS "consumer built and ran against the install tree: ${out}")
