@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -49,20 +50,31 @@ double SegmentSlack(const CollisionWorld& world, const Eigen::VectorXd& margins,
   return slack;
 }
 
-// OMPL's log level, changed for one scope and restored after it (also when an
-// exception leaves it): a plan never changes what the rest of the process logs.
+// OMPL's log level, raised for the plans in progress and restored when the last
+// one ends (also when an exception leaves it): planning never changes what the rest
+// of the process logs. Counted, so that plans on several threads restore the level
+// the process had before the first of them.
 class OmplLogLevelGuard {
  public:
   // At least `quietest` (OMPL's levels grow from LOG_DEV2 to LOG_NONE).
-  explicit OmplLogLevelGuard(ompl::msg::LogLevel quietest) : saved_(ompl::msg::getLogLevel()) {
-    if (saved_ < quietest) ompl::msg::setLogLevel(quietest);
+  explicit OmplLogLevelGuard(ompl::msg::LogLevel quietest) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (depth_++ == 0) {
+      saved_ = ompl::msg::getLogLevel();
+      if (saved_ < quietest) ompl::msg::setLogLevel(quietest);
+    }
   }
   OmplLogLevelGuard(const OmplLogLevelGuard&) = delete;
   OmplLogLevelGuard& operator=(const OmplLogLevelGuard&) = delete;
-  ~OmplLogLevelGuard() { ompl::msg::setLogLevel(saved_); }
+  ~OmplLogLevelGuard() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (--depth_ == 0) ompl::msg::setLogLevel(saved_);
+  }
 
  private:
-  ompl::msg::LogLevel saved_;
+  static inline std::mutex mutex_;
+  static inline int depth_ = 0;                // guards alive
+  static inline ompl::msg::LogLevel saved_{};  // the level before the first of them
 };
 
 // The local seeds of one plan: the k-th RNG the plan seeds gets the k-th value of a

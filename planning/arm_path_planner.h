@@ -72,7 +72,9 @@ struct PlannedPath {
 /// Plans in the arm's joint space (theta1, psi1, theta2) within the scene's joint
 /// limits, the body held at the scene's body pose, with a clearance margin per pair.
 /// OMPL is used in the .cc only. Plan() is const and leaves no global state behind:
-/// its random numbers have local seeds and OMPL's log level is restored after it.
+/// its random numbers have local seeds and OMPL's log level is restored after it,
+/// so plans may run on several threads at once (each with its own planner or not:
+/// the world is only read) and give the same paths as one after the other.
 class ArmPathPlanner {
  public:
   /// A planner for `world` (kept by reference: it must outlive the planner). Throws

@@ -8,6 +8,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <random>
+#include <thread>
 
 #include "safedock/planning/arm_inverse_kinematics.h"
 #include "safedock/planning/planning_error.h"
@@ -183,6 +184,23 @@ TEST_CASE("ArmPathPlanner: planning leaves OMPL's log level and process-wide see
   CHECK(ompl::msg::getLogLevel() == ompl::msg::LOG_INFO);
   ompl::msg::setLogLevel(before);
   CHECK(ompl::RNG::getSeed() == seed);
+}
+
+TEST_CASE("ArmPathPlanner: plans on two threads at once give the serial paths and restore the log level") {
+  const Scene scene = test::WallScene();
+  const CollisionWorld world(scene);
+  const PlannedPath serial_a = PlanWall(world, "rrtstar", 21, 300);
+  const PlannedPath serial_b = PlanWall(world, "bitstar", 22, 300);
+  ompl::msg::setLogLevel(ompl::msg::LOG_DEBUG);
+  PlannedPath a, b;
+  std::thread first([&] { a = PlanWall(world, "rrtstar", 21, 300); });
+  std::thread second([&] { b = PlanWall(world, "bitstar", 22, 300); });
+  first.join();
+  second.join();
+  CHECK(ompl::msg::getLogLevel() == ompl::msg::LOG_DEBUG);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  CHECK(a.waypoints == serial_a.waypoints);
+  CHECK(b.waypoints == serial_b.waypoints);
 }
 
 TEST_CASE("ArmPathPlanner: a negative iteration budget is refused") {
