@@ -191,6 +191,18 @@ std::vector<YamlValue> YamlValue::Elements(std::size_t count, const std::string&
 
 YamlMapReader YamlValue::Map() const { return YamlMapReader(*this); }
 
+void YamlValue::RefuseDuplicateKeys() const {
+  if (node_.IsSequence()) {
+    for (const YamlValue& element : Elements("a sequence")) element.RefuseDuplicateKeys();
+  } else if (node_.IsMap()) {
+    YamlMapReader map(*this);  // refuses this map's duplicates
+    for (const auto& entry : node_) {
+      if (!entry.first.IsScalar()) continue;  // refused by the map already
+      map.Find(entry.first.Scalar())->RefuseDuplicateKeys();
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------
 // YamlMapReader
 

@@ -123,6 +123,10 @@ class YamlValue {
   template <class Vector>
   void Numbers(Vector* out, Finiteness finiteness = Finiteness::kAnyDouble) const;
 
+  /// For a block that is kept but not read key by key (informational): fails at the
+  /// first key given twice in any map inside it, at any depth.
+  void RefuseDuplicateKeys() const;
+
   /// The value as a map (null: an empty map); a scalar or a sequence is refused by
   /// the map's Get() or RefuseUnknownKeys(), which then list the keys asked for.
   YamlMapReader Map() const;

@@ -69,8 +69,9 @@ std::shared_ptr<const QuinticSpline> ParseReferenceFile(const std::string& yaml,
   YamlMapReader root = document.Root(yaml);
   RequireText(root, "format", kReferenceFileFormat);
   YamlMapReader spline = root.Get("spline", "a map").Map();
-  root.Find("certificate");  // informational
-  root.Find("plan");         // informational
+  for (const char* informational : {"certificate", "plan"}) {
+    if (const auto block = root.Find(informational)) block->RefuseDuplicateKeys();
+  }
   root.RefuseUnknownKeys();
   RequireText(spline, "type", "quintic-hermite");
   if (const auto names = spline.Find("names")) {

@@ -118,6 +118,14 @@ TEST_CASE("YamlMapReader: duplicate keys are refused in every map, nested ones t
              StartsWith("f.yaml:3: duplicate key 'l[1].k'"));
 }
 
+TEST_CASE("YamlValue::RefuseDuplicateKeys: a block kept whole is checked at every depth") {
+  const auto check = [](YamlMapReader& r) { r.Get("info", "a map").RefuseDuplicateKeys(); };
+  CHECK(Error("info: {a: 1, b: [{c: 1}, {d: 1}]}\n", check).empty());
+  CHECK(Error("info:\n  a: 1\n  b:\n    - {c: 1, c: 2}\n", check) ==
+        "f.yaml:4: duplicate key 'info.b[0].c' (first given at line 4)");
+  CHECK(Error("info:\n  a:\n    x: 1\n    x: 1\n", check) == "f.yaml:4: duplicate key 'info.a.x' (first given at line 3)");
+}
+
 TEST_CASE("YamlMapReader: unknown keys and maps of the wrong kind list the known keys") {
   const auto read = [](YamlMapReader& r) {
     r.Optional("alpha", 0.0);

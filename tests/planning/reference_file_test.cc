@@ -93,6 +93,8 @@ TEST_CASE("Reference file: a key given twice is refused, at the top and inside t
   // Informational blocks too: nothing in the file is read twice or half.
   CHECK_THROWS_WITH(ParseReferenceFile(good + "plan: {x: 1}\nplan: {x: 2}\n", "ref.yaml"),
                     Catch::Contains("duplicate key 'plan'"));
+  CHECK_THROWS_WITH(ParseReferenceFile(good + "certificate:\n  lipschitz: {body: 1, body: 2}\n", "ref.yaml"),
+                    Catch::Contains("duplicate key 'certificate.lipschitz.body'"));
 }
 
 }  // namespace
