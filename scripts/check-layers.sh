@@ -16,6 +16,7 @@ cd "$root"
 # A prefix ending in ".h" allows one header.
 declare -A allowed=(
   [common]="common/"
+  [common/internal]="common/"
   [common/trajectories]="common/"
   [systems/framework]="common/ systems/framework/"
   [systems/primitives]="common/ systems/framework/ systems/primitives/"
