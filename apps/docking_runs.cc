@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "safedock/common/atomic_file.h"
-#include "safedock/common/csv.h"
+#include "safedock/common/format.h"
 #include "safedock/common/thread_pool.h"
 
 namespace safedock::apps {
@@ -79,7 +79,7 @@ std::string JsonString(const std::string& s) {
 
 namespace {
 
-std::string Number(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string("null"); }
+std::string Number(double v) { return FormatJsonNumber(v); }
 
 std::string NumberList(const std::vector<double>& v) {
   std::string out = "[";

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "safedock/common/csv.h"
+#include "safedock/common/format.h"
 #include "safedock/diagrams/simulator.h"
 #include "safedock/diagrams/simulator_status.h"
 #include "safedock/systems/control/activity_recorder.h"

@@ -229,6 +229,10 @@ TEST_CASE("Unknown and duplicate keys are reported with their path and line") {
              "expected one of type, value, r0, r_inf, c");
   CheckError("integrator: {scheme: rk4, step: 0.1}\n", 1, "unknown key 'integrator.step'");
   CheckError("activation:\n  lambda: 0.5\n  lambda: 0.6\n", 3, "duplicate key 'activation.lambda'", "line 2");
+  // Duplicates are refused at every level, also when the second would be valid.
+  CheckError("horizon: 60\npolicy: {period: 1}\nhorizon: 30\n", 3, "duplicate key 'horizon'", "line 1");
+  CheckError("funnel:\n  phi:\n    type: constant\n    value: 3\n    value: -3\n", 5,
+             "duplicate key 'funnel.phi.value'", "line 4");
 }
 
 TEST_CASE("Wrong types are reported with their path, value and line") {
@@ -291,8 +295,8 @@ TEST_CASE("Arrays of the wrong length are reported with their entry count") {
 }
 
 TEST_CASE("Malformed YAML is reported with its line") {
-  CheckError("horizon: 60\nactivation: {lambda: 0.8\nlog_period: 0.1\n", 3, "malformed YAML");
-  CheckError("funnel:\n  enabled: true\n   phi: 3\n", 3, "malformed YAML");
+  CheckError("horizon: 60\nactivation: {lambda: 0.8\nlog_period: 0.1\n", 3, "YAML syntax error");
+  CheckError("funnel:\n  enabled: true\n   phi: 3\n", 3, "YAML syntax error");
   CheckError("horizon: 1\n---\nhorizon: 2\n", 3, "2 YAML documents, expected one");
 }
 
@@ -391,7 +395,7 @@ TEST_CASE("The safety filter is chosen in the scenario; contradictions and bad k
   CHECK_THROWS_WITH(ParseDockingScenario("funnel: {enabled: true}\nsafety_filter: {kind: none}\n", "s.yaml"),
                     Contains("s.yaml:") && Contains("contradicts funnel.enabled = true"));
   CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  kind: shield\n", "s.yaml"),
-                    Contains("s.yaml:2") && Contains("'shield' is not a safety filter"));
+                    Contains("s.yaml:2") && Contains("'shield' is not a valid safety filter"));
   CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  cbf: {k0: -1}\n", "s.yaml"),
                     Contains("s.yaml:2") && Contains("safety_filter.cbf.k0"));
 }
