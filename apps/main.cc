@@ -63,8 +63,8 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--seed", plan.seed, "OMPL seed")->capture_default_str();
   plan_cmd->add_option("--time-limit", plan.time_limit, "Planning time limit [s]")->capture_default_str();
   plan_cmd->add_option("--iterations", plan.iterations,
-                       "Planner iteration budget: the same seed then gives the same path on any machine (0: until "
-                       "the time limit)")
+                       "Planner iteration budget: the same seed then gives the same path on any machine, if the "
+                       "time limit does not end the search first (0: plan until the time limit)")
       ->capture_default_str();
   plan_cmd->add_option("--phi", plan.phi, "Constant funnel phi the reference is certified for")->capture_default_str();
   plan_cmd->add_option("--scenario", plan.scenario, "Docking scenario YAML whose funnel and horizon to certify for");

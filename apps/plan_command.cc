@@ -65,6 +65,11 @@ int RunPlan(const PlanOptions& o) {
   const ReferencePlan plan = PlanReference(world, options);
   std::printf("  goal (%.4f, %.4f, %.4f) rad; path: %zu waypoints, %.3f rad, plan %.1f ms\n", plan.goal[0], plan.goal[1],
               plan.goal[2], plan.path.waypoints.size(), plan.path.length, 1e3 * plan.plan_time);
+  if (o.iterations > 0 && plan.path.stopped_by_time) {
+    std::printf("  warning: the time limit (%g s) ended the search after %d of %d iterations, so the path depends on "
+                "this machine's speed; raise --time-limit for a reproducible plan\n",
+                o.time_limit, plan.path.iterations, o.iterations);
+  }
   std::printf("  spline: %zu pieces, Ipopt %s in %d iterations, smooth %.1f ms; max |v| %.4f rad/s, max |a| %.4f rad/s^2\n",
               plan.smoothing.spline->knots().size() - 1, plan.smoothing.status.c_str(), plan.smoothing.iterations,
               1e3 * plan.smooth_time, plan.smoothing.dense_max_velocity, plan.smoothing.dense_max_acceleration);

@@ -52,6 +52,26 @@ TEST_CASE("safedock plan: writes a reference the docking scenario reads, a CSV a
   fs::remove_all(dir);
 }
 
+TEST_CASE("safedock plan --iterations: the same seed writes the same RRT* spline") {
+  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_iterations";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string splines[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = (dir / ("ref" + std::to_string(k) + ".yaml")).string();
+    const Run r = RunCli("plan --planner rrtstar --iterations 300 --time-limit 60 --seed 5 --out " + out);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, !Catch::Contains("warning"));
+    std::ifstream in(out);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK_THAT(text, Catch::Contains("max_iterations: 300") && Catch::Contains("iterations: 300\n"));
+    splines[k] = text.substr(0, text.find("certificate:"));  // the spline block; times differ
+  }
+  CHECK(splines[0] == splines[1]);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("safedock plan: failures are clear errors and write no reference") {
   const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_errors";
   fs::remove_all(dir);
