@@ -4,6 +4,8 @@
 #include <numbers>
 #include <optional>
 #include <fstream>
+#include <functional>
+#include <initializer_list>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -39,57 +41,71 @@ Eigen::Matrix<double, 9, 1> Scene::Configuration(const Eigen::Vector3d& q2) cons
 
 namespace {
 
-void RequireFiniteVector(const Eigen::VectorXd& v, const std::string& name) {
+// Throws a check's message; `paths` name the keys it is about, most relevant first
+// (the parser uses them to find a line).
+using Reporter = std::function<void(std::initializer_list<std::string> paths, const std::string& message)>;
+
+void RequireFiniteVector(const Eigen::VectorXd& v, const std::string& name, const Reporter& fail) {
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
-      throw std::invalid_argument(name + "[" + std::to_string(i) + "] = " + FormatDouble(v[i]) + " is not finite");
+      const std::string element = name + "[" + std::to_string(i) + "]";
+      fail({element}, element + " = " + FormatDouble(v[i]) + " is not finite");
     }
   }
 }
 
-void RequirePositive(double v, const std::string& name) {
-  if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(name + " = " + FormatDouble(v) + " must be > 0 and finite");
+void RequirePositive(double v, const std::string& name, const Reporter& fail) {
+  if (!(v > 0.0) || !std::isfinite(v)) fail({name}, name + " = " + FormatDouble(v) + " must be > 0 and finite");
+}
+
+// Scene::Validate's checks (but the chaser's parameters), shared with ParseScene.
+void Check(const Scene& s, const Reporter& fail) {
+  RequireFiniteVector(s.body_pose, "chaser.body_pose", fail);
+  RequireFiniteVector(s.start, "chaser.start", fail);
+  RequireFiniteVector(s.joint_lower, "chaser.joint_lower", fail);
+  RequireFiniteVector(s.joint_upper, "chaser.joint_upper", fail);
+  for (int j = 0; j < 3; ++j) {
+    const std::string index = "[" + std::to_string(j) + "]";
+    if (!(s.joint_lower[j] < s.joint_upper[j])) {
+      fail({"chaser.joint_lower" + index, "chaser.joint_upper" + index},
+           "chaser.joint_lower" + index + " = " + FormatDouble(s.joint_lower[j]) + " is not below chaser.joint_upper" +
+               index + " = " + FormatDouble(s.joint_upper[j]));
+    }
+    if (s.start[j] < s.joint_lower[j] || s.start[j] > s.joint_upper[j]) {
+      fail({"chaser.start" + index, "chaser.joint_lower" + index, "chaser.joint_upper" + index},
+           "chaser.start" + index + " = " + FormatDouble(s.start[j]) + " is outside the joint limits [" +
+               FormatDouble(s.joint_lower[j]) + ", " + FormatDouble(s.joint_upper[j]) + "]");
+    }
+  }
+  RequireFiniteVector(s.target_pose, "target.pose", fail);
+  std::set<std::string> names;
+  for (size_t i = 0; i < s.obstacles.size(); ++i) {
+    const SceneObstacle& o = s.obstacles[i];
+    const std::string key = "target.parts[" + std::to_string(i) + "]";
+    if (o.name.empty()) fail({key + ".name"}, key + ".name is empty");
+    if (!names.insert(o.name).second) fail({key + ".name"}, key + ".name = '" + o.name + "' is used twice");
+    RequireFiniteVector(o.center, key + ".center", fail);
+    RequireFiniteVector(o.rpy, key + ".rpy", fail);
+    if (o.shape == SceneObstacle::Shape::kBox) {
+      for (int j = 0; j < 3; ++j) RequirePositive(o.size[j], key + ".box[" + std::to_string(j) + "]", fail);
+    } else {
+      RequirePositive(o.radius, key + ".cylinder.radius", fail);
+      RequirePositive(o.length, key + ".cylinder.length", fail);
+    }
+  }
+  RequireFiniteVector(s.grasp_point, "grasp.point", fail);
+  RequireFiniteVector(s.approach, "grasp.approach", fail);
+  if (!(s.approach.norm() > 1e-12)) fail({"grasp.approach"}, "grasp.approach is the zero vector");
+  RequirePositive(s.standoff, "grasp.standoff", fail);
 }
 
 }  // namespace
 
 void Scene::Validate() const {
   chaser.Validate();
-  RequireFiniteVector(body_pose, "chaser.body_pose");
-  RequireFiniteVector(start, "chaser.start");
-  RequireFiniteVector(joint_lower, "chaser.joint_lower");
-  RequireFiniteVector(joint_upper, "chaser.joint_upper");
-  for (int j = 0; j < 3; ++j) {
-    const std::string index = "[" + std::to_string(j) + "]";
-    if (!(joint_lower[j] < joint_upper[j])) {
-      throw std::invalid_argument("chaser.joint_lower" + index + " = " + FormatDouble(joint_lower[j]) +
-                                  " is not below chaser.joint_upper" + index + " = " + FormatDouble(joint_upper[j]));
-    }
-    if (start[j] < joint_lower[j] || start[j] > joint_upper[j]) {
-      throw std::invalid_argument("chaser.start" + index + " = " + FormatDouble(start[j]) + " is outside the joint limits [" +
-                                  FormatDouble(joint_lower[j]) + ", " + FormatDouble(joint_upper[j]) + "]");
-    }
-  }
-  RequireFiniteVector(target_pose, "target.pose");
-  std::set<std::string> names;
-  for (size_t i = 0; i < obstacles.size(); ++i) {
-    const SceneObstacle& o = obstacles[i];
-    const std::string key = "target.parts[" + std::to_string(i) + "]";
-    if (o.name.empty()) throw std::invalid_argument(key + ".name is empty");
-    if (!names.insert(o.name).second) throw std::invalid_argument(key + ".name = '" + o.name + "' is used twice");
-    RequireFiniteVector(o.center, key + ".center");
-    RequireFiniteVector(o.rpy, key + ".rpy");
-    if (o.shape == SceneObstacle::Shape::kBox) {
-      for (int j = 0; j < 3; ++j) RequirePositive(o.size[j], key + ".box[" + std::to_string(j) + "]");
-    } else {
-      RequirePositive(o.radius, key + ".cylinder.radius");
-      RequirePositive(o.length, key + ".cylinder.length");
-    }
-  }
-  RequireFiniteVector(grasp_point, "grasp.point");
-  RequireFiniteVector(approach, "grasp.approach");
-  if (!(approach.norm() > 1e-12)) throw std::invalid_argument("grasp.approach is the zero vector");
-  RequirePositive(standoff, "grasp.standoff");
+  Check(*this, [](std::initializer_list<std::string>, const std::string& message) {
+    throw std::invalid_argument(message);
+  });
 }
 
 Scene DefaultDockingScene() {
@@ -216,11 +232,10 @@ Scene ParseScene(const std::string& yaml, const std::string& source) {
   ReadTarget(root.Map("target"), &s);
   ReadGrasp(root.Map("grasp"), &s);
   root.RefuseUnknownKeys();
-  try {
-    s.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(source + ": " + e.what());
-  }
+  s.chaser.Validate();  // not read from the file
+  Check(s, [&document](std::initializer_list<std::string> paths, const std::string& message) {
+    document.Fail(paths, message);
+  });
   return s;
 }
 

@@ -95,8 +95,8 @@ Scene DefaultDockingScene();
 /// Reads a scene from YAML text (format in docs/planning.md); keys left out keep
 /// the defaults of DefaultDockingScene() except `target.parts`, which replaces
 /// the default parts when given. Throws std::invalid_argument "source:line: ..."
-/// naming the key and value for syntax errors, unknown keys, wrong types and
-/// values that Scene::Validate() rejects.
+/// naming the key and value for syntax errors, unknown keys, keys given twice (in any
+/// map), wrong types and values that Scene::Validate() rejects.
 Scene ParseScene(const std::string& yaml, const std::string& source = "<scene>");
 /// Reads a scene file (as ParseScene); an unreadable file throws std::invalid_argument.
 Scene LoadScene(const std::string& path);

@@ -26,7 +26,8 @@ inline constexpr const char* kReferenceFileFormat = "safedock-reference-1";
 ///     plan: {...}                   # optional, informational (how it was planned)
 ///
 /// Other top-level keys are errors. Throws std::invalid_argument "source:line: ..."
-/// naming the key (and element) for a YAML syntax error, a missing or unknown key,
+/// naming the key (and element) for a YAML syntax error, a missing, unknown or
+/// repeated key (at any depth, the informational blocks' too),
 /// a wrong type, a row of the wrong length, a non-finite number or knots that do not
 /// increase. `source` names the text in messages (a file name).
 std::shared_ptr<const QuinticSpline> ParseReferenceFile(const std::string& yaml,

@@ -42,8 +42,8 @@ struct DockingScenario {
 };
 
 /// Reads a scenario from YAML text; keys left out keep their defaults. Throws
-/// std::invalid_argument naming the key and line for unknown keys, wrong types and
-/// out-of-range values, and for an initial state that breaks the funnel theorem's
+/// std::invalid_argument naming the key and line for unknown keys, keys given twice
+/// (in any map), wrong types and out-of-range values, and for an initial state that breaks the funnel theorem's
 /// precondition (|e1(0)| < 1, |e2(0)| < 1) with that reason. `source` names the
 /// text in messages (a file name).
 DockingScenario ParseDockingScenario(const std::string& yaml, const std::string& source = "<scenario>");

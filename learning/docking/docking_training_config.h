@@ -34,8 +34,8 @@ struct DockingTrainingConfig {
 
 /// Reads a training config from YAML text; keys left out keep their defaults, a
 /// relative scenario path is taken relative to `base_dir`. Throws
-/// std::invalid_argument "<source>:<line>: <key> ..." for unknown keys, wrong types
-/// and out-of-range values (and the scenario file's own errors).
+/// std::invalid_argument "<source>:<line>: <key> ..." for unknown keys, keys given
+/// twice, wrong types and out-of-range values (and the scenario file's own errors).
 DockingTrainingConfig ParseDockingTrainingConfig(const std::string& yaml, const std::string& source,
                                                  const std::string& base_dir);
 /// Reads a training config file (as ParseDockingTrainingConfig).

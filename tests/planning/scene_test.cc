@@ -66,6 +66,14 @@ TEST_CASE("Scene: malformed YAML is refused with the file, line, key and value")
   CHECK_THROWS_WITH(ParseScene("chaser: {start: [4, 0, 0]}\n", "s.yaml"),
                     Catch::Contains("s.yaml:1: chaser.start[0] = 4 is outside the joint limits"));
   CHECK_THROWS_WITH(LoadScene("/nonexistent/scene.yaml"), Catch::Contains("cannot be read"));
+  // Checks across keys name the line of the first key they are about.
+  CHECK_THROWS_WITH(ParseScene("grasp: {standoff: 0.3}\nchaser:\n  joint_lower: [1, -1, -1]\n  joint_upper: [0, 1, 1]\n",
+                               "s.yaml"),
+                    "s.yaml:3: chaser.joint_lower[0] = 1 is not below chaser.joint_upper[0] = 0");
+  // A programmatic scene has no lines.
+  Scene s = DefaultDockingScene();
+  s.standoff = -1.0;
+  CHECK_THROWS_WITH(s.Validate(), "grasp.standoff = -1 must be > 0 and finite");
 }
 
 TEST_CASE("Scene: a key given twice is refused, not silently resolved to one of them") {
