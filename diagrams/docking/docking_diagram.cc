@@ -183,13 +183,38 @@ FilterPorts AddBlockFilter(DiagramBuilder& b, const DockingScenario& scenario, s
   return f;
 }
 
+// The unguarded loop, u = u_rl (the seed's pure RL): a pass-through instead of a
+// SafetyFilterBlock(NoSafetyFilter), which would compute the same zeros at every
+// evaluation (training's pure-RL arm runs thousands of short episodes).
+FilterPorts AddNoFilter(DiagramBuilder& b, const DockingScenario& scenario, FunnelExitTest exit_test,
+                        const LoopSignals& s, DockingDiagram* d) {
+  auto* pass = b.AddSystem<Gain>(1.0, 9, "safety_filter");
+  auto* monitor = b.AddSystem<FunnelMonitor>(9, MakeScenarioFunnel(scenario), "funnel_monitor",
+                                             exit_test == FunnelExitTest::kContinuousNorm);
+  auto* zero_activity = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(1), "no_activity");
+  auto* zero_correction = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(9), "no_correction");
+  ConnectErrorInputs(b, s, *monitor);
+  s.connect_u_rl(pass->get_input_port(0));
+  d->monitor = monitor;
+  FilterPorts f;
+  f.u = &pass->get_output_port(0);
+  f.correction = &zero_correction->get_output_port(0);
+  f.activity = &zero_activity->get_output_port(0);
+  f.intervention_rate = f.activity;
+  f.correction_norm = f.activity;
+  f.e1 = &monitor->GetOutputPort("e1_norm");
+  f.e2 = &monitor->GetOutputPort("e2_norm");
+  return f;
+}
+
 FilterPorts AddSafetyLayer(DiagramBuilder& b, const DockingScenario& scenario, const DockingLoopOptions& options,
                            const LoopSignals& s, DockingDiagram* d) {
   if (options.filter) return AddBlockFilter(b, scenario, options.filter, options.exit_test, s, d);
+  if (!scenario.funnel_enabled) return AddNoFilter(b, scenario, options.exit_test, s, d);
   if (scenario.funnel_enabled && scenario.safety_filter != SafetyFilterKind::kControlBarrier) {
     return AddFunnelFilter(b, scenario, scenario.safety_filter == SafetyFilterKind::kDwellTimeFunnel, s, d);
   }
-  return AddBlockFilter(b, scenario, MakeScenarioSafetyFilter(scenario), options.exit_test, s, d);
+  return AddBlockFilter(b, scenario, MakeScenarioSafetyFilter(scenario), options.exit_test, s, d);  // the CBF
 }
 
 // The policy's observation: the plant state, or (kFull) state, e, e_dot and t/T.

@@ -75,9 +75,9 @@ struct DockingLoopOptions {
 /// - the seed's dwell-time funnel: FunnelController (u_funnel, |e1|, |e2|) ->
 ///   DwellTimeActivation (alpha) -> FunnelBlend u = alpha u_funnel + u_rl;
 /// - the funnel always on: the same with alpha = 1;
-/// - a SafetyFilterBlock running a SafetyFilter (the CBF filter, a user's filter, or
-///   NoSafetyFilter for the unguarded loop), beside a FunnelMonitor that measures
-///   |e1|, |e2| and detects leaving the funnel.
+/// - a SafetyFilterBlock running a SafetyFilter (the CBF filter or a user's), beside
+///   a FunnelMonitor that measures |e1|, |e2| and detects leaving the funnel;
+/// - unguarded, a pass-through u = u_rl beside the FunnelMonitor.
 /// Every loop records the running maxima of |e1|, |e2| at every step, the running
 /// integral of the filter's intervention rate and the running maximum of its
 /// correction |u - u_rl|; with log_period > 0 a sink logs LogColumns() every log_period.
@@ -92,8 +92,8 @@ struct DockingDiagram {
   const TrajectorySource* reference = nullptr;
   const FunnelController* funnel = nullptr;          ///< the funnel filters only
   const DwellTimeActivation* activation = nullptr;   ///< the dwell-time funnel only
-  const FunnelMonitor* monitor = nullptr;            ///< the filters without a funnel controller
-  const SafetyFilterBlock* filter_block = nullptr;   ///< ditto: the filter as a block
+  const FunnelMonitor* monitor = nullptr;            ///< the loops without a funnel controller
+  const SafetyFilterBlock* filter_block = nullptr;   ///< a SafetyFilter's loop: the filter as a block
   const ActivityRecorder* activity = nullptr;        ///< ditto: when the filter acted
   const SampledPolicy* policy = nullptr;             ///< null in a learning diagram
   const VectorLogSink* logger = nullptr;             ///< columns LogColumns() (without t); null if log_period is 0
@@ -129,7 +129,8 @@ std::shared_ptr<const Trajectory> MakeScenarioReference(const DockingScenario& s
 /// The funnel function a scenario names.
 FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario);
 /// The SafetyFilter a loop of `scenario` runs in a SafetyFilterBlock: the CBF filter
-/// for kControlBarrier, NoSafetyFilter when unguarded; null for the funnel filters
+/// for kControlBarrier, NoSafetyFilter when unguarded (the loop itself then uses a
+/// pass-through, u = u_rl, which computes no zeros); null for the funnel filters
 /// (they are blocks with events, not a SafetyFilter).
 std::shared_ptr<const SafetyFilter> MakeScenarioSafetyFilter(const DockingScenario& scenario);
 

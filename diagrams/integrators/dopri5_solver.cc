@@ -16,8 +16,9 @@
 //   100 ulps of t and reported at the first point past it.
 // - Restarts: a restart where the method stopped, from the state it reached (an
 //   event that changed only discrete state or inputs, e.g. a policy sample), keeps
-//   the step size and costs one evaluation; any other restart estimates the first
-//   step afresh (Hairer's initial step), as after a bounce of a ball.
+//   the step size and costs one evaluation; any other restart, and one before the
+//   first accepted step (the estimate used the inputs before the event), estimates
+//   the first step afresh (Hairer's initial step), as after a bounce of a ball.
 // - A RecoverableEvaluationError in a stage rejects the step (h /= 4); below
 //   min_step the block's exception leaves with the method's verdict appended.
 #include <algorithm>
@@ -71,8 +72,12 @@ class Dopri5Solver final : public OdeSolver {
 
   void Reset(double t0, const double* x0) override {
     const Eigen::Map<const Eigen::VectorXd> x(x0, n_);
-    // Where the method stopped, from the state it reached: keep the step size.
-    const bool warm = initialised_ && t0 == t_ && x == y_;
+    // Where the method stopped, from the state it reached: keep the step size, if it
+    // is one the method chose by stepping. A step size only estimated (no step
+    // accepted since) was estimated with the old inputs: estimate it again, so that an
+    // event at the start time (a policy's first sample) leaves no trace of the inputs
+    // before it.
+    const bool warm = initialised_ && stepped_ && t0 == t_ && x == y_;
     if (initialised_) ++counters_.restarts;
     initialised_ = true;
     pending_ = false;
@@ -80,6 +85,7 @@ class Dopri5Solver final : public OdeSolver {
     y_ = x;
     Evaluate(t_, y_, &k_[0]);
     if (!warm || !(h_ > 0.0)) {
+      stepped_ = false;
       h_ = InitialStep();
       Evaluate(t_, y_, &k_[0]);  // the probe moved the context: back to (t0, x0)
     }
@@ -227,6 +233,7 @@ class Dopri5Solver final : public OdeSolver {
     t1_ = t1;
     h_used_ = h;
     h_ = h_next;
+    stepped_ = true;
   }
 
   // y(t0 + theta h) of the last accepted step.
@@ -413,6 +420,7 @@ class Dopri5Solver final : public OdeSolver {
   OdeSolverSettings settings_;
   int n_, ng_;
   bool initialised_ = false;
+  bool stepped_ = false;  // a step was accepted since the step size was last estimated
   bool pending_ = false;  // a root was reported inside the last step; its end is t1_
   double t_ = 0.0, h_ = 0.0, facold_ = 1e-4;
   double t0_ = 0.0, t1_ = 0.0, h_used_ = 0.0;  // the last accepted step

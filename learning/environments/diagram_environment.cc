@@ -138,9 +138,6 @@ void DiagramEnvironment::Reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> o
   context->FixInputPort(action_index_, Eigen::VectorXd::Zero(action_size_));
   SetInitialConditions(context.get(), seed);
   simulator_ = std::make_unique<Simulator>(*diagram_, std::move(context), config_.integrator);
-  // Initialised here, with the action input at 0, as a diagram whose sampled policy
-  // holds 0 until its first sample at t = 0: both then take the same steps.
-  simulator_->Initialize();
   steps_ = 0;
   episode_return_ = 0.0;
   done_ = false;
