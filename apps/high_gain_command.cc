@@ -1,6 +1,8 @@
 #include "high_gain_command.h"
 
 #include <chrono>
+#include <stdexcept>
+#include <string>
 #include <cstdio>
 
 #include "safedock/systems/satellite/high_gain_check.h"
@@ -17,6 +19,10 @@ void Print(const char* what, const HighGainMinimum& m) {
 }  // namespace
 
 int RunCheckHighGain(int points) {
+  if (points < 2 || points > kMaxHighGainPointsPerAxis) {
+    throw std::invalid_argument("--points " + std::to_string(points) + " is out of range, expected 2 <= --points <= " +
+                                std::to_string(kMaxHighGainPointsPerAxis) + " (the grid has points^6 configurations)");
+  }
   const SatelliteDynamics dynamics;
   const auto start = std::chrono::steady_clock::now();
   const HighGainCheckResult r = CheckHighGain(dynamics, points);

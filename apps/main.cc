@@ -1,6 +1,7 @@
 // The `safedock` command. Parses the command line (CLI11) and calls one command.
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -11,6 +12,28 @@
 #include "plan_command.h"
 #include "simulate_command.h"
 
+namespace {
+
+// CLI11 reads "-1" into a std::uint64_t as 2^64 - 1: a seed with a sign is refused.
+const CLI::Validator kSeed(
+    [](std::string& text) -> std::string {
+      const auto first = text.find_first_not_of(" \t");
+      if (first != std::string::npos && (text[first] == '-' || text[first] == '+')) {
+        return "a seed is an integer 0 ... 18446744073709551615 without a sign, got '" + text + "'";
+      }
+      return "";
+    },
+    "SEED");
+
+// An empty --out is refused: DIR/file would then be /file, in the file-system root.
+const CLI::Validator kOutPath(
+    [](std::string& text) -> std::string {
+      return text.empty() ? "an empty path is refused, expected the name of a file or folder" : "";
+    },
+    "PATH");
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace safedock::apps;
   CLI::App app{"safedock: Drake-style block diagrams for safe learning of satellite docking manoeuvres"};
@@ -18,7 +41,7 @@ int main(int argc, char** argv) {
 
   DemoOptions demo;
   auto* demo_cmd = app.add_subcommand("demo", "Run the built-in default scenario (arm manoeuvre of the free-floating satellite)");
-  demo_cmd->add_option("--out", demo.out_dir, "Folder for the results")->capture_default_str();
+  demo_cmd->add_option("--out", demo.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
   demo_cmd->add_option("--integrator", demo.integrator, "cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5")->capture_default_str();
 
   SimulateOptions sim;
@@ -32,14 +55,14 @@ int main(int argc, char** argv) {
   simulate->add_option("--filter", sim.filter, "dwell_time_funnel, funnel, cbf or none (default: the scenario's)");
   simulate->add_option("--episodes", sim.episodes, "Number of episodes")->capture_default_str();
   simulate->add_option("--threads", sim.threads, "Episodes run in parallel")->capture_default_str();
-  simulate->add_option("--seed", sim.seed, "zero/random: episode k uses seed + k (default 0); a checkpoint: the action noise seed (default: its training's evaluation seed)");
-  simulate->add_option("--out", sim.out_dir, "Folder for the results")->capture_default_str();
+  simulate->add_option("--seed", sim.seed, "zero/random: episode k uses seed + k (default 0); a checkpoint: the action noise seed (default: its training's evaluation seed)")->check(kSeed);
+  simulate->add_option("--out", sim.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
   OpenLoopOptions open_loop;
   auto* open_loop_cmd = simulate->add_subcommand("open-loop", "Simulate the plant under a piecewise-constant input");
   open_loop_cmd->add_option("--input", open_loop.input_csv, "CSV with header t,u1,...,u9; each row holds until the next")
       ->required();
   open_loop_cmd->add_option("--t-final", open_loop.t_final, "Final time [s], after the last input time")->required();
-  open_loop_cmd->add_option("--out", open_loop.out_csv, "Trajectory CSV to write")->required();
+  open_loop_cmd->add_option("--out", open_loop.out_csv, "Trajectory CSV to write")->required()->check(kOutPath);
   open_loop_cmd->add_option("--initial-state", open_loop.initial_state,
                             "CSV file (header x,...,theta2_dot and one row) or 18 comma-separated numbers; default 0");
   open_loop_cmd->add_option("--integrator", open_loop.integrator, "cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5")
@@ -65,7 +88,7 @@ int main(int argc, char** argv) {
       ->expected(3);
   plan_cmd->add_option("--duration", plan.duration, "Reference duration [s]")->capture_default_str();
   plan_cmd->add_option("--planner", plan.planner, "rrtconnect, rrtstar, bitstar or prmstar")->capture_default_str();
-  plan_cmd->add_option("--seed", plan.seed, "OMPL seed")->capture_default_str();
+  plan_cmd->add_option("--seed", plan.seed, "OMPL seed")->capture_default_str()->check(kSeed);
   plan_cmd->add_option("--time-limit", plan.time_limit, "Planning time limit [s]")->capture_default_str();
   plan_cmd->add_option("--iterations", plan.iterations,
                        "Planner iteration budget: the same seed then gives the same path on any machine, if the "
@@ -73,15 +96,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plan_cmd->add_option("--phi", plan.phi, "Constant funnel phi the reference is certified for")->capture_default_str();
   plan_cmd->add_option("--scenario", plan.scenario, "Docking scenario YAML whose funnel and horizon to certify for");
-  plan_cmd->add_option("--out", plan.out, "Reference YAML to write (REF.csv and PNG figures beside it)")->required();
+  plan_cmd->add_option("--out", plan.out, "Reference YAML to write (REF.csv and PNG figures beside it)")->required()->check(kOutPath);
   TrainOptions train;
   auto* train_cmd = app.add_subcommand("train", "Train a PPO policy on the docking task (one run)");
   auto add_train_options = [&](CLI::App* cmd, const char* default_out) {
     train.out_dir = default_out;
     cmd->add_option("--config", train.config, "Training config YAML (default: the seed's settings)");
     cmd->add_option("--iterations", train.iterations, "PPO iterations (overrides the config)");
-    cmd->add_option("--seed", train.seed, "Seed of networks, rollouts and evaluations (overrides the config)");
-    cmd->add_option("--out", train.out_dir, "Folder for the results")->capture_default_str();
+    cmd->add_option("--seed", train.seed, "Seed of networks, rollouts and evaluations (overrides the config)")->check(kSeed);
+    cmd->add_option("--out", train.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
     cmd->add_option("--threads", train.threads, "Threads stepping the environments")->capture_default_str();
   };
   add_train_options(train_cmd, "results/train");
@@ -92,12 +115,12 @@ int main(int argc, char** argv) {
       "experiment", "Train with and without the funnel from the same seed; write DIR/report.md with the seed's figures");
   experiment->add_option("--config", experiment_options.config, "Training config YAML (default: the seed's settings)");
   experiment->add_option("--iterations", experiment_options.iterations, "PPO iterations per run (overrides the config)");
-  experiment->add_option("--seed", experiment_options.seed, "First training seed (overrides the config)");
+  experiment->add_option("--seed", experiment_options.seed, "First training seed (overrides the config)")->check(kSeed);
   experiment->add_option("--seeds", experiment_options.seeds,
                          "Training seeds per arm: seed, seed + 1, ... (figures show mean and min-max band)")
       ->capture_default_str();
   experiment_options.out_dir = "results/experiment";
-  experiment->add_option("--out", experiment_options.out_dir, "Folder for the results")->capture_default_str();
+  experiment->add_option("--out", experiment_options.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
   experiment->add_option("--threads", experiment_options.threads, "Threads stepping the environments")
       ->capture_default_str();
   EvaluateOptions evaluate;
@@ -108,10 +131,10 @@ int main(int argc, char** argv) {
   evaluate_cmd->add_option("--config", evaluate.config, "Scenario YAML (default: the training scenario)");
   evaluate_cmd->add_flag("--deterministic", evaluate.deterministic,
                          "Act with the policy's mean (default: sample, as training evaluates)");
-  evaluate_cmd->add_option("--seed", evaluate.seed, "Seed of the action noise (default: the training's evaluation seed)");
+  evaluate_cmd->add_option("--seed", evaluate.seed, "Seed of the action noise (default: the training's evaluation seed)")->check(kSeed);
   evaluate_cmd->add_option("--episodes", evaluate.episodes, "Number of episodes")->capture_default_str();
   evaluate_cmd->add_option("--threads", evaluate.threads, "Threads")->capture_default_str();
-  evaluate_cmd->add_option("--out", evaluate.out_dir, "Folder for the results")->capture_default_str();
+  evaluate_cmd->add_option("--out", evaluate.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
   auto* validate = app.add_subcommand("validate", "Validate the learning code against published results");
   validate->require_subcommand(1);
   std::string pendulum_out = "results/validate-pendulum";
@@ -120,12 +143,17 @@ int main(int argc, char** argv) {
   int pendulum_threads = 2;
   auto* pendulum = validate->add_subcommand(
       "pendulum", "PPO on Gymnasium's Pendulum-v1 against rl-baselines3-zoo (-172 +- 104 after 100k steps)");
-  pendulum->add_option("--out", pendulum_out, "Folder for the results")->capture_default_str();
-  pendulum->add_option("--seed", pendulum_seed, "Seed")->capture_default_str();
+  pendulum->add_option("--out", pendulum_out, "Folder for the results")->capture_default_str()->check(kOutPath);
+  pendulum->add_option("--seed", pendulum_seed, "Seed")->capture_default_str()->check(kSeed);
   pendulum->add_option("--steps", pendulum_steps, "Environment steps (rounded up to 4096)")->capture_default_str();
   pendulum->add_option("--threads", pendulum_threads, "Threads")->capture_default_str();
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints the usage error (or the help); every error exits 1, as documented.
+    return app.exit(e) == 0 ? 0 : 1;
+  }
   try {
     if (*demo_cmd) return RunDemo(demo);
     if (*open_loop_cmd) return RunOpenLoop(open_loop);

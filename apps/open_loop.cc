@@ -9,6 +9,7 @@
 
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
+#include "safedock/common/format.h"
 #include "safedock/diagrams/simulator.h"
 #include "safedock/systems/satellite/satellite_plant.h"
 
@@ -94,6 +95,10 @@ std::vector<TrajectoryRow> SimulateOpenLoop(const SatelliteParameters& parameter
     std::ostringstream msg;
     msg << "--t-final " << t_final << " must be after the last input time " << schedule.t.back();
     throw std::invalid_argument(msg.str());
+  }
+  if (!(t_final <= kMaxOpenLoopTFinal)) {  // inf would never end
+    throw std::invalid_argument("--t-final " + FormatForMessage(t_final) + " is out of range, expected at most " +
+                                FormatForMessage(kMaxOpenLoopTFinal) + " s");
   }
   SatellitePlant plant(parameters);
   Simulator sim(plant, nullptr, config);

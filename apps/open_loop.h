@@ -28,6 +28,9 @@ InputSchedule ReadInputSchedule(const std::string& path);
 /// Parses --initial-state: a CSV file with the 18 state names as header and one row,
 /// or a comma-separated list of 18 numbers. Throws saying what was wrong.
 Eigen::Matrix<double, 18, 1> ParseInitialState(const std::string& spec);
+/// The largest final time SimulateOpenLoop takes [s].
+inline constexpr double kMaxOpenLoopTFinal = 1e6;
+
 /// Simulates from schedule.t[0] to t_final (> every schedule time) from x0. Returns
 /// one row per schedule time plus one at t_final (holding the last input).
 std::vector<TrajectoryRow> SimulateOpenLoop(const SatelliteParameters& parameters, const InputSchedule& schedule,

@@ -5,9 +5,11 @@
 #ifdef SAFEDOCK_WITH_PLANNING
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
+#include "safedock/common/format.h"
 #include "safedock/diagrams/docking/docking_diagram.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
 #include "safedock/planning/reference_planner.h"
@@ -32,10 +34,25 @@ void Plot(const std::string& script, const std::string& png, const std::string& 
   std::filesystem::rename(tmp, png);
 }
 
+// Refuses a number option outside 0 < value <= upper (NaN and inf included):
+// such a duration or time limit would never end the planning, or overflow.
+void RequireInRange(double value, const char* option, double upper, const char* unit) {
+  if (!(value > 0.0 && value <= upper)) {
+    throw std::invalid_argument(std::string(option) + " " + FormatForMessage(value) + " is out of range, expected 0 < " +
+                                option + " <= " + FormatForMessage(upper) + " " + unit);
+  }
+}
+
 }  // namespace
 
 int RunPlan(const PlanOptions& o) {
   if (o.out.empty()) throw std::invalid_argument("--out is required");
+  RequireInRange(o.duration, "--duration", kMaxPlanDuration, "s");
+  RequireInRange(o.time_limit, "--time-limit", kMaxPlanTimeLimit, "s");
+  if (o.iterations < 0) {
+    throw std::invalid_argument("--iterations " + std::to_string(o.iterations) +
+                                " is out of range, expected >= 0 (0: until the time limit)");
+  }
   if (!o.goal.empty() && o.goal.size() != 3) {
     throw std::invalid_argument("--goal takes 3 numbers (theta1 psi1 theta2 in rad), got " + std::to_string(o.goal.size()));
   }

@@ -8,6 +8,11 @@
 
 namespace safedock::apps {
 
+/// The largest --duration [s] (the CSV and the certificate sample the whole reference).
+inline constexpr double kMaxPlanDuration = 1e4;
+/// The largest --time-limit [s] (one day).
+inline constexpr double kMaxPlanTimeLimit = 86400.0;
+
 /// Options of `safedock plan`.
 struct PlanOptions {
   std::string scene;                 ///< scene YAML; empty: the built-in docking scene

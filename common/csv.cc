@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "safedock/common/input_file.h"
+
 namespace safedock {
 
 namespace {
@@ -36,6 +38,7 @@ std::string Join(const std::vector<std::string>& v) {
 }  // namespace
 
 NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header) {
+  RequireNotDirectory(path, "CSV file");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the file");
   NumericCsv table;

@@ -4,8 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "safedock/common/csv.h"
+#include "safedock/common/format.h"
 #include "safedock/common/trajectories/reference_file.h"
 
 namespace safedock {
@@ -16,9 +19,26 @@ double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Checked before the certificate samples [0, horizon]: an infinite one never ends.
+void CheckPlanOptions(const ReferencePlanOptions& options) {
+  const auto positive = [](double value, const char* name) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw std::invalid_argument(std::string("PlanReference: ") + name + " = " + FormatForMessage(value) +
+                                  " is out of range, expected 0 < " + name + " < inf");
+    }
+  };
+  positive(options.smoother.duration, "smoother.duration");
+  positive(options.certificate_dt, "certificate_dt");
+  if (!(options.horizon >= 0.0) || !std::isfinite(options.horizon)) {
+    throw std::invalid_argument("PlanReference: horizon = " + FormatForMessage(options.horizon) +
+                                " is out of range, expected 0 <= horizon < inf (0: the duration)");
+  }
+}
+
 }  // namespace
 
 ReferencePlan PlanReference(const CollisionWorld& world, const ReferencePlanOptions& options) {
+  CheckPlanOptions(options);
   ReferencePlan plan;
   const Scene& scene = world.scene();
   const TubeCertificate certificate(scene.chaser);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "safedock/common/format.h"
+#include "safedock/common/input_file.h"
 #include "safedock/common/internal/yaml_reader.h"
 #include "safedock/systems/satellite/rotations.h"
 
@@ -240,6 +241,7 @@ Scene ParseScene(const std::string& yaml, const std::string& source) {
 }
 
 Scene LoadScene(const std::string& path) {
+  RequireNotDirectory(path, "scene file");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("scene file '" + path + "' cannot be read");
   std::ostringstream text;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "safedock/common/csv.h"
+#include "safedock/common/input_file.h"
 #include "safedock/common/internal/yaml_reader.h"
 
 namespace safedock {
@@ -90,6 +91,7 @@ std::shared_ptr<const QuinticSpline> ParseReferenceFile(const std::string& yaml,
 }
 
 std::shared_ptr<const QuinticSpline> LoadReferenceFile(const std::string& path) {
+  RequireNotDirectory(path, "reference file");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("reference file '" + path + "' cannot be read");
   std::ostringstream text;

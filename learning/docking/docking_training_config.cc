@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "safedock/common/format.h"
+#include "safedock/common/input_file.h"
 #include "safedock/common/internal/yaml_reader.h"
 
 namespace safedock::rl {
@@ -149,6 +150,7 @@ DockingTrainingConfig ParseDockingTrainingConfig(const std::string& yaml, const 
 }
 
 DockingTrainingConfig LoadDockingTrainingConfig(const std::string& path) {
+  RequireNotDirectory(path, "training config");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot read the training config");
   std::stringstream text;

@@ -12,6 +12,7 @@
 
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/crc32.h"
+#include "safedock/common/input_file.h"
 
 namespace safedock::rl {
 
@@ -243,6 +244,7 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& source
 }
 
 Checkpoint Checkpoint::Load(const std::string& path) {
+  RequireNotDirectory(path, "checkpoint");
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw std::runtime_error("cannot read checkpoint '" + path + "': " + std::strerror(errno));
   std::string bytes;

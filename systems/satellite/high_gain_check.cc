@@ -107,9 +107,10 @@ HighGainEigenvalues HighGainEigenvaluesAt(const SatelliteDynamics& dynamics, con
 //   R_B = Rz(psi) Ry(theta) Rx(phi), which changes with psi. (The unit test
 //   shows a configuration where changing psi alone changes all three minima.)
 HighGainCheckResult CheckHighGain(const SatelliteDynamics& dynamics, int points_per_axis) {
-  if (points_per_axis < 2) {
-    throw std::invalid_argument("CheckHighGain: points_per_axis must be >= 2, got " +
-                                std::to_string(points_per_axis));
+  if (points_per_axis < 2 || points_per_axis > kMaxHighGainPointsPerAxis) {
+    throw std::invalid_argument("CheckHighGain: points_per_axis = " + std::to_string(points_per_axis) +
+                                " is out of range, expected 2 <= points_per_axis <= " +
+                                std::to_string(kMaxHighGainPointsPerAxis) + " (the grid has points_per_axis^6 points)");
   }
   const int n = points_per_axis;
   const double pi = std::numbers::pi;

@@ -61,7 +61,10 @@ struct HighGainEigenvalues {
 /// Evaluates the three smallest eigenvalues at q (straightforward, for spot checks).
 HighGainEigenvalues HighGainEigenvaluesAt(const SatelliteDynamics& dynamics, const Vector9d& q);
 
-/// Runs the grid check with `points_per_axis` (>= 2, else std::invalid_argument)
+/// The largest grid CheckHighGain takes: 100^6 = 10^12 points already runs for days.
+inline constexpr int kMaxHighGainPointsPerAxis = 100;
+
+/// Runs the grid check with `points_per_axis` (2 ... kMaxHighGainPointsPerAxis, else std::invalid_argument)
 /// points per axis. Exact over the grid (every point is either evaluated or
 /// certified by a Cholesky test not to lower the running minimum); about 1 s for
 /// points_per_axis = 11 (1.77 million points) in a Release build.

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -105,6 +107,64 @@ TEST_CASE("open-loop: every bad input is refused with its file, line and reason,
   const Run missing = RunCli("simulate open-loop --input /nonexistent/in.csv --t-final 4 --out " + Scratch("x.csv").string());
   CHECK(missing.exit_code != 0);
   CHECK_THAT(missing.output, Catch::Contains("/nonexistent/in.csv: cannot open the file"));
+}
+
+TEST_CASE("CLI numbers that would never end or overflow are refused with the limit") {
+  const fs::path input = Scratch("numbers.csv"), out = Scratch("numbers_out.csv");
+  Write(input, std::string(kHeader) + "0,0,0,0,0,0,0,0,0,0\n");
+  const std::string open_loop = "simulate open-loop --input " + input.string() + " --out " + out.string();
+  const std::pair<std::string, std::string> cases[] = {
+      {open_loop + " --t-final inf", "--t-final inf is out of range, expected at most 1e+06 s"},
+      {open_loop + " --t-final 1e12", "--t-final 1e+12 is out of range"},
+      {"check-high-gain --points 100000", "--points 100000 is out of range, expected 2 <= --points <= 100"},
+      {"check-high-gain --points 1", "--points 1 is out of range"},
+      {"validate pendulum --steps 1000000000000000 --out " + Scratch("pendulum").string(),
+       "--steps 1000000000000000 is out of range, expected 4096 (one iteration) <= --steps <= 4096000000"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const Run run = RunCli(args);
+    INFO(args << ": " << run.output);
+    CHECK(run.exit_code == 1);
+    CHECK_THAT(run.output, Catch::Contains("safedock: error: " + expected));
+  }
+  CHECK_FALSE(fs::exists(out));
+  const Run episodes = RunCli("simulate --episodes 2000000 --out " + Scratch("episodes").string());
+  CHECK(episodes.exit_code == 1);
+  CHECK_THAT(episodes.output, Catch::Contains("--episodes must be <= 1000000, got 2000000"));
+  for (const char* command : {"simulate", "train", "experiment", "evaluate --policy x.ckpt", "validate pendulum"}) {
+    const Run run = RunCli(std::string(command) + " --seed -3 --out " + Scratch("seed").string());
+    INFO(command << ": " << run.output);
+    CHECK(run.exit_code == 1);
+    CHECK_THAT(run.output, Catch::Contains("--seed") && Catch::Contains("without a sign, got '-3'"));
+  }
+}
+
+TEST_CASE("CLI paths: an empty --out and an input that is a directory are refused") {
+  const fs::path input = Scratch("paths.csv");
+  Write(input, std::string(kHeader) + "0,0,0,0,0,0,0,0,0,0\n");
+  const std::vector<std::string> commands = {"demo", "simulate", "simulate open-loop --t-final 4 --input " + input.string(),
+                                             "train", "experiment", "evaluate --policy x.ckpt", "validate pendulum"};
+  for (const std::string& command : commands) {
+    const Run run = RunCli(command + " --out ''");
+    INFO(command << ": " << run.output);
+    CHECK(run.exit_code == 1);
+    CHECK_THAT(run.output, Catch::Contains("--out") && Catch::Contains("an empty path is refused"));
+  }
+  const std::string dir = Scratch("a_folder").string();
+  fs::create_directories(dir);
+  const std::pair<std::string, std::string> cases[] = {
+      {"simulate open-loop --t-final 4 --input " + dir + " --out " + Scratch("o.csv").string(), "CSV file '" + dir + "'"},
+      {"simulate --config " + dir + " --out " + Scratch("o").string(), "scenario file '" + dir + "'"},
+      {"train --config " + dir + " --out " + Scratch("o").string(), "training config '" + dir + "'"},
+      {"train --resume " + dir + " --out " + Scratch("o").string(), "checkpoint '" + dir + "'"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const Run run = RunCli(args);
+    INFO(args << ": " << run.output);
+    CHECK(run.exit_code == 1);
+    CHECK_THAT(run.output, Catch::Contains("safedock: error:") && Catch::Contains(expected) &&
+                               Catch::Contains("is a directory"));
+  }
 }
 
 TEST_CASE("open-loop: an initial state from a CSV file is used") {

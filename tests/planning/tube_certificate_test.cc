@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
 #include <random>
 
 #include "safedock/planning/reference_planner.h"
@@ -108,6 +109,21 @@ TEST_CASE("TubeCertificate: a known case passes below the bound's radius and fai
     CHECK(r.failure_needed == Approx(l2 * radius).epsilon(1e-12));
     CHECK_THAT(r.Summary(), Catch::Contains("NOT certified") && Catch::Contains("link2/box"));
   }
+}
+
+TEST_CASE("PlanReference: an infinite or non-positive duration or horizon or step is refused before planning") {
+  const CollisionWorld world(DefaultDockingScene());
+  ReferencePlanOptions options;
+  options.funnel = FunnelFunction::Constant(30.0);
+  options.smoother.duration = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(PlanReference(world, options),
+                    Catch::Contains("smoother.duration = inf is out of range, expected 0 < smoother.duration < inf"));
+  options.smoother.duration = 30.0;
+  options.horizon = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(PlanReference(world, options), Catch::Contains("horizon = inf is out of range"));
+  options.horizon = 0.0;
+  options.certificate_dt = 0.0;
+  CHECK_THROWS_AS(PlanReference(world, options), std::invalid_argument);
 }
 
 TEST_CASE("TubeCertificate: the planned default reference is certified for phi = 30, not for the seed's phi = 8/pi") {

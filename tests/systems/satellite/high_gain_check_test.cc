@@ -177,10 +177,12 @@ TEST_CASE("The full input matrix check is the stronger one", "[high_gain]") {
   }
 }
 
-TEST_CASE("CheckHighGain rejects fewer than two points per axis", "[high_gain]") {
+TEST_CASE("CheckHighGain rejects fewer than two points per axis and more than 100", "[high_gain]") {
   const SatelliteDynamics dyn;
   CHECK_THROWS_AS(CheckHighGain(dyn, 1), std::invalid_argument);
   CHECK_THROWS_AS(CheckHighGain(dyn, 0), std::invalid_argument);
+  CHECK_THROWS_WITH(CheckHighGain(dyn, 100000),
+                    Catch::Contains("points_per_axis = 100000 is out of range, expected 2 <= points_per_axis <= 100"));
   // Two points per axis: only the corners, 64 of them.
   const HighGainCheckResult r = CheckHighGain(dyn, 2);
   CHECK(r.points == 64);
