@@ -46,7 +46,9 @@ const std::vector<std::string>& DockingDiagram::LogColumns() {
 
 std::shared_ptr<const Trajectory> MakeScenarioReference(const DockingScenario& scenario) {
   if (scenario.reference == "paper") return std::make_shared<PaperReference>();
-  return LoadReferenceFile(scenario.reference);  // a planned reference (safedock plan)
+  auto planned = LoadReferenceFile(scenario.reference);  // a planned reference (safedock plan)
+  CheckFunnelPrecondition(scenario, *planned);
+  return planned;
 }
 
 FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario) {

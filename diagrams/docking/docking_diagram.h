@@ -124,7 +124,8 @@ struct DockingDiagram {
 };
 
 /// The reference a scenario names ("paper": the seed's PaperReference; otherwise the path of a
-/// planned reference file, read by LoadReferenceFile, relative to the working directory).
+/// planned reference file, read by LoadReferenceFile, relative to the working directory). Throws
+/// std::invalid_argument if the initial state breaks the funnel precondition against it.
 std::shared_ptr<const Trajectory> MakeScenarioReference(const DockingScenario& scenario);
 /// The funnel function a scenario names.
 FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario);

@@ -65,6 +65,27 @@ void RequireFinite(const Eigen::Matrix<double, N, 1>& v, const std::string& path
   }
 }
 
+// Why the initial state breaks the funnel precondition against `reference` (named
+// `name` in the message), or nothing if |e1(0)| < 1 and |e2(0)| < 1.
+std::optional<std::string> FunnelPreconditionFailure(const DockingScenario& s, const Trajectory& reference,
+                                                     const std::string& name) {
+  const FunnelSpec& f = s.funnel;
+  const double phi0 = f.kind == FunnelSpec::Kind::kConstant
+                          ? FunnelFunction::Constant(f.phi).phi(0.0)
+                          : FunnelFunction::ExponentiallyShrinking(f.r0, f.r_inf, f.c).phi(0.0);
+  Eigen::VectorXd y_ref(9), y_ref_dot(9), y_ref_ddot(9), u(9);
+  reference.Evaluate(0.0, y_ref, y_ref_dot, y_ref_ddot);
+  const Eigen::VectorXd e = s.initial_state.head<9>() - y_ref;
+  const Eigen::VectorXd e_dot = s.initial_state.tail<9>() - y_ref_dot;
+  const FunnelController::ErrorNorms norms = FunnelController::Compute(phi0, e, e_dot, u);
+  if (norms.inside()) return std::nullopt;
+  // e2 is undefined once |e1| >= 1: report e1 then.
+  const bool e1 = !(norms.e1_norm < 1.0);
+  return std::string("initial_state breaks the funnel precondition: |") + (e1 ? "e1" : "e2") +
+         "(0)| = " + FormatForMessage(e1 ? norms.e1_norm : norms.e2_norm) + " (needs < 1); phi(0) = " +
+         FormatForMessage(phi0) + ", e(0) = y(0) - y_ref(0) with " + name;
+}
+
 // All value checks, shared by the parser (which adds lines) and ValidateDockingScenario.
 void Check(const DockingScenario& s, const Reporter& fail) {
   const FunnelSpec& f = s.funnel;
@@ -133,25 +154,11 @@ void Check(const DockingScenario& s, const Reporter& fail) {
 
   // The funnel theorem's precondition: the error starts inside the funnel. It is
   // checked even with the funnel off (pure RL): the error would then start outside
-  // the funnel too, a violation at t = 0. A planned reference file is read by
-  // another component, so only the paper reference is checked here.
+  // the funnel too, a violation at t = 0. A planned reference file is checked when
+  // it is loaded (MakeScenarioReference, through CheckFunnelPrecondition).
   if (s.reference != "paper") return;
-  const double phi0 = f.kind == FunnelSpec::Kind::kConstant
-                          ? FunnelFunction::Constant(f.phi).phi(0.0)
-                          : FunnelFunction::ExponentiallyShrinking(f.r0, f.r_inf, f.c).phi(0.0);
-  const PaperReference reference;
-  Eigen::VectorXd y_ref(9), y_ref_dot(9), y_ref_ddot(9), u(9);
-  reference.Evaluate(0.0, y_ref, y_ref_dot, y_ref_ddot);
-  const Eigen::VectorXd e = s.initial_state.head<9>() - y_ref;
-  const Eigen::VectorXd e_dot = s.initial_state.tail<9>() - y_ref_dot;
-  const FunnelController::ErrorNorms norms = FunnelController::Compute(phi0, e, e_dot, u);
-  if (!norms.inside()) {
-    // e2 is undefined once |e1| >= 1: report e1 then.
-    const bool e1 = !(norms.e1_norm < 1.0);
-    fail({"initial_state", "funnel.phi"},
-         std::string("initial_state breaks the funnel precondition: |") + (e1 ? "e1" : "e2") +
-             "(0)| = " + FormatForMessage(e1 ? norms.e1_norm : norms.e2_norm) + " (needs < 1); phi(0) = " + FormatForMessage(phi0) +
-             ", e(0) = y(0) - y_ref(0) with the paper reference");
+  if (const auto message = FunnelPreconditionFailure(s, PaperReference(), "the paper reference")) {
+    fail({"initial_state", "funnel.phi"}, *message);
   }
 }
 
@@ -375,6 +382,14 @@ void ValidateDockingScenario(const DockingScenario& scenario) {
   Check(scenario, [](std::initializer_list<std::string>, const std::string& message) {
     throw std::invalid_argument("DockingScenario: " + message);
   });
+}
+
+void CheckFunnelPrecondition(const DockingScenario& scenario, const Trajectory& reference) {
+  const std::string name = scenario.reference == "paper" ? "the paper reference"
+                                                         : "the reference file '" + scenario.reference + "'";
+  if (const auto message = FunnelPreconditionFailure(scenario, reference, name)) {
+    throw std::invalid_argument("DockingScenario: " + *message);
+  }
 }
 
 }  // namespace safedock

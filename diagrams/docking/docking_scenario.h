@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "safedock/common/trajectories/trajectory.h"
 #include "safedock/diagrams/simulator_config.h"
 #include "safedock/systems/control/control_barrier_filter.h"
 
@@ -66,5 +67,11 @@ DockingScenario LoadDockingScenario(const std::string& path);
 std::string DockingScenarioToYaml(const DockingScenario& scenario);
 /// Throws std::invalid_argument if any value is out of range (as the parser does).
 void ValidateDockingScenario(const DockingScenario& scenario);
+/// Throws std::invalid_argument if the (valid) scenario's initial state breaks the
+/// funnel precondition (|e1(0)| < 1, |e2(0)| < 1) against `reference`, the one the
+/// scenario names; the message names the reference (file), |e1(0)| or |e2(0)| and
+/// the bound. The parser checks the paper reference; MakeScenarioReference checks a
+/// planned reference file when it loads it.
+void CheckFunnelPrecondition(const DockingScenario& scenario, const Trajectory& reference);
 
 }  // namespace safedock

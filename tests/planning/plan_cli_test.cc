@@ -3,11 +3,13 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include <catch2/catch.hpp>
 
 #include "safedock/common/csv.h"
 #include "safedock/common/trajectories/reference_file.h"
+#include "safedock/diagrams/docking/docking_scenario.h"
 
 namespace safedock {
 namespace {
@@ -95,6 +97,75 @@ TEST_CASE("safedock plan: failures are clear errors and write no reference") {
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Contains("planner 'dijkstra' is unknown"));
   CHECK_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("safedock plan: a non-finite or out-of-range duration or time limit or iteration budget is refused") {
+  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_numbers";
+  fs::remove_all(dir);
+  const std::string out = (dir / "ref.yaml").string();
+  const std::pair<std::string, std::string> cases[] = {
+      {"--duration inf", "--duration inf is out of range, expected 0 < --duration <= 10000 s"},
+      {"--duration nan", "--duration nan is out of range"},
+      {"--duration -1", "--duration -1 is out of range"},
+      {"--duration 1e12", "--duration 1e+12 is out of range"},
+      {"--time-limit inf", "--time-limit inf is out of range, expected 0 < --time-limit <= 86400 s"},
+      {"--time-limit 0", "--time-limit 0 is out of range"},
+      {"--iterations -5", "--iterations -5 is out of range, expected >= 0"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const Run r = RunCli("plan " + args + " --out " + out);
+    INFO(args << ": " << r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Catch::Contains("safedock: error: " + expected));
+  }
+  const Run seed = RunCli("plan --seed -1 --out " + out);
+  INFO(seed.output);
+  CHECK(seed.exit_code == 1);
+  CHECK_THAT(seed.output, Catch::Contains("--seed") && Catch::Contains("without a sign, got '-1'"));
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("safedock plan: an empty --out or a scene that is a directory is refused") {
+  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_paths";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "scene.yaml");
+  Run r = RunCli("plan --out ''");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("--out") && Catch::Contains("an empty path is refused"));
+  r = RunCli("plan --scene " + (dir / "scene.yaml").string() + " --out " + (dir / "ref.yaml").string());
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("safedock: error: scene file '" + (dir / "scene.yaml").string() +
+                                       "' is a directory, expected a file"));
+  CHECK_FALSE(fs::exists(dir / "ref.yaml"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("safedock simulate: a planned reference with the initial error outside the funnel is refused") {
+  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_precondition";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string reference = (dir / "ref.yaml").string();
+  {
+    const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(2, 9);
+    std::ofstream out(reference);
+    out << ReferenceFileYaml(QuinticSpline({0.0, 30.0}, zero, zero, zero));
+  }
+  DockingScenario scenario;
+  scenario.reference = reference;
+  scenario.funnel.phi = 30.0;  // radius 1/30
+  scenario.initial_state[6] += 0.1;  // |e(0)| = 0.1: |e1(0)| = 3
+  {
+    std::ofstream config(dir / "scenario.yaml");
+    config << DockingScenarioToYaml(scenario);
+  }
+  const Run r = RunCli("simulate --config " + (dir / "scenario.yaml").string() + " --out " + (dir / "run").string());
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("safedock: error:") && Catch::Contains("reference file '" + reference + "'") &&
+                           Catch::Contains("|e1(0)| = 3 (needs < 1)"));
+  CHECK_FALSE(fs::exists(dir / "run" / "summary.json"));
   fs::remove_all(dir);
 }
 

@@ -56,6 +56,33 @@ TEST_CASE("Reference file: a docking scenario naming the file drives TrajectoryS
   std::remove(path.c_str());
   scenario.reference = path + ".missing";
   CHECK_THROWS_WITH(MakeScenarioReference(scenario), Catch::Contains("cannot be read"));
+  const std::string folder = path + ".d";
+  std::filesystem::create_directories(folder);
+  scenario.reference = folder;
+  CHECK_THROWS_WITH(MakeScenarioReference(scenario),
+                    Catch::Contains("reference file '" + folder + "' is a directory, expected a file"));
+  std::filesystem::remove(folder);
+}
+
+TEST_CASE("Reference file: an initial error outside the funnel is refused before anything runs") {
+  const std::string path = (std::filesystem::temp_directory_path() / "safedock_reference_precondition.yaml").string();
+  {
+    std::ofstream out(path);
+    out << ReferenceFileYaml(Example());
+  }
+  DockingScenario scenario;
+  scenario.reference = path;
+  scenario.funnel.phi = 30.0;        // funnel radius 1/30
+  scenario.initial_state[6] = 0.1;   // |e(0)| = 0.1: |e1(0)| = 3
+  ValidateDockingScenario(scenario);  // the file is not read here
+  const std::string where = "with the reference file '" + path + "'";
+  CHECK_THROWS_WITH(MakeScenarioReference(scenario), Catch::Contains("|e1(0)| = 3 (needs < 1); phi(0) = 30") &&
+                                                         Catch::Contains(where));
+  CHECK_THROWS_WITH(MakeLearningDockingDiagram(scenario, DockingObservation::kFull),
+                    Catch::Contains("|e1(0)| = 3 (needs < 1)") && Catch::Contains(where));
+  scenario.initial_state[6] = 0.01;  // |e1(0)| = 0.3: inside
+  CHECK_NOTHROW(MakeScenarioReference(scenario));
+  std::remove(path.c_str());
 }
 
 TEST_CASE("Reference file: malformed files are refused with the line and key") {
