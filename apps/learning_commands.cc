@@ -72,7 +72,13 @@ int detail::TrainOne(const DockingTrainingConfig& config, const std::string& out
   rl::DockingTrainingRun run(config, out_dir, threads);
   if (!resume.empty()) {
     run.Resume(resume);
-    Print(label + "resuming " + resume + " at iteration " + std::to_string(run.trainer().iteration()));
+    const int done = run.trainer().iteration();
+    Print(label + "resuming " + resume + " at iteration " + std::to_string(done));
+    if (done >= config.iterations) {
+      Print(label + "the run is already complete (iteration " + std::to_string(done) + " of " +
+            std::to_string(config.iterations) + "): nothing to train; raise --iterations to continue");
+      return 0;
+    }
   }
   Print(label + "training " + std::to_string(config.iterations) + " iterations of " +
         std::to_string(config.num_environments * config.steps_per_environment) + " steps, funnel " +
@@ -116,7 +122,11 @@ int RunEvaluate(const EvaluateOptions& options) {
 
 int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long steps, int threads) {
   CheckThreads(threads);
-  if (steps < 4096) throw std::invalid_argument("--steps must be >= 4096 (one iteration), got " + std::to_string(steps));
+  constexpr long kMaxSteps = 4096L * 1000000L;  // a million iterations (an int counts them)
+  if (steps < 4096 || steps > kMaxSteps) {
+    throw std::invalid_argument("--steps " + std::to_string(steps) + " is out of range, expected 4096 (one iteration) <= --steps <= " +
+                                std::to_string(kMaxSteps));
+  }
   const rl::PpoTrainerConfig c = rl::ZooPendulumConfig(seed);
   auto diagram = rl::PendulumEnvironment::MakeDiagram();
   auto factory = [&](int) { return std::make_unique<rl::PendulumEnvironment>(diagram); };

@@ -114,6 +114,12 @@ void DockingTrainingRun::Resume(const std::string& checkpoint_path) {
     throw std::runtime_error(checkpoint_path + ": trained with another configuration (" + what +
                              "); resume with the same config (only iterations may change)");
   }
+  for (const char* section : {"progress", "evaluation"}) {
+    if (checkpoint.Get(section).empty()) {
+      throw std::runtime_error("checkpoint '" + checkpoint_path + "' section '" + section +
+                               "' is empty, expected its CSV header and rows");
+    }
+  }
   trainer_->RestoreFromCheckpoint(checkpoint);
   progress_csv_ = checkpoint.Get("progress");
   evaluation_csv_ = checkpoint.Get("evaluation");

@@ -86,7 +86,14 @@ TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool dete
   t.observation = config.observation;
   t.exit_test = config.exit_test;
   std::istringstream model_text(checkpoint.Get("model"));
-  auto model = std::make_shared<const ActorCritic>(ActorCritic::Read(model_text));
+  auto model = [&] {
+    try {
+      return std::make_shared<const ActorCritic>(ActorCritic::Read(model_text));
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("checkpoint '" + path + "' section 'model': " + e.what());
+    }
+    throw std::logic_error("unreachable");
+  }();
   const int observed = DockingDiagram::ObservationSize(t.observation);
   if (model->observation_size() != observed || model->action_size() != 9) {
     throw std::runtime_error(path + ": the policy maps " + std::to_string(model->observation_size()) + " -> " +
@@ -98,6 +105,10 @@ TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool dete
   std::string word;
   while (learner >> word) {
     if (word == "iteration") learner >> t.iteration;
+  }
+  if (t.iteration < 0) {
+    throw std::runtime_error("checkpoint '" + path + "' section 'learner': iteration = " + std::to_string(t.iteration) +
+                             " is negative, expected >= 0");
   }
   t.policy = std::make_shared<const LearnedPolicy>(std::move(model), t.scenario.action_lower, t.scenario.action_upper,
                                                    deterministic);

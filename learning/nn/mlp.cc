@@ -1,5 +1,6 @@
 #include "safedock/learning/nn/mlp.h"
 
+#include <cmath>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -223,6 +224,12 @@ Mlp<T> Mlp<T>::Read(std::istream& is) {
   }
   Eigen::VectorXd flat(n);
   in.NextDoubles("parameter", flat);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!std::isfinite(flat[i])) {
+      in.Fail("parameter " + std::to_string(i) + " of " + std::to_string(n) + " is " + std::to_string(flat[i]) +
+              ", expected a finite number");
+    }
+  }
   in.ExpectEnd();
   mlp.SetParameters(flat.cast<T>());
   return mlp;

@@ -113,8 +113,8 @@ void PpoTrainer::AddToCheckpoint(Checkpoint* checkpoint) const {
 }
 
 void PpoTrainer::RestoreFromCheckpoint(const Checkpoint& checkpoint) {
-  auto fail = [](const std::string& section, const std::string& why) -> void {
-    throw std::runtime_error("checkpoint section '" + section + "': " + why);
+  auto fail = [&checkpoint](const std::string& section, const std::string& why) -> void {
+    throw std::runtime_error("checkpoint '" + checkpoint.source() + "' section '" + section + "': " + why);
   };
   int iteration = 0;
   long samples = 0;
@@ -135,7 +135,9 @@ void PpoTrainer::RestoreFromCheckpoint(const Checkpoint& checkpoint) {
     } catch (const std::runtime_error& e) {
       fail("learner", e.what());
     }
-    if (iteration < 0 || samples < 0 || !(kl >= 0.0)) fail("learner", "negative iteration, samples or KL coefficient");
+    if (iteration < 0) fail("learner", "iteration = " + std::to_string(iteration) + " is negative, expected >= 0");
+    if (samples < 0) fail("learner", "samples = " + std::to_string(samples) + " is negative, expected >= 0");
+    if (!(kl >= 0.0) || !std::isfinite(kl)) fail("learner", "kl_coeff = " + std::to_string(kl) + ", expected 0 <= kl_coeff < inf");
   }
   std::istringstream ms(checkpoint.Get("model"));
   ActorCritic model = [&] {

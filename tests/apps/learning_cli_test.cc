@@ -13,6 +13,8 @@
 
 #include "tests/support/run_cli.h"
 
+#include "safedock/learning/rl/checkpoint.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -209,6 +211,63 @@ TEST_CASE("experiment --seeds 2: a folder per seed, figures with a band, a table
   // The band CSV: mean, min and max over the seeds.
   const std::string series = Read(dir / "exp/series_return.csv");
   CHECK(series.rfind("iteration,on_return_mean,on_return_min,on_return_max,off_return_mean", 0) == 0);
+  fs::remove_all(dir);
+}
+
+// `ckpt` with section `name` passed through `edit`, saved (with a valid checksum) as `out`.
+template <typename Edit>
+void RewriteSection(const fs::path& ckpt, const std::string& name, const fs::path& out, Edit edit) {
+  const auto in = safedock::rl::Checkpoint::Load(ckpt.string());
+  safedock::rl::Checkpoint copy(in.kind());
+  for (const std::string& section : in.SectionNames()) {
+    copy.Add(section, section == name ? edit(in.Get(section)) : in.Get(section));
+  }
+  copy.Save(out.string());
+}
+
+TEST_CASE("train --resume and evaluate: a checksummed checkpoint with bad values is refused with the section and value") {
+  const fs::path dir = Scratch() / "semantic";
+  fs::create_directories(dir);
+  Write(dir / "tiny.yaml", kTinyConfig);
+  const std::string config = "--config " + (dir / "tiny.yaml").string() + " --iterations 1";
+  REQUIRE(RunCli("train " + config + " --out " + (dir / "run").string()).exit_code == 0);
+  const fs::path latest = dir / "run/checkpoints/latest.ckpt";
+
+  // Resuming a finished run says so and trains nothing.
+  const Run done = RunCli("train " + config + " --out " + (dir / "again").string() + " --resume " + latest.string());
+  INFO(done.output);
+  CHECK(done.exit_code == 0);
+  CHECK_THAT(done.output, Catch::Contains("the run is already complete (iteration 1 of 1)"));
+  CHECK_FALSE(fs::exists(dir / "again/progress.csv"));
+
+  RewriteSection(latest, "model", dir / "nan.ckpt", [](std::string model) {
+    const auto at = model.find("parameters ");
+    const auto first = model.find_first_of(" \n", model.find_first_of(" \n", at) + 1) + 1;  // the first value
+    return model.replace(first, model.find_first_of(" \n", first) - first, "nan");
+  });
+  RewriteSection(latest, "learner", dir / "negative.ckpt", [](std::string learner) {
+    return learner.replace(learner.find("iteration 1"), 11, "iteration -4");
+  });
+  RewriteSection(latest, "progress", dir / "empty.ckpt", [](const std::string&) { return std::string(); });
+  struct Case {
+    std::string command, file, expected;
+  };
+  const Case cases[] = {
+      {"train " + config + " --resume", "nan.ckpt", "section 'model': Mlp::Read: parameter 0 of "},
+      {"evaluate --episodes 1 --policy", "nan.ckpt", "section 'model': Mlp::Read: parameter 0 of "},
+      {"train " + config + " --resume", "negative.ckpt", "section 'learner': iteration = -4 is negative, expected >= 0"},
+      {"evaluate --episodes 1 --policy", "negative.ckpt", "section 'learner': iteration = -4 is negative"},
+      {"train " + config + " --resume", "empty.ckpt", "section 'progress' is empty, expected its CSV header and rows"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = (dir / c.file).string();
+    const Run run = RunCli(c.command + " " + path + " --out " + (dir / "x").string());
+    INFO(c.command << " " << c.file << ": " << run.output);
+    CHECK(run.exit_code == 1);
+    CHECK_THAT(run.output, Catch::Contains("safedock: error: checkpoint '" + path + "' " + c.expected));
+  }
+  CHECK_FALSE(fs::exists(dir / "x/progress.csv"));
+  CHECK_FALSE(fs::exists(dir / "x/summary.json"));
   fs::remove_all(dir);
 }
 
