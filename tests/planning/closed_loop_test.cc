@@ -1,6 +1,10 @@
 // The docking loop driven by a planned reference: 50 seeds of the random policy stay
 // inside the funnel the reference was certified for and never collide (dense,
 // independent distance checks on the logged states).
+#include <unistd.h>
+
+#include <string>
+
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -23,7 +27,8 @@ TEST_CASE("Closed loop: the planned reference with the random policy stays in th
   options.smoother.duration = 30.0;
   const ReferencePlan plan = PlanReference(world, options);
   REQUIRE(plan.certificate.certified);
-  const std::string path = (std::filesystem::temp_directory_path() / "safedock_closed_loop_reference.yaml").string();
+  const std::string path = 
+      (std::filesystem::temp_directory_path() / ("safedock_closed_loop_reference_" + std::to_string(::getpid()) + ".yaml")).string();
   WriteFileAtomically(path, ReferencePlanYaml(plan, world, options));
 
   DockingScenario scenario;

@@ -1,4 +1,6 @@
 // `safedock plan`, run as a process: the files it writes, and its errors.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,7 +35,7 @@ Run RunCli(const std::string& args) {
 }
 
 TEST_CASE("safedock plan: writes a reference the docking scenario reads, a CSV and two figures") {
-  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_test";
+  const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string out = (dir / "ref.yaml").string();
@@ -55,7 +57,7 @@ TEST_CASE("safedock plan: writes a reference the docking scenario reads, a CSV a
 }
 
 TEST_CASE("safedock plan --iterations: the same seed writes the same RRT* spline") {
-  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_iterations";
+  const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_iterations_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::string splines[2];
@@ -75,7 +77,7 @@ TEST_CASE("safedock plan --iterations: the same seed writes the same RRT* spline
 }
 
 TEST_CASE("safedock plan: failures are clear errors and write no reference") {
-  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_errors";
+  const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_errors_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string out = (dir / "ref.yaml").string();
@@ -101,7 +103,7 @@ TEST_CASE("safedock plan: failures are clear errors and write no reference") {
 }
 
 TEST_CASE("safedock plan: a non-finite or out-of-range duration or time limit or iteration budget is refused") {
-  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_numbers";
+  const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_numbers_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const std::string out = (dir / "ref.yaml").string();
   const std::pair<std::string, std::string> cases[] = {
@@ -127,7 +129,7 @@ TEST_CASE("safedock plan: a non-finite or out-of-range duration or time limit or
 }
 
 TEST_CASE("safedock plan: an empty --out or a scene that is a directory is refused") {
-  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_paths";
+  const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_paths_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "scene.yaml");
   Run r = RunCli("plan --out ''");
@@ -143,7 +145,7 @@ TEST_CASE("safedock plan: an empty --out or a scene that is a directory is refus
 }
 
 TEST_CASE("safedock simulate: a planned reference with the initial error outside the funnel is refused") {
-  const fs::path dir = fs::temp_directory_path() / "safedock_plan_cli_precondition";
+  const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_precondition_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string reference = (dir / "ref.yaml").string();

@@ -2,6 +2,10 @@
 // errors that name the line and key.
 #include "safedock/common/trajectories/reference_file.h"
 
+#include <unistd.h>
+
+#include <string>
+
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -35,7 +39,8 @@ TEST_CASE("Reference file: written and read back bit for bit") {
 }
 
 TEST_CASE("Reference file: a docking scenario naming the file drives TrajectorySource with the spline") {
-  const std::string path = (std::filesystem::temp_directory_path() / "safedock_reference_file_test.yaml").string();
+  const std::string path = 
+      (std::filesystem::temp_directory_path() / ("safedock_reference_file_test_" + std::to_string(::getpid()) + ".yaml")).string();
   {
     std::ofstream out(path);
     out << ReferenceFileYaml(Example());
@@ -65,7 +70,8 @@ TEST_CASE("Reference file: a docking scenario naming the file drives TrajectoryS
 }
 
 TEST_CASE("Reference file: an initial error outside the funnel is refused before anything runs") {
-  const std::string path = (std::filesystem::temp_directory_path() / "safedock_reference_precondition.yaml").string();
+  const std::string path = 
+      (std::filesystem::temp_directory_path() / ("safedock_reference_precondition_" + std::to_string(::getpid()) + ".yaml")).string();
   {
     std::ofstream out(path);
     out << ReferenceFileYaml(Example());

@@ -1,5 +1,9 @@
 #include "safedock/systems/primitives/vector_log_sink.h"
 
+#include <unistd.h>
+
+#include <string>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,7 +20,8 @@ TEST_CASE("VectorLog writes CSV with a header that reads back exactly") {
   log.Add(0.0, Eigen::Vector2d(1.0 / 3.0, -2.0));
   log.Add(0.1, Eigen::Vector2d(1e-300, 5.5));
   CHECK_THROWS_WITH(log.Add(0.2, Eigen::Vector3d(1, 2, 3)), Catch::Contains("expected 2"));
-  const auto path = (std::filesystem::temp_directory_path() / "safedock_vector_log_test.csv").string();
+  const auto path = 
+      (std::filesystem::temp_directory_path() / ("safedock_vector_log_test_" + std::to_string(::getpid()) + ".csv")).string();
   log.WriteCsv(path, {"a", "b"});
   const NumericCsv csv = ReadNumericCsv(path, {"t", "a", "b"});
   REQUIRE(csv.rows.size() == 2);
