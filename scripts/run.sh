@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-"${SAFEDOCK_BUILD_DIR:-build}/bin/safedock" experiment --out results/experiment "$@"
+"${SAFEDOCK_BUILD_DIR:-build}/bin/safedock" experiment "$@"  # --out defaults to results/experiment
