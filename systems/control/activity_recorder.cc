@@ -4,10 +4,7 @@ namespace safedock {
 
 ActivityRecorder::ActivityRecorder(std::string name) : LeafSystem(std::move(name)) {
   const InputPort& activity = DeclareVectorInputPort("activity", 1);
-  DwellTimeActivation::Interventions empty;
-  empty.onsets.reserve(64);
-  empty.releases.reserve(64);
-  record_ = DeclareScratch(empty);
+  record_ = DeclareScratch(DwellTimeActivation::Interventions{});
   DeclarePerStepPublishEvent([this, &activity](const Context& c) {
     auto& r = c.get_scratch<DwellTimeActivation::Interventions>(record_);
     const bool active = activity.Eval(c)[0] > 0.0;
