@@ -12,7 +12,9 @@ add_executable(safedock_cli
   simulate_command.cc
   plan_command.cc
   learning_commands.cc
-  experiment_command.cc)
+  experiment_command.cc
+  verify_command.cc
+  verify_report.cc)
 set_target_properties(safedock_cli PROPERTIES OUTPUT_NAME safedock RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(safedock_cli PRIVATE safedock::safedock CLI11::CLI11)
 if(SAFEDOCK_BUILD_PLANNING)

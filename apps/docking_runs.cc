@@ -97,6 +97,7 @@ std::string EpisodeJson(const DockingEpisodeResult& r) {
     json << ", \"violation_time\": " << Number(r.violation_time) << ", \"violation\": "
          << JsonString(r.violation_which) << ", \"violation_value\": " << Number(r.violation_value);
     if (r.violation_component >= 0) json << ", \"exit_component\": " << r.violation_component + 1;
+    json << ", \"violation_message\": " << JsonString(r.violation_message);
   }
   json << ", \"interventions\": " << r.onsets.size() << ", \"intervention_times\": " << NumberList(r.onsets)
        << ", \"active_time_fraction\": " << Number(r.active_time_fraction)

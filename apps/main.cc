@@ -11,6 +11,7 @@
 #include "open_loop.h"
 #include "plan_command.h"
 #include "simulate_command.h"
+#include "verify_command.h"
 
 namespace {
 
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
   simulate->add_option("--threads", sim.threads, "Episodes run in parallel")->capture_default_str();
   simulate->add_option("--seed", sim.seed, "zero/random: episode k uses seed + k (default 0); a checkpoint: the action noise seed (default: its training's evaluation seed)")->check(kSeed);
   simulate->add_option("--out", sim.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
+  simulate->add_option("--replay", sim.replay,
+                       "A `safedock verify` worst-episode folder: run it again, check it bit for bit, write its "
+                       "trajectory (--config, --policy, --filter, --episodes and --seed do not apply)");
   OpenLoopOptions open_loop;
   auto* open_loop_cmd = simulate->add_subcommand("open-loop", "Simulate the plant under a piecewise-constant input");
   open_loop_cmd->add_option("--input", open_loop.input_csv, "CSV with header t,u1,...,u9; each row holds until the next")
@@ -135,6 +139,18 @@ int main(int argc, char** argv) {
   evaluate_cmd->add_option("--episodes", evaluate.episodes, "Number of episodes")->capture_default_str();
   evaluate_cmd->add_option("--threads", evaluate.threads, "Threads")->capture_default_str();
   evaluate_cmd->add_option("--out", evaluate.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
+  VerifyOptions verify;
+  auto* verify_cmd = app.add_subcommand(
+      "verify", "Run the guarded loop under stress (random, adversaries, model mismatch, saturation, noise); write a report");
+  verify_cmd->add_option("--config", verify.config, "Scenario YAML (default: the seed's)");
+  verify_cmd->add_option("--filter", verify.filter, "dwell_time_funnel, funnel, cbf or none (default: the scenario's)");
+  verify_cmd->add_option("--classes", verify.classes,
+                         "Comma-separated: random, greedy, search, mismatch, saturation, noise; adversarial = greedy,search")
+      ->capture_default_str();
+  verify_cmd->add_option("--episodes", verify.episodes, "Episodes per class")->capture_default_str();
+  verify_cmd->add_option("--threads", verify.threads, "Episodes run in parallel")->capture_default_str();
+  verify_cmd->add_option("--seed", verify.seed, "Every episode's seed derives from it")->capture_default_str()->check(kSeed);
+  verify_cmd->add_option("--out", verify.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
   auto* validate = app.add_subcommand("validate", "Validate the learning code against published results");
   validate->require_subcommand(1);
   std::string pendulum_out = "results/validate-pendulum";
@@ -166,6 +182,7 @@ int main(int argc, char** argv) {
     if (*evaluate_cmd) return RunEvaluate(evaluate);
     if (*pendulum) return RunValidatePendulum(pendulum_out, pendulum_seed, pendulum_steps, pendulum_threads);
     if (*plan_cmd) return RunPlan(plan);
+    if (*verify_cmd) return RunVerify(verify);
   } catch (const std::exception& e) {
     std::cerr << "safedock: error: " << e.what() << "\n";
     return 1;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -13,7 +14,9 @@
 #include "docking_runs.h"
 #include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
+#include "safedock/common/format.h"
 #include "safedock/diagrams/docking/docking_episode.h"
+#include "safedock/diagrams/docking/docking_verification.h"
 #include "safedock/learning/docking/learned_policy.h"
 #include "safedock/systems/control/uniform_random_policy.h"
 #include "safedock/systems/control/zero_policy.h"
@@ -122,10 +125,67 @@ void PlotE2(const std::string& dir, int episodes, double lambda) {
   RunGnuplot(e2 + "\n", "the |e2| figure");
 }
 
+// The differences between what verify recorded and the replay, "" if none (bit for bit).
+std::string ReplayDifferences(const DockingEpisodeResult& x, const DockingEpisodeResult& r) {
+  std::string d;
+  auto check = [&d](const char* name, double expected, double got) {
+    if (!(expected == got) && !(std::isnan(expected) && std::isnan(got))) {
+      d += std::string("\n  ") + name + ": recorded " + FormatDouble(expected) + ", replayed " + FormatDouble(got);
+    }
+  };
+  check("violated", x.violated, r.violated);
+  check("end_time", x.end_time, r.end_time);
+  check("max_e1_norm", x.max_e1_norm, r.max_e1_norm);
+  check("max_e2_norm", x.max_e2_norm, r.max_e2_norm);
+  check("episode_return", x.episode_return, r.episode_return);
+  check("peak_correction", x.peak_correction, r.peak_correction);
+  check("steps", static_cast<double>(x.steps), static_cast<double>(r.steps));
+  return d;
+}
+
+// --replay: the verify episode exactly as verify ran it (checked bit for bit), then once
+// more with a trajectory log for the CSV and the figures.
+int RunReplay(const SimulateOptions& options) {
+  if (!options.config.empty() || !options.funnel.empty() || !options.filter.empty() || options.seed ||
+      options.policy != "random" || options.episodes != 10 || options.deterministic) {
+    throw std::invalid_argument("--replay runs the episode as recorded: --config, --policy, --deterministic, "
+                                "--funnel, --filter, --episodes and --seed do not apply");
+  }
+  DockingEpisodeResult expected;
+  VerificationEpisode episode = LoadVerificationEpisode(options.replay, &expected);
+  const DockingEpisodeResult exact = RunVerificationEpisode(episode);
+  if (const std::string d = ReplayDifferences(expected, exact); !d.empty()) {
+    throw std::runtime_error("--replay " + options.replay + " did not reproduce the recorded episode:" + d);
+  }
+  std::printf("replayed %s (%s episode %d, seed %llu) bit for bit: max|e1| %s, max|e2| %s, %s\n",
+              options.replay.c_str(), StressClassName(episode.stress), episode.index,
+              static_cast<unsigned long long>(episode.seed), FormatDouble(exact.max_e1_norm).c_str(),
+              FormatDouble(exact.max_e2_norm).c_str(),
+              TrueErrorLeftFunnel(exact) ? "the error left the funnel" : "inside the funnel");
+  // Log samples are extra integrator stops: the logged run may differ in the last digits.
+  episode.scenario.log_period = 0.1;
+  const DockingEpisodeResult logged = RunVerificationEpisode(episode);
+  const std::string& dir = options.out_dir;
+  std::filesystem::create_directories(dir);
+  WriteFileAtomically(EpisodeCsvName(dir, 0), DockingEpisodeCsv(logged, episode.scenario));
+  DockingEpisodeResult summary = logged;
+  summary.log = VectorLog();
+  WriteFileAtomically(dir + "/summary.json",
+                      DockingSummaryJson("\"replay\": " + JsonString(options.replay), {summary}));
+  if (options.figures) {
+    PlotArmTracking(dir);
+    PlotE2(dir, 1, episode.scenario.lambda);
+  }
+  std::printf("the logged run (a sample every 0.1 s): max|e2| %s (exact run's %s); results in %s\n",
+              FormatDouble(logged.max_e2_norm).c_str(), FormatDouble(exact.max_e2_norm).c_str(), dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int RunSimulate(const SimulateOptions& options) {
   namespace fs = std::filesystem;
+  if (!options.replay.empty()) return RunReplay(options);
   const Episodes episodes = EpisodesFrom(options);
   const DockingDiagram& docking = episodes.docking;
   const DockingScenario& scenario = docking.scenario;

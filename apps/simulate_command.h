@@ -23,6 +23,9 @@ struct SimulateOptions {
   std::optional<std::uint64_t> seed;
   bool figures = true;            ///< write arm_tracking.png and e2_norm.png
   std::string out_dir = "results/simulate";
+  /// A `safedock verify` worst-episode folder to replay (then the options above but
+  /// out_dir and figures do not apply).
+  std::string replay;
 };
 
 /// Runs the episodes; writes DIR/episode_NNN.csv, DIR/summary.json and figures.

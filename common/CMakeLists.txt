@@ -3,6 +3,7 @@ safedock_object_library(safedock_common
   internal/yaml_reader.cc
   crc32.cc
   format.cc
+  cross_entropy_search.cc
   csv.cc
   thread_pool.cc
   trajectories/quintic_spline.cc

@@ -233,7 +233,7 @@ class Simulator::Impl final : public internal::OdeProblem {
     try {
       f();
     } catch (const internal::OdeSolverError& e) {
-      throw std::runtime_error("simulating '" + system_.GetSystemPathname() + "' with " + solver_->name() + ": " +
+      throw IntegrationFailure("simulating '" + system_.GetSystemPathname() + "' with " + solver_->name() + ": " +
                                e.what());
     }
   }

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <memory>
+#include <stdexcept>
 
 #include "safedock/diagrams/simulator_config.h"
 #include "safedock/diagrams/simulator_status.h"
@@ -11,6 +12,14 @@
 #include "safedock/systems/framework/system.h"
 
 namespace safedock {
+
+/// The integration method gave up (a step below min_step, a SUNDIALS failure): the
+/// message names the system, the method and its verdict. Errors thrown by blocks
+/// pass through the Simulator with their own types instead.
+class IntegrationFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Counts of what the Simulator did, accumulated since Initialize().
 struct SimulatorStatistics {
@@ -34,8 +43,8 @@ struct SimulatorStatistics {
 /// crossings are located by the method's root finding and handled there. A witness
 /// handler may end the simulation by returning EventStatus::ReachedTermination():
 /// AdvanceTo() then returns a termination status, which is a value, not an
-/// exception. Failures throw std::runtime_error naming the system, the time and,
-/// for SUNDIALS, the flag. One Simulator per thread; many may share one System,
+/// exception. Failures of the method throw IntegrationFailure (a std::runtime_error)
+/// naming the system, the time and, for SUNDIALS, the flag. One Simulator per thread; many may share one System,
 /// each with its own Context.
 class Simulator {
  public:

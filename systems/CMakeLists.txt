@@ -9,6 +9,7 @@ safedock_object_library(safedock_systems
   primitives/adder.cc
   primitives/multiplier.cc
   primitives/saturation.cc
+  primitives/sampled_gaussian_noise.cc
   primitives/multiplexer.cc
   primitives/demultiplexer.cc
   primitives/integrator.cc

@@ -24,7 +24,10 @@
 #include "safedock/systems/primitives/gain.h"
 #include "safedock/systems/primitives/integrator.h"
 #include "safedock/systems/primitives/multiplexer.h"
+#include "safedock/systems/primitives/demultiplexer.h"
 #include "safedock/systems/primitives/running_maximum_sink.h"
+#include "safedock/systems/primitives/sampled_gaussian_noise.h"
+#include "safedock/systems/primitives/saturation.h"
 #include "safedock/systems/primitives/vector_log_sink.h"
 #include "safedock/systems/satellite/satellite_plant.h"
 
@@ -97,9 +100,14 @@ DwellTimeActivation::Interventions DockingDiagram::GetInterventions(const Contex
 namespace {
 
 // The signals every safety filter may read, and where u_rl comes from.
+// y, y_dot and state are what the filter and the policy measure: the plant's, or
+// with measurement noise the noisy ones (the funnel is judged on the plant's).
 struct LoopSignals {
   SatellitePlant* plant;
   TrajectorySource* reference;
+  const OutputPort* y;
+  const OutputPort* y_dot;
+  const OutputPort* state;
   std::function<void(const InputPort&)> connect_u_rl;
 };
 
@@ -117,8 +125,8 @@ struct FilterPorts {
 
 template <class Block>
 void ConnectErrorInputs(DiagramBuilder& b, const LoopSignals& s, const Block& block) {
-  b.Connect(s.plant->GetOutputPort("y"), block.GetInputPort("y"));
-  b.Connect(s.plant->GetOutputPort("y_dot"), block.GetInputPort("y_dot"));
+  b.Connect(*s.y, block.GetInputPort("y"));
+  b.Connect(*s.y_dot, block.GetInputPort("y_dot"));
   b.Connect(s.reference->GetOutputPort("y_ref"), block.GetInputPort("y_ref"));
   b.Connect(s.reference->GetOutputPort("y_ref_dot"), block.GetInputPort("y_ref_dot"));
 }
@@ -167,7 +175,7 @@ FilterPorts AddBlockFilter(DiagramBuilder& b, const DockingScenario& scenario, s
   auto* recorder = b.AddSystem<ActivityRecorder>("activity_recorder");
   ConnectErrorInputs(b, s, *monitor);
   ConnectErrorInputs(b, s, *block);
-  b.Connect(s.plant->GetOutputPort("state"), block->GetInputPort("state"));
+  b.Connect(*s.state, block->GetInputPort("state"));
   b.Connect(s.reference->GetOutputPort("y_ref_ddot"), block->GetInputPort("y_ref_ddot"));
   s.connect_u_rl(block->GetInputPort("u_rl"));
   b.Connect(block->GetOutputPort("activity"), recorder->get_input_port(0));
@@ -222,10 +230,10 @@ FilterPorts AddSafetyLayer(DiagramBuilder& b, const DockingScenario& scenario, c
 // The policy's observation: the plant state, or (kFull) state, e, e_dot and t/T.
 const OutputPort& AddObservation(DiagramBuilder& b, const DockingScenario& scenario, DockingObservation observation,
                                  const LoopSignals& s, const TrackingError& error) {
-  if (observation == DockingObservation::kSeed) return s.plant->GetOutputPort("state");
+  if (observation == DockingObservation::kSeed) return *s.state;
   auto* clock = b.AddSystem<Clock>(1.0 / scenario.horizon, "episode_fraction");
   auto* obs = b.AddSystem<Multiplexer>(std::vector<int>{18, 9, 9, 1}, "observation");
-  b.Connect(s.plant->GetOutputPort("state"), obs->get_input_port(0));
+  b.Connect(*s.state, obs->get_input_port(0));
   b.Connect(error.get_e_output_port(), obs->get_input_port(1));
   b.Connect(error.get_e_dot_output_port(), obs->get_input_port(2));
   b.Connect(clock->get_output_port(0), obs->get_input_port(3));
@@ -272,6 +280,53 @@ void AddLogger(DiagramBuilder& b, const DockingScenario& scenario, const FilterP
   d->logger = logger;
 }
 
+struct MeasuredSignals {
+  const OutputPort* y;
+  const OutputPort* y_dot;
+  const OutputPort* state;
+};
+
+// The plant's y, y_dot and state, or with measurement noise the noisy ones.
+MeasuredSignals AddMeasurement(DiagramBuilder& b, const DockingScenario& scenario, const SatellitePlant& plant,
+                               DockingDiagram* d) {
+  const MeasurementNoise& n = scenario.measurement_noise;
+  if (!n.enabled()) return {&plant.GetOutputPort("y"), &plant.GetOutputPort("y_dot"), &plant.GetOutputPort("state")};
+  Eigen::VectorXd sigma(18);
+  sigma << Eigen::VectorXd::Constant(9, n.y_sigma), Eigen::VectorXd::Constant(9, n.y_dot_sigma);
+  auto* noise = b.AddSystem<SampledGaussianNoise>(sigma, n.period, 0, "measurement_noise");
+  auto* split = b.AddSystem<Demultiplexer>(std::vector<int>{9, 9}, "measured_y_y_dot");
+  b.Connect(plant.GetOutputPort("state"), noise->get_input_port(0));
+  b.Connect(noise->get_output_port(0), split->get_input_port(0));
+  d->noise = noise;
+  return {&split->get_output_port(0), &split->get_output_port(1), &noise->get_output_port(0)};
+}
+
+// The combined input as the plant receives it: clipped at input_limit times the RL
+// bound, or unchanged (the seed's).
+const OutputPort& AddActuators(DiagramBuilder& b, const DockingScenario& scenario, const OutputPort& u) {
+  if (!(scenario.input_limit > 0.0)) return u;
+  const Eigen::VectorXd bound =
+      scenario.input_limit * scenario.action_lower.cwiseAbs().cwiseMax(scenario.action_upper.cwiseAbs());
+  auto* actuators = b.AddSystem<Saturation>(-bound, bound, "actuators");
+  b.Connect(u, actuators->get_input_port(0));
+  return actuators->get_output_port(0);
+}
+
+// With measurement noise the filter's |e1|, |e2| are measured ones: a monitor on the
+// plant's true output then judges the funnel (and stops the run where the true error
+// leaves it); the records and the log read it.
+void AddTrueErrorMonitor(DiagramBuilder& b, const DockingScenario& scenario, const LoopSignals& s, FilterPorts* f,
+                         DockingDiagram* d) {
+  auto* truth = b.AddSystem<FunnelMonitor>(9, MakeScenarioFunnel(scenario), "true_error_monitor", true);
+  b.Connect(s.plant->GetOutputPort("y"), truth->GetInputPort("y"));
+  b.Connect(s.plant->GetOutputPort("y_dot"), truth->GetInputPort("y_dot"));
+  b.Connect(s.reference->GetOutputPort("y_ref"), truth->GetInputPort("y_ref"));
+  b.Connect(s.reference->GetOutputPort("y_ref_dot"), truth->GetInputPort("y_ref_dot"));
+  f->e1 = &truth->GetOutputPort("e1_norm");
+  f->e2 = &truth->GetOutputPort("e2_norm");
+  d->true_error_monitor = truth;
+}
+
 // The loop with the sampled `policy`, or (policy null) with input "u_rl" exported
 // and the learning outputs added.
 DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<const Policy> policy,
@@ -283,15 +338,16 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
   d.learning = policy == nullptr;
   const bool guarded = scenario.funnel_enabled || options.filter != nullptr;
   DiagramBuilder b(std::string(d.learning ? "learning_" : "") + (guarded ? "guarded_docking" : "unguarded_docking"));
-  auto* plant = b.AddSystem<SatellitePlant>();
+  auto* plant = b.AddSystem<SatellitePlant>(scenario.plant);
   auto* reference = b.AddSystem<TrajectorySource>(MakeScenarioReference(scenario), "reference");
+  const MeasuredSignals measured = AddMeasurement(b, scenario, *plant, &d);
   SampledPolicy* sampled = nullptr;
   if (!d.learning) {
     sampled = b.AddSystem<SampledPolicy>(policy, scenario.policy_period, scenario.action_lower, scenario.action_upper,
                                          0, 0.0, "policy");
   }
   int u_rl_input = -1;
-  const LoopSignals s{plant, reference, [&](const InputPort& destination) {
+  const LoopSignals s{plant, reference, measured.y, measured.y_dot, measured.state, [&](const InputPort& destination) {
                         if (sampled != nullptr) {
                           b.Connect(sampled->get_output_port(0), destination);
                         } else if (u_rl_input < 0) {
@@ -300,8 +356,10 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
                           b.ConnectInput(u_rl_input, destination);
                         }
                       }};
-  const FilterPorts f = AddSafetyLayer(b, scenario, options, s, &d);
+  FilterPorts f = AddSafetyLayer(b, scenario, options, s, &d);
+  f.u = &AddActuators(b, scenario, *f.u);
   b.Connect(*f.u, plant->get_input_port(0));
+  if (d.noise != nullptr) AddTrueErrorMonitor(b, scenario, s, &f, &d);
   auto* error = b.AddSystem<TrackingError>(9, "tracking_error");
   ConnectErrorInputs(b, s, *error);
   const OutputPort& observation = AddObservation(b, scenario, options.observation, s, *error);
@@ -340,6 +398,10 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
 
 DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation,
                                           FunnelExitTest exit_test, std::shared_ptr<const SafetyFilter> filter) {
+  if (scenario.measurement_noise.enabled()) {
+    throw std::invalid_argument("MakeLearningDockingDiagram: the scenario has measurement noise, which learning "
+                                "environments do not reseed per episode yet; set measurement_noise's sigmas to 0");
+  }
   return BuildDocking(scenario, nullptr, DockingLoopOptions{observation, exit_test, std::move(filter)});
 }
 

@@ -26,6 +26,7 @@ class Trajectory;
 class VectorLogSink;
 class RunningMaximumSink;
 class Integrator;
+class SampledGaussianNoise;
 
 /// What a learning policy observes in the docking loop.
 enum class DockingObservation {
@@ -103,6 +104,11 @@ struct DockingDiagram {
   const Integrator* intervention_cost = nullptr;
   /// The running maximum of the filter's correction |u - u_rl| (|alpha u_funnel| for the funnel filters).
   const RunningMaximumSink* funnel_input_peak = nullptr;
+  /// The measurement noise on (y, y_dot) (scenario.measurement_noise; null without).
+  const SampledGaussianNoise* noise = nullptr;
+  /// With measurement noise: the monitor of the plant's true error, which stops the
+  /// run where it leaves the funnel; the peaks and the log's e1_norm, e2_norm read it.
+  const FunnelMonitor* true_error_monitor = nullptr;
 
   /// The safety filter that guards this loop, by name: "dwell_time_funnel", "funnel",
   /// "cbf", "none" or a user filter's name().

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "safedock/common/format.h"
 #include "safedock/diagrams/simulator.h"
@@ -17,6 +18,7 @@
 #include "safedock/systems/control/sampled_policy.h"
 #include "safedock/systems/primitives/integrator.h"
 #include "safedock/systems/primitives/running_maximum_sink.h"
+#include "safedock/systems/primitives/sampled_gaussian_noise.h"
 #include "safedock/systems/satellite/satellite_plant.h"
 
 namespace safedock {
@@ -55,14 +57,25 @@ bool SampledExit(const DockingDiagram& docking, const Context& root, DockingEpis
 // and returns the step's reward, as DockingEnvironment charges it: |e| at the exit is
 // |e1| / phi; an exit through |e2| = 1 is charged as |e| at the radius.
 double RecordFunnelExit(const DockingScenario& s, double time, const std::string& which, double value,
-                        std::string message, DockingEpisodeResult* r) {
+                        std::string message, std::string source, DockingEpisodeResult* r) {
   r->violated = true;
+  r->violation_source = std::move(source);
   r->violation_time = time;
   r->violation_which = which;
   r->violation_value = value;
   r->violation_message = std::move(message);
   const double phi = MakeScenarioFunnel(s).phi(time);
   return DockingExitReward(s, time, which == "e1" ? value / phi : 1.0 / phi);
+}
+
+// Where an integration failure counts as reaching the funnel's boundary: |e1| or |e2|
+// within this of 1 at the last accepted step.
+constexpr double kBoundaryTolerance = 1.0 - 1e-3;
+
+// The larger of the recorded max |e1|, max |e2| so far.
+double BoundaryReached(const DockingDiagram& docking, const Context& root) {
+  const auto& peaks = docking.peaks->GetRecord(docking.diagram->GetSubsystemContext(*docking.peaks, root));
+  return std::max(peaks.maximum[0], peaks.maximum[1]);
 }
 
 // Runs the policy periods to the horizon, summing the seed's per-step rewards in the
@@ -78,17 +91,38 @@ void RunPolicySteps(const DockingDiagram& docking, Simulator* sim, DockingEpisod
     const double running_before = running.Eval(sim->get_context())[0];
     SimulatorStatus status;
     try {
-      status = sim->AdvanceTo(s.policy_period + static_cast<double>(k) * s.policy_period);
+      // The last period ends at the horizon exactly: an accumulated 0.1 + 599 * 0.1 would
+      // pass it by an ulp, where a reference may end (its velocity jumping to 0).
+      status = sim->AdvanceTo(k + 1 == steps ? s.horizon : s.policy_period + static_cast<double>(k) * s.policy_period);
+    } catch (const IntegrationFailure& failure) {
+      // Driven to the boundary (e.g. with saturated actuators) the funnel law is
+      // singular: steps shrink without end before the witness sees the exit.
+      // With measurement noise it is the filter's measured error that nears the
+      // boundary: a measured exit unless the true error is there too.
+      const double boundary = BoundaryReached(docking, sim->get_context());
+      const bool at_boundary = boundary >= kBoundaryTolerance;
+      if (!at_boundary && docking.noise == nullptr) throw;
+      const std::string source = !at_boundary                  ? "the filter's measured error"
+                                 : docking.true_error_monitor ? docking.true_error_monitor->GetSystemPathname()
+                                                              : "";
+      r->episode_return += RecordFunnelExit(s, sim->get_context().get_time(), "e2", std::max(boundary, 0.0),
+                                            "the integrator could not go on at max |e2| = " + FormatDouble(boundary) +
+                                                " (the funnel law is singular at the boundary): " + failure.what(),
+                                            source, r);
+      r->violation_singular = true;
+      r->policy_steps = k + 1;
+      return;
     } catch (const FunnelViolation& v) {
       // With the funnel controller in the loop an exit is a singularity (u_funnel is
       // unbounded there): a method that cannot step across fails at it instead of
       // letting the witness terminate. Count it as the exit all the same.
-      r->episode_return += RecordFunnelExit(s, v.time(), std::string(v.which()), v.value(), v.what(), r);
+      r->episode_return += RecordFunnelExit(s, v.time(), std::string(v.which()), v.value(), v.what(), "", r);
       r->policy_steps = k + 1;
       return;
     }
     if (const FunnelExit* exit = status.maybe_get_payload<FunnelExit>()) {
-      r->episode_return += RecordFunnelExit(s, exit->time, exit->which, exit->value, FormatSimulatorStatus(status), r);
+      r->episode_return += RecordFunnelExit(s, exit->time, exit->which, exit->value, FormatSimulatorStatus(status),
+                                          status.system_path, r);
       r->policy_steps = k + 1;
       return;
     }
@@ -112,7 +146,12 @@ void ReadRecords(const DockingDiagram& docking, const Context& context, DockingE
   const auto& peaks = docking.peaks->GetRecord(diagram.GetSubsystemContext(*docking.peaks, context));
   r->max_e1_norm = peaks.maximum[0];
   r->max_e2_norm = peaks.maximum[1];
-  if (r->violated) {
+  // With measurement noise the peaks are the true error's; an exit the filter measured
+  // (its own, noisy error) does not raise them.
+  const bool measured_exit = docking.true_error_monitor != nullptr &&
+                             r->violation_source != docking.true_error_monitor->GetSystemPathname();
+  r->violation_measured = r->violated && measured_exit;
+  if (r->violated && !measured_exit) {
     if (r->violation_which == "e1") r->max_e1_norm = std::max(r->max_e1_norm, r->violation_value);
     if (r->violation_which == "e2") r->max_e2_norm = std::max(r->max_e2_norm, r->violation_value);
   }
@@ -150,6 +189,9 @@ DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, std::uint6
   Context& context = sim.get_mutable_context();
   diagram.GetMutableSubsystemContext(*docking.plant, &context).SetContinuousState(scenario.initial_state);
   docking.policy->SetSeed(&diagram.GetMutableSubsystemContext(*docking.policy, &context), seed);
+  if (docking.noise != nullptr) {
+    docking.noise->SetSeed(&diagram.GetMutableSubsystemContext(*docking.noise, &context), DockingNoiseSeed(seed));
+  }
   ReserveDockingLog(docking, &context);
   DockingEpisodeResult r;
   r.seed = seed;
@@ -163,6 +205,14 @@ DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, std::uint6
   r.derivative_evaluations = stats.derivative_evaluations;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
+}
+
+std::uint64_t DockingNoiseSeed(std::uint64_t seed) {
+  std::uint64_t z = seed ^ 0x6e6f697365ULL;  // SplitMix64's finaliser on the seed, salted with "noise"
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
 }
 
 double DockingExitReward(const DockingScenario& scenario, double time, double e_norm) {

@@ -21,6 +21,14 @@ struct DockingEpisodeResult {
   double violation_value = 0.0;    ///< |e1| or |e2| there, if violated
   int violation_component = -1;    ///< the sampled exit test: the first component outside (0-8), else -1
   std::string violation_message;   ///< the termination (FormatSimulatorStatus), FunnelViolation or sampled-test text
+  std::string violation_source;    ///< the pathname of the block that stopped the run (empty if none named)
+  /// With measurement noise: the exit was the filter's measured error's (where its law
+  /// is undefined), not the true error's (DockingDiagram::true_error_monitor).
+  bool violation_measured = false;
+  /// The run was driven to the funnel's boundary (max |e1| or |e2| >= 0.999) where the
+  /// funnel law is singular, and the integrator could not go on (steps below
+  /// min_step): counted as leaving the funnel at |e2| = that maximum.
+  bool violation_singular = false;
   double max_e1_norm = 0.0;        ///< over every accepted step (and the exit point)
   double max_e2_norm = 0.0;        ///< over every accepted step (and the exit point)
   std::string filter;              ///< the safety filter's name (DockingDiagram::filter_name())
@@ -38,13 +46,19 @@ struct DockingEpisodeResult {
 };
 
 /// Runs one episode of `docking` under the scenario it was built from, with the
-/// policy's random generator seeded with `seed`, from scenario.initial_state at
+/// policy's random generator seeded with `seed` (the measurement noise's, if any, with
+/// DockingNoiseSeed(seed)), from scenario.initial_state at
 /// t = 0 to the horizon, stopping early where the error leaves the funnel: at the
 /// exact exit for the funnel controller and the continuous test, at the first
 /// sampling instant with a component outside for the sampled test (as
-/// DockingEnvironment does). Throws std::invalid_argument for a learning diagram
+/// DockingEnvironment does). An IntegrationFailure with |e1| or |e2| >= 0.999 counts as
+/// an exit (violation_singular); others propagate. Throws std::invalid_argument for a learning diagram
 /// (no policy block: drive it with DockingEnvironment) or one without its diagram.
 DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, std::uint64_t seed);
+
+/// The seed of the measurement noise's generator in the episode whose policy seed is
+/// `seed` (a SplitMix64 mix of it, so the two streams differ).
+std::uint64_t DockingNoiseSeed(std::uint64_t seed);
 
 /// The seed's reward for the policy step in which the error leaves the funnel at
 /// `time` with |e| = `e_norm` (the pure-RL penalty, docs/learning.md):

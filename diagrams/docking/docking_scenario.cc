@@ -86,6 +86,21 @@ std::optional<std::string> FunnelPreconditionFailure(const DockingScenario& s, c
          FormatForMessage(phi0) + ", e(0) = y(0) - y_ref(0) with " + name;
 }
 
+// The plant's parameters, the actuator limit and the measurement noise.
+void CheckPerturbations(const DockingScenario& s, const Reporter& fail) {
+  try {
+    s.plant.Validate();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const std::string field = what.substr(what.find(": ") + 2, what.find(' ', what.find(": ") + 2) - what.find(": ") - 2);
+    fail({"plant." + field, "plant"}, "plant: " + what.substr(what.find(": ") + 2));
+  }
+  RequireNonNegative(s.input_limit, "actuators.input_limit", fail);
+  RequireNonNegative(s.measurement_noise.y_sigma, "measurement_noise.y_sigma", fail);
+  RequireNonNegative(s.measurement_noise.y_dot_sigma, "measurement_noise.y_dot_sigma", fail);
+  RequirePositive(s.measurement_noise.period, "measurement_noise.period", fail);
+}
+
 // All value checks, shared by the parser (which adds lines) and ValidateDockingScenario.
 void Check(const DockingScenario& s, const Reporter& fail) {
   const FunnelSpec& f = s.funnel;
@@ -151,6 +166,7 @@ void Check(const DockingScenario& s, const Reporter& fail) {
   RequirePositive(c.witness_tolerance, "integrator.witness_tolerance", fail);
 
   RequireNonNegative(s.log_period, "log_period", fail);  // 0: no trajectory log
+  CheckPerturbations(s, fail);
 
   // The funnel theorem's precondition: the error starts inside the funnel. It is
   // checked even with the funnel off (pure RL): the error would then start outside
@@ -277,6 +293,32 @@ void ReadIntegrator(YamlMapReader r, SimulatorConfig* c) {
   r.RefuseUnknownKeys();
 }
 
+void ReadPlant(YamlMapReader r, SatelliteParameters* p) {
+  p->body_mass = r.Optional("body_mass", p->body_mass);
+  p->body_length = r.Optional("body_length", p->body_length);
+  p->body_width = r.Optional("body_width", p->body_width);
+  p->body_height = r.Optional("body_height", p->body_height);
+  p->link1_mass = r.Optional("link1_mass", p->link1_mass);
+  p->link2_mass = r.Optional("link2_mass", p->link2_mass);
+  p->link_radius = r.Optional("link_radius", p->link_radius);
+  p->link1_length = r.Optional("link1_length", p->link1_length);
+  p->link2_length = r.Optional("link2_length", p->link2_length);
+  r.OptionalNumbers("shoulder", &p->shoulder);
+  r.RefuseUnknownKeys();
+}
+
+void ReadActuators(YamlMapReader r, DockingScenario* s) {
+  s->input_limit = r.Optional("input_limit", s->input_limit);
+  r.RefuseUnknownKeys();
+}
+
+void ReadMeasurementNoise(YamlMapReader r, MeasurementNoise* n) {
+  n->y_sigma = r.Optional("y_sigma", n->y_sigma);
+  n->y_dot_sigma = r.Optional("y_dot_sigma", n->y_dot_sigma);
+  n->period = r.Optional("period", n->period);
+  r.RefuseUnknownKeys();
+}
+
 // The scenario's top-level keys. Numbers may be non-finite here: Check() refuses
 // them with their range.
 void ReadScenario(YamlMapReader r, DockingScenario* s) {
@@ -294,6 +336,9 @@ void ReadScenario(YamlMapReader r, DockingScenario* s) {
   r.OptionalNumbers("initial_state", &s->initial_state);
   ReadIntegrator(r.Map("integrator"), &s->integrator);
   s->log_period = r.Optional("log_period", s->log_period);
+  ReadPlant(r.Map("plant"), &s->plant);
+  ReadActuators(r.Map("actuators"), s);
+  ReadMeasurementNoise(r.Map("measurement_noise"), &s->measurement_noise);
   r.RefuseUnknownKeys();
 }
 
@@ -321,6 +366,35 @@ DockingScenario LoadDockingScenario(const std::string& path) {
   if (in.bad()) throw std::invalid_argument("cannot read scenario file '" + path + "'");
   return ParseDockingScenario(text.str(), path);
 }
+
+namespace {
+
+// The keys that stress the loop: the plant's true parameters, saturation, noise.
+void PerturbationsToYaml(const DockingScenario& s, std::ostringstream& out) {
+  const SatelliteParameters& p = s.plant;
+  const MeasurementNoise& n = s.measurement_noise;
+  out << "plant:  # the simulated plant (docs/model.md); the controllers' models keep the seed's values\n"
+      << "  body_mass: " << FormatYamlDouble(p.body_mass) << "  # [kg], > 0\n"
+      << "  body_length: " << FormatYamlDouble(p.body_length) << "  # box edge along x_B [m], > 0\n"
+      << "  body_width: " << FormatYamlDouble(p.body_width) << "  # box edge along y_B [m], > 0\n"
+      << "  body_height: " << FormatYamlDouble(p.body_height) << "  # box edge along z_B [m], > 0\n"
+      << "  link1_mass: " << FormatYamlDouble(p.link1_mass) << "  # [kg], > 0\n"
+      << "  link2_mass: " << FormatYamlDouble(p.link2_mass) << "  # [kg], > 0\n"
+      << "  link_radius: " << FormatYamlDouble(p.link_radius) << "  # both links [m], > 0\n"
+      << "  link1_length: " << FormatYamlDouble(p.link1_length) << "  # [m], > 0\n"
+      << "  link2_length: " << FormatYamlDouble(p.link2_length) << "  # [m], > 0\n"
+      << "  shoulder: " << YamlVector(Eigen::Matrix<double, 3, 1>(p.shoulder))
+      << "  # shoulder joint from the body's centre of mass, in B [m]\n"
+      << "actuators:  # the plant input as the actuators deliver it\n"
+      << "  input_limit: " << FormatYamlDouble(s.input_limit)
+      << "  # 0: unsaturated (the seed's); k > 0: each input clipped to k times its RL bound\n"
+      << "measurement_noise:  # Gaussian, held for a sensor period, on what the filter and the policy read\n"
+      << "  y_sigma: " << FormatYamlDouble(n.y_sigma) << "  # on y [m, rad], >= 0 (0: exact)\n"
+      << "  y_dot_sigma: " << FormatYamlDouble(n.y_dot_sigma) << "  # on y_dot [m/s, rad/s], >= 0\n"
+      << "  period: " << FormatYamlDouble(n.period) << "  # sensor period [s], > 0\n";
+}
+
+}  // namespace
 
 std::string DockingScenarioToYaml(const DockingScenario& s) {
   const FunnelSpec& f = s.funnel;
@@ -366,6 +440,7 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "  witness_tolerance: " << FormatYamlDouble(c.witness_tolerance)
       << "  # width of rk4's bracket of a witness crossing [s], > 0\n"
       << "log_period: " << FormatYamlDouble(s.log_period) << "  # trajectory CSV sample period [s], >= 0 (0: no trajectory log, for training)\n";
+  PerturbationsToYaml(s, out);
   return out.str();
 }
 

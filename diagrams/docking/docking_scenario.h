@@ -10,6 +10,7 @@
 #include "safedock/common/trajectories/trajectory.h"
 #include "safedock/diagrams/simulator_config.h"
 #include "safedock/systems/control/control_barrier_filter.h"
+#include "safedock/systems/satellite/satellite_parameters.h"
 
 namespace safedock {
 
@@ -33,6 +34,18 @@ enum class SafetyFilterKind {
 /// "dwell_time_funnel", "funnel" or "cbf" (the scenario's names).
 const char* SafetyFilterKindName(SafetyFilterKind kind);
 
+/// Noise on the measurements the safety filter and the policy read (the plant's y and
+/// y_dot; the funnel is judged on the true error): independent Gaussian noise on each
+/// component, drawn every `period` seconds and held in between (a sampled sensor).
+/// Zero standard deviations: exact measurements (the seed's).
+struct MeasurementNoise {
+  double y_sigma = 0.0;      ///< standard deviation on y [m, rad], >= 0
+  double y_dot_sigma = 0.0;  ///< standard deviation on y_dot [m/s, rad/s], >= 0
+  double period = 0.05;      ///< sensor period [s], > 0
+  /// Whether any noise is applied (a standard deviation > 0).
+  bool enabled() const { return y_sigma > 0.0 || y_dot_sigma > 0.0; }
+};
+
 /// One run of the docking loop: plant, reference, funnel controller, dwell-time
 /// activation, safety filter and sampled policy. The defaults are the seed paper's.
 struct DockingScenario {
@@ -49,6 +62,15 @@ struct DockingScenario {
   std::string reference = "paper";  ///< "paper" (the seed's), or a planned reference file
   Eigen::Matrix<double, 18, 1> initial_state = Eigen::Matrix<double, 18, 1>::Zero();  ///< (q, qdot)
   SimulatorConfig integrator;      ///< method and tolerances
+  /// The simulated plant's parameters (the seed's Table 1 by default). Everything
+  /// model-based in the loop (the CBF filter's model, a greedy adversary) keeps the
+  /// seed's nominal values, so a change here is a model mismatch.
+  SatelliteParameters plant;
+  /// Actuator saturation: 0, the seed's, leaves the plant input unclipped; k > 0 clips
+  /// each element of the combined input u to [-k b_i, k b_i], b_i = max(|action_lower_i|,
+  /// |action_upper_i|) (k times the RL bound).
+  double input_limit = 0.0;
+  MeasurementNoise measurement_noise;  ///< on what the filter and the policy measure
   double log_period = 0.1;         ///< trajectory CSV sample period [s]; 0: no log (training)
 
   /// The seed's scenario (the default-constructed one).

@@ -46,6 +46,20 @@ void CheckEqual(const DockingScenario& a, const DockingScenario& b) {
   CHECK(a.integrator.fixed_step == b.integrator.fixed_step);
   CHECK(a.integrator.witness_tolerance == b.integrator.witness_tolerance);
   CHECK(a.log_period == b.log_period);
+  CHECK(a.plant.body_mass == b.plant.body_mass);
+  CHECK(a.plant.body_length == b.plant.body_length);
+  CHECK(a.plant.body_width == b.plant.body_width);
+  CHECK(a.plant.body_height == b.plant.body_height);
+  CHECK(a.plant.link1_mass == b.plant.link1_mass);
+  CHECK(a.plant.link2_mass == b.plant.link2_mass);
+  CHECK(a.plant.link_radius == b.plant.link_radius);
+  CHECK(a.plant.link1_length == b.plant.link1_length);
+  CHECK(a.plant.link2_length == b.plant.link2_length);
+  CHECK(a.plant.shoulder == b.plant.shoulder);
+  CHECK(a.input_limit == b.input_limit);
+  CHECK(a.measurement_noise.y_sigma == b.measurement_noise.y_sigma);
+  CHECK(a.measurement_noise.y_dot_sigma == b.measurement_noise.y_dot_sigma);
+  CHECK(a.measurement_noise.period == b.measurement_noise.period);
 }
 
 // The message of ParseDockingScenario(yaml, "scenario.yaml"), or "" if it succeeds.
@@ -96,6 +110,18 @@ DockingScenario OddScenario() {
   s.integrator.fixed_step = 1e-4 / 3.0;
   s.integrator.witness_tolerance = 1e-14;
   s.log_period = 0.01;
+  s.plant.body_mass = 300.0 * 1.1;
+  s.plant.body_length = 1.0 / 3.0;
+  s.plant.body_width = 0.5 * 0.9;
+  s.plant.body_height = 0.7;
+  s.plant.link1_mass = 1.0 + 1e-12;
+  s.plant.link2_mass = 0.8;
+  s.plant.link_radius = 0.1 / 7.0;
+  s.plant.link1_length = 1.2;
+  s.plant.link2_length = 0.85;
+  s.plant.shoulder = Eigen::Vector3d(0.4 * 1.2, -1e-3, 0.25 / 3.0);
+  s.input_limit = 6.5;
+  s.measurement_noise = {1.0 / 3e3, 2.0 / 3e3, 0.01};
   return s;
 }
 
@@ -183,7 +209,7 @@ TEST_CASE("DockingScenarioToYaml reads back identically") {
       CHECK(line.find(":") < line.find("  # "));
       CHECK(line.find("  # ") != std::string::npos);
     }
-    CHECK(keys == 33);
+    CHECK(keys == 50);
   }
 }
 
@@ -284,6 +310,14 @@ TEST_CASE("Out-of-range values are reported with their path, value, range and li
   CheckError("integrator:\n  fixed_step: 0\n", 2, "integrator.fixed_step = 0 is out of range");
   CheckError("integrator:\n  witness_tolerance: 0\n", 2, "integrator.witness_tolerance = 0 is out of range");
   CheckError("log_period: -0.1\n", 1, "log_period = -0.1 is out of range");
+  CheckError("horizon: 60\nplant:\n  link1_mass: 2\n  body_mass: -300\n", 4, "plant: body_mass must be positive",
+             "got -300");
+  CheckError("plant:\n  shoulder: [0.4, .nan, 0.25]\n", 2, "plant: shoulder must be finite");
+  CheckError("actuators:\n  input_limit: -2\n", 2, "actuators.input_limit = -2 is out of range");
+  CheckError("measurement_noise:\n  y_sigma: -1e-3\n", 2, "measurement_noise.y_sigma = -0.001 is out of range");
+  CheckError("measurement_noise:\n  y_dot_sigma: .inf\n", 2, "measurement_noise.y_dot_sigma = inf is out of range");
+  CheckError("measurement_noise:\n  period: 0\n", 2, "measurement_noise.period = 0 is out of range");
+  CheckError("plant:\n  mass: 3\n", 2, "plant.mass");
 }
 
 TEST_CASE("Arrays of the wrong length are reported with their entry count") {

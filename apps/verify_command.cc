@@ -1,0 +1,160 @@
+#include "verify_command.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "docking_runs.h"
+#include "verify_report.h"
+#include "safedock/common/atomic_file.h"
+#include "safedock/common/format.h"
+#include "safedock/diagrams/docking/docking_verification.h"
+
+namespace safedock::apps {
+
+namespace {
+
+std::vector<StressClass> ParseClasses(const std::string& list) {
+  std::vector<StressClass> classes;
+  std::stringstream in(list);
+  for (std::string name; std::getline(in, name, ',');) {
+    if (name == "adversarial") {
+      classes.push_back(StressClass::kGreedy);
+      classes.push_back(StressClass::kSearch);
+    } else {
+      try {
+        classes.push_back(ParseStressClass(name));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--classes: ") + e.what());
+      }
+    }
+  }
+  if (classes.empty()) throw std::invalid_argument("--classes is empty, expected e.g. random,adversarial");
+  return classes;
+}
+
+std::string NumberArray(const std::vector<double>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + FormatJsonNumber(v[i]);
+  return out + "]";
+}
+
+std::string WorstName(const StressClassReport& report, std::size_t rank) {
+  return std::string(StressClassName(report.stress)) + "_" + std::to_string(rank + 1);
+}
+
+std::string LevelsJson(const StressClassSummary& s) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < s.levels.size(); ++i) {
+    const auto& l = s.levels[i];
+    out += std::string(i ? ", " : "") + "{\"level\": " + FormatJsonNumber(l.level) + ", \"episodes\": " +
+           std::to_string(l.episodes) + ", \"violations\": " + std::to_string(l.violations) +
+           ", \"measured_exits\": " + std::to_string(l.measured_exits) + ", \"max_e2_norm\": " +
+           FormatJsonNumber(l.max_e2) + "}";
+  }
+  return out + "]";
+}
+
+std::string WorstJson(const StressClassReport& report) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < report.worst.size(); ++k) {
+    const DockingEpisodeResult& r = report.worst_results[k];
+    out += std::string(k ? ", " : "") + "{\"replay\": " + JsonString("worst/" + WorstName(report, k)) +
+           ", \"seed\": " + std::to_string(report.worst[k].seed) + ", \"level\": " +
+           FormatJsonNumber(report.worst[k].level) + ", \"max_e1_norm\": " + FormatJsonNumber(r.max_e1_norm) +
+           ", \"max_e2_norm\": " + FormatJsonNumber(r.max_e2_norm) + ", \"left_funnel\": " +
+           (TrueErrorLeftFunnel(r) || MeasuredErrorLeftFunnel(r) ? "true" : "false") + "}";
+  }
+  return out + "]";
+}
+
+std::string ClassJson(const StressClassReport& report, const StressClassSummary& s) {
+  std::ostringstream j;
+  j << "    {\"class\": " << JsonString(StressClassName(report.stress)) << ", \"episodes\": " << s.episodes
+    << ", \"violations\": " << s.violations << ", \"measured_exits\": " << s.measured_exits
+    << ", \"verdict\": " << JsonString(s.verdict) << ",\n     \"max_e1_norm_quantiles\": " << NumberArray(s.e1_quantiles)
+    << ", \"max_e2_norm_quantiles\": " << NumberArray(s.e2_quantiles)
+    << ",\n     \"min_margin\": " << FormatJsonNumber(s.min_margin) << ", \"min_margin_e1\": "
+    << FormatJsonNumber(s.min_margin_e1) << ", \"peak_funnel_input\": " << FormatJsonNumber(s.peak_correction)
+    << ", \"mean_interventions\": " << FormatJsonNumber(s.mean_interventions)
+    << ", \"episodes_with_interventions\": " << s.episodes_with_interventions
+    << ",\n     \"levels\": " << LevelsJson(s) << ",\n     \"worst\": " << WorstJson(report)
+    << ", \"wall_time_s\": " << FormatJsonNumber(report.wall_time_s) << "}";
+  return j.str();
+}
+
+std::string SummaryJson(const VerifyOptions& o, const DockingScenario& scenario,
+                        const std::vector<StressClassReport>& reports, const std::vector<StressClassSummary>& sums) {
+  std::ostringstream j;
+  j << "{\n  \"command\": \"verify\", \"filter\": " << JsonString(scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none")
+    << ", \"config\": " << JsonString(o.config.empty() ? "(the seed's scenario)" : o.config)
+    << ", \"episodes_per_class\": " << o.episodes << ", \"seed\": " << o.seed
+    << ",\n  \"note\": \"violations: the true error left the funnel (|e1| or |e2| reached 1); measured_exits: the "
+       "filter's measured (noisy) error did, where the funnel law is undefined; min_margin = 1 - max |e2|\",\n"
+    << "  \"classes\": [\n";
+  for (std::size_t c = 0; c < reports.size(); ++c) j << ClassJson(reports[c], sums[c]) << (c + 1 < reports.size() ? ",\n" : "\n");
+  j << "  ]\n}\n";
+  return j.str();
+}
+
+// One row per episode: the data behind the figures.
+std::string EpisodesCsv(const std::vector<StressClassReport>& reports) {
+  std::string csv = "class,index,level,seed,max_e1_norm,max_e2_norm,violated,measured_exit,peak_funnel_input,"
+                    "interventions,end_time\n";
+  for (const StressClassReport& report : reports) {
+    for (std::size_t k = 0; k < report.results.size(); ++k) {
+      const DockingEpisodeResult& r = report.results[k];
+      csv += std::string(StressClassName(report.stress)) + "," + std::to_string(k) + "," +
+             (std::isnan(report.levels[k]) ? "" : FormatDouble(report.levels[k])) + "," + std::to_string(r.seed) +
+             "," + FormatDouble(r.max_e1_norm) + "," + FormatDouble(r.max_e2_norm) + "," +
+             (TrueErrorLeftFunnel(r) ? "1" : "0") + "," + (MeasuredErrorLeftFunnel(r) ? "1" : "0") + "," +
+             FormatDouble(r.peak_correction) + "," + std::to_string(r.onsets.size()) + "," +
+             FormatDouble(r.end_time) + "\n";
+    }
+  }
+  return csv;
+}
+
+}  // namespace
+
+int RunVerify(const VerifyOptions& o) {
+  VerificationOptions options;
+  options.classes = ParseClasses(o.classes);
+  options.episodes = o.episodes;
+  options.threads = o.threads;
+  options.seed = o.seed;
+  ValidateVerificationOptions(options);
+  DockingScenario scenario = o.config.empty() ? DockingScenario() : LoadDockingScenario(o.config);
+  ApplyGuardOptions("", o.filter, &scenario);
+  std::printf("verify: %d episode(s) per class, classes %s, safety filter %s, %d thread(s), into %s\n", o.episodes,
+              o.classes.c_str(), scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none",
+              o.threads, o.out_dir.c_str());
+  std::fflush(stdout);
+  const std::vector<StressClassReport> reports = RunVerification(scenario, options, [](const std::string& line) {
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  });
+  std::vector<StressClassSummary> sums;
+  for (const StressClassReport& r : reports) sums.push_back(SummarizeStressClass(r));
+  const std::string& dir = o.out_dir;
+  std::filesystem::create_directories(dir);
+  for (const StressClassReport& r : reports) {
+    for (std::size_t k = 0; k < r.worst.size(); ++k) {
+      WriteVerificationEpisode(dir + "/worst/" + WorstName(r, k), r.worst[k], r.worst_results[k]);
+    }
+  }
+  WriteFileAtomically(dir + "/episodes.csv", EpisodesCsv(reports));
+  WriteFileAtomically(dir + "/summary.json", SummaryJson(o, scenario, reports, sums));
+  PlotVerification(dir, reports, sums);
+  WriteFileAtomically(dir + "/report.md", VerifyReportMarkdown(o, scenario, reports, sums));
+  for (std::size_t c = 0; c < reports.size(); ++c) {
+    std::printf("  %-10s %6d episodes: %s\n", StressClassName(reports[c].stress), sums[c].episodes,
+                sums[c].verdict.c_str());
+  }
+  std::printf("results in %s: report.md summary.json episodes.csv figures worst/\n", dir.c_str());
+  return 0;
+}
+
+}  // namespace safedock::apps
