@@ -1,4 +1,6 @@
 find_package(CLI11 REQUIRED)
+# JSON output of `safedock verify` (header-only; non-finite numbers become null).
+find_package(nlohmann_json 3.10 REQUIRED)
 
 # The command-line program `safedock`. Only main.cc sees CLI11 (slow to compile);
 # each command is a plain function in its own file.
@@ -16,7 +18,7 @@ add_executable(safedock_cli
   verify_command.cc
   verify_report.cc)
 set_target_properties(safedock_cli PROPERTIES OUTPUT_NAME safedock RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(safedock_cli PRIVATE safedock::safedock CLI11::CLI11)
+target_link_libraries(safedock_cli PRIVATE safedock::safedock CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(SAFEDOCK_BUILD_PLANNING)
   target_compile_definitions(safedock_cli PRIVATE SAFEDOCK_WITH_PLANNING)  # plan_command.cc
 endif()

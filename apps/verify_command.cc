@@ -12,6 +12,8 @@
 #include "safedock/common/format.h"
 #include "safedock/diagrams/docking/docking_verification.h"
 
+#include <nlohmann/json.hpp>
+
 namespace safedock::apps {
 
 namespace {
@@ -35,68 +37,70 @@ std::vector<StressClass> ParseClasses(const std::string& list) {
   return classes;
 }
 
-std::string NumberArray(const std::vector<double>& v) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + FormatJsonNumber(v[i]);
-  return out + "]";
-}
+using Json = nlohmann::ordered_json;
 
 std::string WorstName(const StressClassReport& report, std::size_t rank) {
   return std::string(StressClassName(report.stress)) + "_" + std::to_string(rank + 1);
 }
 
-std::string LevelsJson(const StressClassSummary& s) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < s.levels.size(); ++i) {
-    const auto& l = s.levels[i];
-    out += std::string(i ? ", " : "") + "{\"level\": " + FormatJsonNumber(l.level) + ", \"episodes\": " +
-           std::to_string(l.episodes) + ", \"violations\": " + std::to_string(l.violations) +
-           ", \"measured_exits\": " + std::to_string(l.measured_exits) + ", \"max_e2_norm\": " +
-           FormatJsonNumber(l.max_e2) + "}";
+Json LevelsJson(const StressClassSummary& s) {
+  Json levels = Json::array();
+  for (const auto& l : s.levels) {
+    levels.push_back({{"level", l.level}, {"episodes", l.episodes}, {"violations", l.violations},
+                      {"measured_exits", l.measured_exits}, {"max_e2_norm", l.max_e2}});
   }
-  return out + "]";
+  return levels;
 }
 
-std::string WorstJson(const StressClassReport& report) {
-  std::string out = "[";
+Json WorstJson(const StressClassReport& report) {
+  Json worst = Json::array();
   for (std::size_t k = 0; k < report.worst.size(); ++k) {
     const DockingEpisodeResult& r = report.worst_results[k];
-    out += std::string(k ? ", " : "") + "{\"replay\": " + JsonString("worst/" + WorstName(report, k)) +
-           ", \"seed\": " + std::to_string(report.worst[k].seed) + ", \"level\": " +
-           FormatJsonNumber(report.worst[k].level) + ", \"max_e1_norm\": " + FormatJsonNumber(r.max_e1_norm) +
-           ", \"max_e2_norm\": " + FormatJsonNumber(r.max_e2_norm) + ", \"left_funnel\": " +
-           (TrueErrorLeftFunnel(r) || MeasuredErrorLeftFunnel(r) ? "true" : "false") + "}";
+    worst.push_back({{"replay", "worst/" + WorstName(report, k)},
+                     {"seed", report.worst[k].seed},
+                     {"level", report.worst[k].level},  // NaN (no level) is written as null
+                     {"max_e1_norm", r.max_e1_norm},
+                     {"max_e2_norm", r.max_e2_norm},
+                     {"left_funnel", TrueErrorLeftFunnel(r) || MeasuredErrorLeftFunnel(r)},
+                     {"message", r.violation_message}});
   }
-  return out + "]";
+  return worst;
 }
 
-std::string ClassJson(const StressClassReport& report, const StressClassSummary& s) {
-  std::ostringstream j;
-  j << "    {\"class\": " << JsonString(StressClassName(report.stress)) << ", \"episodes\": " << s.episodes
-    << ", \"violations\": " << s.violations << ", \"measured_exits\": " << s.measured_exits
-    << ", \"verdict\": " << JsonString(s.verdict) << ",\n     \"max_e1_norm_quantiles\": " << NumberArray(s.e1_quantiles)
-    << ", \"max_e2_norm_quantiles\": " << NumberArray(s.e2_quantiles)
-    << ",\n     \"min_margin\": " << FormatJsonNumber(s.min_margin) << ", \"min_margin_e1\": "
-    << FormatJsonNumber(s.min_margin_e1) << ", \"peak_funnel_input\": " << FormatJsonNumber(s.peak_correction)
-    << ", \"mean_interventions\": " << FormatJsonNumber(s.mean_interventions)
-    << ", \"episodes_with_interventions\": " << s.episodes_with_interventions
-    << ",\n     \"levels\": " << LevelsJson(s) << ",\n     \"worst\": " << WorstJson(report)
-    << ", \"wall_time_s\": " << FormatJsonNumber(report.wall_time_s) << "}";
-  return j.str();
+Json ClassJson(const StressClassReport& report, const StressClassSummary& s) {
+  return {{"class", StressClassName(report.stress)},
+          {"episodes", s.episodes},
+          {"violations", s.violations},
+          {"measured_exits", s.measured_exits},
+          {"verdict", s.verdict},
+          {"max_e1_norm_quantiles", s.e1_quantiles},
+          {"max_e2_norm_quantiles", s.e2_quantiles},
+          {"min_margin", s.min_margin},
+          {"min_margin_e1", s.min_margin_e1},
+          {"peak_funnel_input", s.peak_correction},
+          {"mean_interventions", s.mean_interventions},
+          {"episodes_with_interventions", s.episodes_with_interventions},
+          {"levels", LevelsJson(s)},
+          {"worst", WorstJson(report)},
+          {"search_progress", report.search_progress},
+          {"wall_time_s", report.wall_time_s}};
 }
 
 std::string SummaryJson(const VerifyOptions& o, const DockingScenario& scenario,
                         const std::vector<StressClassReport>& reports, const std::vector<StressClassSummary>& sums) {
-  std::ostringstream j;
-  j << "{\n  \"command\": \"verify\", \"filter\": " << JsonString(scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none")
-    << ", \"config\": " << JsonString(o.config.empty() ? "(the seed's scenario)" : o.config)
-    << ", \"episodes_per_class\": " << o.episodes << ", \"seed\": " << o.seed
-    << ",\n  \"note\": \"violations: the true error left the funnel (|e1| or |e2| reached 1); measured_exits: the "
-       "filter's measured (noisy) error did, where the funnel law is undefined; min_margin = 1 - max |e2|\",\n"
-    << "  \"classes\": [\n";
-  for (std::size_t c = 0; c < reports.size(); ++c) j << ClassJson(reports[c], sums[c]) << (c + 1 < reports.size() ? ",\n" : "\n");
-  j << "  ]\n}\n";
-  return j.str();
+  Json classes = Json::array();
+  for (std::size_t c = 0; c < reports.size(); ++c) classes.push_back(ClassJson(reports[c], sums[c]));
+  const Json summary = {
+      {"command", "verify"},
+      {"filter", scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none"},
+      {"config", o.config.empty() ? "(the seed's scenario)" : o.config},
+      {"episodes_per_class", o.episodes},
+      {"seed", o.seed},
+      {"quantiles", "min, 50 %, 90 %, 99 %, max (nearest rank)"},
+      {"note", "violations: the true error left the funnel (|e1| or |e2| reached 1); measured_exits: the filter's "
+               "measured (noisy) error did, where the funnel law is undefined; min_margin = 1 - max |e2|"},
+      {"classes", classes}};
+  return summary.dump(2) + "\n";
 }
 
 // One row per episode: the data behind the figures.

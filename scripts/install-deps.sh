@@ -13,6 +13,7 @@ packages=(
   libboost-graph-dev
   catch2
   libcli11-dev
+  nlohmann-json3-dev
   libyaml-cpp-dev
   libbenchmark-dev
   libfcl-dev

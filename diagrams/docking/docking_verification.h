@@ -114,7 +114,8 @@ struct StressClassSummary {
     double max_e2 = 0.0;
   };
   std::vector<Level> levels;
-  /// "holds", or "broken" with where: e.g. "broken below k = 3" or "broken from sigma = 0.03".
+  /// "holds (margin m)", "broken: n of N episodes left the funnel", or for a swept class
+  /// where it breaks: "broken at k = 3 (...); holds for k >= 4", "broken at every level (...)".
   std::string verdict;
 };
 

@@ -57,12 +57,13 @@ std::string LevelVerdict(StressClass stress, const std::vector<StressClassSummar
   if (holds == mild_first.size()) return "holds at every level (" + symbol + " = " +
                                          FormatDouble(levels.front().level) + " .. " + FormatDouble(levels.back().level) + ")";
   const StressClassSummary::Level& broken = mild_first[holds];
-  const std::string where = Failed(broken.violations + broken.measured_exits, broken.episodes) + " at " + symbol +
-                            " = " + FormatDouble(broken.level);
-  if (holds == 0) return "broken at every level (the mildest: " + where + ")";
-  return std::string("broken ") + (saturation ? "below k = " : "from sigma = ") + FormatDouble(broken.level) +
-         " (" + where + "); holds for " + symbol + (saturation ? " >= " : " <= ") +
-         FormatDouble(mild_first[holds - 1].level);
+  if (holds == 0) {
+    return "broken at every level (at the mildest, " + symbol + " = " + FormatDouble(broken.level) + ": " +
+           Failed(broken.violations + broken.measured_exits, broken.episodes) + ")";
+  }
+  return "broken at " + symbol + " = " + FormatDouble(broken.level) + " (" +
+         Failed(broken.violations + broken.measured_exits, broken.episodes) + "); holds for " + symbol +
+         (saturation ? " >= " : " <= ") + FormatDouble(mild_first[holds - 1].level);
 }
 
 }  // namespace

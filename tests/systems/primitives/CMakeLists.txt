@@ -6,6 +6,7 @@ safedock_add_test(primitives_test
   adder_test.cc
   multiplier_test.cc
   saturation_test.cc
+  sampled_gaussian_noise_test.cc
   multiplexer_test.cc
   demultiplexer_test.cc
   integrator_test.cc
