@@ -207,13 +207,16 @@ class ClassProgress {
   ClassProgress(StressClass stress, int total, const std::function<void(const std::string&)>& print)
       : name_(StressClassName(stress)), total_(total), print_(print), start_(std::chrono::steady_clock::now()) {}
 
-  void Done(const DockingEpisodeResult& r) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    ++done_;
-    failures_ += TrueErrorLeftFunnel(r) || MeasuredErrorLeftFunnel(r);
-    max_e2_ = std::max(max_e2_, r.max_e2_norm);
+  // Counts the results of one batch; prints at every tenth of the class.
+  void Done(const std::vector<DockingEpisodeResult>& batch) {
     const int step = std::max(1, total_ / 10);
-    if (!print_ || (done_ % step != 0 && done_ != total_)) return;
+    const int before = done_ / step;
+    for (const DockingEpisodeResult& r : batch) {
+      ++done_;
+      failures_ += TrueErrorLeftFunnel(r) || MeasuredErrorLeftFunnel(r);
+      max_e2_ = std::max(max_e2_, r.max_e2_norm);
+    }
+    if (!print_ || (done_ / step == before && done_ != total_)) return;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     print_("verify: " + name_ + " " + std::to_string(done_) + "/" + std::to_string(total_) + " episodes, " +
            std::to_string(failures_) + " left the funnel, max|e2| " + FormatFixed(max_e2_, 4) + ", " +
@@ -225,7 +228,6 @@ class ClassProgress {
   int total_;
   const std::function<void(const std::string&)>& print_;
   std::chrono::steady_clock::time_point start_;
-  std::mutex mutex_;
   int done_ = 0, failures_ = 0;
   double max_e2_ = 0.0;
 };
@@ -248,26 +250,49 @@ std::vector<int> WorstIndices(const std::vector<DockingEpisodeResult>& results, 
   return order;
 }
 
-std::vector<DockingEpisodeResult> RunEpisodes(const std::vector<VerificationEpisode>& episodes, ThreadPool& pool,
-                                              ClassProgress* progress) {
-  std::vector<DockingEpisodeResult> results(episodes.size());
-  pool.ParallelFor(static_cast<int>(episodes.size()), [&](int k) {
-    results[static_cast<std::size_t>(k)] = RunVerificationEpisode(episodes[static_cast<std::size_t>(k)]);
-    if (progress != nullptr) progress->Done(results[static_cast<std::size_t>(k)]);
+}  // namespace
+
+std::vector<DockingEpisodeResult> RunVerificationBatch(const std::vector<VerificationEpisode>& batch, ThreadPool& pool) {
+  std::vector<DockingEpisodeResult> results(batch.size());
+  pool.ParallelFor(static_cast<int>(batch.size()), [&](int k) {
+    results[static_cast<std::size_t>(k)] = RunVerificationEpisode(batch[static_cast<std::size_t>(k)]);
   });
+  return results;
+}
+
+namespace {
+
+// Runs `episodes` through `runner` in batches of at most `batch` (progress between
+// batches), checking that the runner returned one result per episode.
+std::vector<DockingEpisodeResult> RunEpisodes(const std::vector<VerificationEpisode>& episodes,
+                                              const VerificationBatchRunner& runner, ClassProgress* progress,
+                                              std::size_t batch = 1000) {
+  std::vector<DockingEpisodeResult> results;
+  results.reserve(episodes.size());
+  for (std::size_t first = 0; first < episodes.size(); first += batch) {
+    const std::vector<VerificationEpisode> part(episodes.begin() + static_cast<std::ptrdiff_t>(first),
+                                                episodes.begin() + static_cast<std::ptrdiff_t>(std::min(episodes.size(), first + batch)));
+    std::vector<DockingEpisodeResult> done = runner(part);
+    if (done.size() != part.size()) {
+      throw std::logic_error("RunVerification: the batch runner returned " + std::to_string(done.size()) +
+                             " results for " + std::to_string(part.size()) + " episodes");
+    }
+    if (progress != nullptr) progress->Done(done);
+    for (DockingEpisodeResult& r : done) results.push_back(std::move(r));
+  }
   return results;
 }
 
 // A class of independent episodes (every class but kSearch).
 StressClassReport RunEpisodeClass(StressClass stress, const DockingScenario& base, const VerificationOptions& o,
-                                  ThreadPool& pool, const std::function<void(const std::string&)>& print) {
+                                  const VerificationBatchRunner& runner, const std::function<void(const std::string&)>& print) {
   StressClassReport report;
   report.stress = stress;
   std::vector<VerificationEpisode> episodes;
   episodes.reserve(static_cast<std::size_t>(o.episodes));
   for (int k = 0; k < o.episodes; ++k) episodes.push_back(MakeVerificationEpisode(stress, k, base, o));
   ClassProgress progress(stress, o.episodes, print);
-  report.results = RunEpisodes(episodes, pool, &progress);
+  report.results = RunEpisodes(episodes, runner, &progress);
   for (const VerificationEpisode& e : episodes) report.levels.push_back(e.level);
   for (const int k : WorstIndices(report.results, o.worst)) {
     report.worst.push_back(episodes[static_cast<std::size_t>(k)]);
@@ -297,7 +322,7 @@ double SearchObjective(const DockingEpisodeResult& r) {
 
 // One cross-entropy search over action sequences; appends its episodes to `report`
 // and returns the best sequence found.
-Eigen::MatrixXd RunOneSearch(int search, const DockingScenario& base, const VerificationOptions& o, ThreadPool& pool,
+Eigen::MatrixXd RunOneSearch(int search, const DockingScenario& base, const VerificationOptions& o, const VerificationBatchRunner& runner,
                              ClassProgress* progress, StressClassReport* report) {
   const int samples = static_cast<int>(std::round(base.horizon / base.policy_period));
   const Eigen::VectorXd lower = base.action_lower.replicate(samples, 1), upper = base.action_upper.replicate(samples, 1);
@@ -309,7 +334,7 @@ Eigen::MatrixXd RunOneSearch(int search, const DockingScenario& base, const Veri
         for (Eigen::Index j = 0; j < candidates.cols(); ++j) {
           batch.push_back(SequenceEpisode(base, o, search, candidates.col(j).reshaped(9, samples)));
         }
-        const std::vector<DockingEpisodeResult> results = RunEpisodes(batch, pool, progress);
+        const std::vector<DockingEpisodeResult> results = RunEpisodes(batch, runner, progress);
         for (std::size_t j = 0; j < results.size(); ++j) {
           (*values)[static_cast<Eigen::Index>(j)] = SearchObjective(results[j]);
           report->results.push_back(results[j]);
@@ -322,7 +347,7 @@ Eigen::MatrixXd RunOneSearch(int search, const DockingScenario& base, const Veri
 
 // kSearch: episodes / (population x generations) searches (at least one); each
 // search's best sequence is run again as a replayable worst-episode candidate.
-StressClassReport RunSearchClass(const DockingScenario& base, const VerificationOptions& o, ThreadPool& pool,
+StressClassReport RunSearchClass(const DockingScenario& base, const VerificationOptions& o, const VerificationBatchRunner& runner,
                                  const std::function<void(const std::string&)>& print) {
   StressClassReport report;
   report.stress = StressClass::kSearch;
@@ -330,8 +355,8 @@ StressClassReport RunSearchClass(const DockingScenario& base, const Verification
   const int searches = std::max(1, o.episodes / per_search);
   ClassProgress progress(StressClass::kSearch, searches * per_search, print);
   std::vector<VerificationEpisode> best;
-  for (int k = 0; k < searches; ++k) best.push_back(SequenceEpisode(base, o, k, RunOneSearch(k, base, o, pool, &progress, &report)));
-  const std::vector<DockingEpisodeResult> best_results = RunEpisodes(best, pool, nullptr);
+  for (int k = 0; k < searches; ++k) best.push_back(SequenceEpisode(base, o, k, RunOneSearch(k, base, o, runner, &progress, &report)));
+  const std::vector<DockingEpisodeResult> best_results = RunEpisodes(best, runner, nullptr);
   for (const int k : WorstIndices(best_results, o.worst)) {
     report.worst.push_back(best[static_cast<std::size_t>(k)]);
     report.worst_results.push_back(best_results[static_cast<std::size_t>(k)]);
@@ -342,15 +367,19 @@ StressClassReport RunSearchClass(const DockingScenario& base, const Verification
 }  // namespace
 
 std::vector<StressClassReport> RunVerification(const DockingScenario& base, const VerificationOptions& options,
-                                               const std::function<void(const std::string&)>& progress) {
+                                               const std::function<void(const std::string&)>& progress,
+                                               VerificationBatchRunner runner) {
   ValidateVerificationOptions(options);
   ValidateDockingScenario(base);
   ThreadPool pool(options.threads);
+  const VerificationBatchRunner run = runner ? std::move(runner) : [&pool](const std::vector<VerificationEpisode>& batch) {
+    return RunVerificationBatch(batch, pool);
+  };
   std::vector<StressClassReport> reports;
   for (const StressClass stress : options.classes) {
     const auto start = std::chrono::steady_clock::now();
-    reports.push_back(stress == StressClass::kSearch ? RunSearchClass(base, options, pool, progress)
-                                                     : RunEpisodeClass(stress, base, options, pool, progress));
+    reports.push_back(stress == StressClass::kSearch ? RunSearchClass(base, options, run, progress)
+                                                     : RunEpisodeClass(stress, base, options, run, progress));
     reports.back().wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return reports;

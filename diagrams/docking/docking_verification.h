@@ -16,6 +16,8 @@
 
 namespace safedock {
 
+class ThreadPool;
+
 /// The classes of stress of docs/verification.md.
 enum class StressClass {
   kRandom,      ///< uniformly random actions (the seed's evaluation)
@@ -122,10 +124,25 @@ struct StressClassSummary {
 /// The numbers of `report` (quantiles by nearest rank).
 StressClassSummary SummarizeStressClass(const StressClassReport& report);
 
+/// Runs a batch of episodes and returns their results in the batch's order. The
+/// default runs them on a thread pool of options.threads. A distributed runner (e.g.
+/// over MPI ranks) runs its share in each process and gathers the others': every
+/// process must then return the same results, so that all of them agree on the
+/// search's next generation and on the report.
+using VerificationBatchRunner =
+    std::function<std::vector<DockingEpisodeResult>(const std::vector<VerificationEpisode>& batch)>;
+
+/// Runs `batch` on `pool`'s threads, results in order (the default runner's work; a
+/// distributed runner calls it on its share).
+std::vector<DockingEpisodeResult> RunVerificationBatch(const std::vector<VerificationEpisode>& batch, ThreadPool& pool);
+
 /// Runs every class of `options` on `base` (its filter guards the loop; log_period is
-/// set to 0), printing progress through `progress` (a line at a time, may be empty).
+/// set to 0), printing progress through `progress` (a line at a time, may be empty),
+/// each batch of episodes through `runner` (default: the thread pool). The results do
+/// not depend on options.threads or on how a runner splits a batch.
 std::vector<StressClassReport> RunVerification(const DockingScenario& base, const VerificationOptions& options,
-                                               const std::function<void(const std::string&)>& progress);
+                                               const std::function<void(const std::string&)>& progress,
+                                               VerificationBatchRunner runner = {});
 
 /// The episode as YAML (stress, index, policy, seed, level; the scenario and the actions
 /// are written beside it by the caller) and back.
