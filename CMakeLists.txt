@@ -82,6 +82,20 @@ target_include_directories(safedock PUBLIC
 target_link_libraries(safedock PUBLIC Eigen3::Eigen PRIVATE safedock_private_deps $<$<BOOL:${SAFEDOCK_BUILD_PLANNING}>:safedock_planning_deps>)
 set_target_properties(safedock PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
+# MPI, for the `safedock` command only (apps/): `mpirun -np N safedock verify|experiment`
+# spreads the episodes or training runs over N processes (docs/cluster.md). The library
+# never sees it. Without MPI the same command runs as one process.
+option(SAFEDOCK_USE_MPI "Build the safedock command with MPI when MPI is found" ON)
+if(SAFEDOCK_BUILD_APPS AND SAFEDOCK_USE_MPI)
+  enable_language(C)  # FindMPI's C component needs a C compiler to test with
+  find_package(MPI COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "safedock: the safedock command is built with MPI (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "safedock: the safedock command is built without MPI (one process)")
+endif()
+
 if(SAFEDOCK_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -16,10 +16,19 @@ add_executable(safedock_cli
   learning_commands.cc
   experiment_command.cc
   verify_command.cc
-  verify_report.cc)
+  verify_report.cc
+  mpi_session.cc
+  episode_result_bytes.cc
+  distributed_verification.cc
+  test_failure.cc)
 set_target_properties(safedock_cli PROPERTIES OUTPUT_NAME safedock RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(safedock_cli PRIVATE safedock::safedock CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(SAFEDOCK_BUILD_PLANNING)
   target_compile_definitions(safedock_cli PRIVATE SAFEDOCK_WITH_PLANNING)  # plan_command.cc
+endif()
+if(MPI_C_FOUND)
+  # MPI only in apps/mpi_session.cc; every other file sees the plain MpiSession class.
+  target_compile_definitions(safedock_cli PRIVATE SAFEDOCK_WITH_MPI)
+  target_link_libraries(safedock_cli PRIVATE MPI::MPI_C)
 endif()
 install(TARGETS safedock_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -13,6 +13,8 @@
 
 #include "gnuplot.h"
 #include "learning_commands.h"
+#include "mpi_session.h"
+#include "test_failure.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
@@ -237,19 +239,46 @@ std::string Diagnostics(const std::string& dir, const std::vector<SeedRun>& runs
 
 namespace {
 
-std::vector<SeedRun> TrainAll(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
-                              const std::string& dir, int threads) {
-  std::vector<SeedRun> runs;
+// One training run of the experiment: a seed and an arm.
+struct TrainingJob {
+  DockingTrainingConfig config;
+  std::string out_dir, label;
+};
+
+// The 2K runs, seed by seed, the funnel arm first.
+std::vector<TrainingJob> TrainingJobs(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
+                                      const std::string& dir) {
+  std::vector<TrainingJob> jobs;
   for (std::uint64_t seed : seeds) {
     const std::string base = seeds.size() == 1 ? dir : dir + "/seed_" + std::to_string(seed);
-    DockingTrainingConfig a = on, b = on;
-    a.ppo.seed = b.ppo.seed = seed;
-    a.scenario.funnel_enabled = true;
-    b.scenario.funnel_enabled = false;
     const std::string tag = seeds.size() == 1 ? "" : " seed " + std::to_string(seed);
-    detail::TrainOne(a, base + "/funnel_on", "", threads, "[funnel on" + tag + "]  ");
-    detail::TrainOne(b, base + "/funnel_off", "", threads, "[funnel off" + tag + "] ");
-    runs.push_back({seed, ReadArm(base + "/funnel_on"), ReadArm(base + "/funnel_off")});
+    for (const bool funnel : {true, false}) {
+      DockingTrainingConfig c = on;
+      c.ppo.seed = seed;
+      c.scenario.funnel_enabled = funnel;
+      jobs.push_back({c, base + (funnel ? "/funnel_on" : "/funnel_off"),
+                      std::string(funnel ? "[funnel on" : "[funnel off") + tag + "]" + (funnel ? "  " : " ")});
+    }
+  }
+  return jobs;
+}
+
+// Trains every run (each rank its RankShare of them, into its own folder on the shared
+// file system), waits for all ranks, and reads the runs back on rank 0 (empty elsewhere).
+std::vector<SeedRun> TrainAll(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
+                              const std::string& dir, int threads, const MpiSession& session) {
+  const std::vector<TrainingJob> jobs = TrainingJobs(on, seeds, dir);
+  ThrowIfTestFailureRank(session, "experiment");
+  const std::string rank = session.size() > 1 ? "rank " + std::to_string(session.rank()) + " " : "";
+  for (const int j : RankShare(static_cast<int>(jobs.size()), session.rank(), session.size())) {
+    const TrainingJob& job = jobs[static_cast<std::size_t>(j)];
+    detail::TrainOne(job.config, job.out_dir, "", threads, rank + job.label);
+  }
+  session.Barrier();
+  std::vector<SeedRun> runs;
+  if (!session.is_root()) return runs;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    runs.push_back({seeds[k], ReadArm(jobs[2 * k].out_dir), ReadArm(jobs[2 * k + 1].out_dir)});
   }
   return runs;
 }
@@ -318,7 +347,7 @@ void WritePsi1Figures(const std::string& dir, const SeedRun& run) {
 }
 
 std::string ReportHeader(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds, double minutes,
-                         int threads) {
+                         int threads, int ranks) {
   std::ostringstream md;
   md << "# safedock experiment: PPO with and without the funnel controller\n\n"
      << "Both arms: the same configuration, " << seeds.size() << " training seed(s) per arm (";
@@ -331,7 +360,8 @@ std::string ReportHeader(const DockingTrainingConfig& on, const std::vector<std:
      << (on.exit_test == FunnelExitTest::kSampledComponents
              ? "the seed's: some component |e_i| > 1/phi at a sampling instant"
              : "the stricter variant: |e| = 1/phi at any instant")
-     << "). Wall time " << FormatFixed(minutes, 1) << " min with " << threads << " thread(s).\n"
+     << "). Wall time " << FormatFixed(minutes, 1) << " min with " << threads << " thread(s)"
+     << (ranks > 1 ? " on each of " + std::to_string(ranks) + " MPI ranks" : std::string()) << ".\n"
      << "Settings: `experiment.yaml`; per-run data: `" << (seeds.size() == 1 ? "" : "seed_S/")
      << "funnel_on/`, `funnel_off/` (progress.csv, evaluation.csv, evaluation_episodes.csv, psi1_before.csv, "
         "psi1_after.csv, checkpoints/).\n\n";
@@ -393,7 +423,7 @@ std::string FiguresSection(int evaluation_episodes) {
 
 }  // namespace
 
-int RunExperiment(const TrainOptions& options) {
+int RunExperiment(const TrainOptions& options, const MpiSession& session) {
   detail::CheckThreads(options.threads);
   if (!options.resume.empty()) throw std::invalid_argument("experiment does not resume; use train --resume per run");
   if (options.seeds < 1 || options.seeds > 100) {
@@ -402,16 +432,18 @@ int RunExperiment(const TrainOptions& options) {
   const DockingTrainingConfig on = detail::ConfigFrom(options);
   const std::vector<std::uint64_t> seeds = ExperimentSeeds(options.seeds, on);
   const std::string dir = options.out_dir;
-  ClaimFolder(dir, SettingsText(on, seeds));
+  if (session.is_root()) ClaimFolder(dir, SettingsText(on, seeds));
+  session.Barrier();  // no rank writes into the folder before rank 0 has claimed it
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, options.threads);
+  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, options.threads, session);
+  if (!session.is_root()) return 0;
   const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
 
   const std::vector<rl::ExperimentSeries> per_seed = PerSeedSeries(runs, on.evaluation_episodes);
   const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
   WriteSeriesFigures(dir, runs, on.evaluation_episodes);
   WritePsi1Figures(dir, runs.front());
-  WriteFileAtomically(dir + "/report.md", ReportHeader(on, seeds, minutes, options.threads) +
+  WriteFileAtomically(dir + "/report.md", ReportHeader(on, seeds, minutes, options.threads, session.size()) +
                                               ClaimsSection(verdicts, runs, per_seed) +
                                               FiguresSection(on.evaluation_episodes) +
                                               Diagnostics(dir, runs, static_cast<int>(std::lround(on.scenario.horizon))));

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "mpi_session.h"
 #include "safedock/learning/docking/docking_training_config.h"
 
 namespace safedock::apps {
@@ -41,8 +42,11 @@ int RunTrain(const TrainOptions& options);
 /// CKPT`, without figures) for `episodes` episodes; writes episode CSVs and summary.json.
 int RunEvaluate(const EvaluateOptions& options);
 /// Trains with and without the funnel from the same seeds and writes DIR/report.md with figures
-/// (apps/experiment_command.cc).
-int RunExperiment(const TrainOptions& options);
+/// (apps/experiment_command.cc). Over several ranks of `session` the 2 x seeds runs are
+/// spread over them (RankShare; ranks beyond the number of runs idle), each run writing
+/// its own folder on the shared file system; rank 0 claims the folder and, once every
+/// rank is done, writes the report, equal to one process's but for the wall time.
+int RunExperiment(const TrainOptions& options, const MpiSession& session);
 
 /// Shared by the learning commands.
 namespace detail {

@@ -1,6 +1,8 @@
 // The `safedock` command. Parses the command line (CLI11) and calls one command.
 #include <exception>
 #include <iostream>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -8,6 +10,7 @@
 #include "demo_command.h"
 #include "high_gain_command.h"
 #include "learning_commands.h"
+#include "mpi_session.h"
 #include "open_loop.h"
 #include "plan_command.h"
 #include "simulate_command.h"
@@ -33,10 +36,40 @@ const CLI::Validator kOutPath(
     },
     "PATH");
 
+// Refuses a command that does not spread over ranks when this process is one of several:
+// every rank would run it whole and write the same files.
+void RequireOneProcess(const safedock::apps::MpiSession& session, const std::string& command) {
+  if (session.size() > 1) {
+    throw std::invalid_argument("safedock " + command + " runs as one process, not on " +
+                                std::to_string(session.size()) +
+                                " MPI ranks (only verify and experiment spread over ranks)");
+  }
+}
+
+// Prints an error of a command. One process: "safedock: error: ..." and exit code 1.
+// Several: "safedock: error (rank R of N): ..." and MPI_Abort, so that the other ranks
+// end too instead of waiting in a collective for this one.
+int Fail(const safedock::apps::MpiSession& session, const std::exception& e) {
+  if (session.size() == 1) {
+    std::cerr << "safedock: error: " << e.what() << "\n";
+    return 1;
+  }
+  std::cerr << "safedock: error (rank " << session.rank() << " of " << session.size() << "): " << e.what() << "\n";
+  session.Abort(1);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace safedock::apps;
+  std::unique_ptr<MpiSession> session_owner;
+  try {
+    session_owner = std::make_unique<MpiSession>(&argc, &argv);
+  } catch (const std::exception& e) {
+    std::cerr << "safedock: error: " << e.what() << "\n";
+    return 1;
+  }
+  const MpiSession& session = *session_owner;
   CLI::App app{"safedock: Drake-style block diagrams for safe learning of satellite docking manoeuvres"};
   app.require_subcommand(1);
 
@@ -167,10 +200,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // CLI11 prints the usage error (or the help); every error exits 1, as documented.
+    // CLI11 prints the usage error (or the help, rank 0 only); every error exits 1, as documented.
+    if (!session.is_root()) return e.get_exit_code() == 0 ? 0 : 1;
     return app.exit(e) == 0 ? 0 : 1;
   }
   try {
+    if (!*verify_cmd && !*experiment) RequireOneProcess(session, app.get_subcommands().front()->get_name());
     if (*demo_cmd) return RunDemo(demo);
     if (*open_loop_cmd) return RunOpenLoop(open_loop);
     if (*simulate) return RunSimulate(sim);
@@ -178,14 +213,13 @@ int main(int argc, char** argv) {
     if (*config) return RunConfig();
     if (*high_gain) return RunCheckHighGain(points);
     if (*train_cmd) return RunTrain(train);
-    if (*experiment) return RunExperiment(experiment_options);
+    if (*experiment) return RunExperiment(experiment_options, session);
     if (*evaluate_cmd) return RunEvaluate(evaluate);
     if (*pendulum) return RunValidatePendulum(pendulum_out, pendulum_seed, pendulum_steps, pendulum_threads);
     if (*plan_cmd) return RunPlan(plan);
-    if (*verify_cmd) return RunVerify(verify);
+    if (*verify_cmd) return RunVerify(verify, session);
   } catch (const std::exception& e) {
-    std::cerr << "safedock: error: " << e.what() << "\n";
-    return 1;
+    return Fail(session, e);
   }
   return 0;
 }

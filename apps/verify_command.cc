@@ -6,10 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "distributed_verification.h"
 #include "docking_runs.h"
 #include "verify_report.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
+#include "safedock/common/thread_pool.h"
 #include "safedock/diagrams/docking/docking_verification.h"
 
 #include <nlohmann/json.hpp>
@@ -121,25 +123,9 @@ std::string EpisodesCsv(const std::vector<StressClassReport>& reports) {
   return csv;
 }
 
-}  // namespace
-
-int RunVerify(const VerifyOptions& o) {
-  VerificationOptions options;
-  options.classes = ParseClasses(o.classes);
-  options.episodes = o.episodes;
-  options.threads = o.threads;
-  options.seed = o.seed;
-  ValidateVerificationOptions(options);
-  DockingScenario scenario = o.config.empty() ? DockingScenario() : LoadDockingScenario(o.config);
-  ApplyGuardOptions("", o.filter, &scenario);
-  std::printf("verify: %d episode(s) per class, classes %s, safety filter %s, %d thread(s), into %s\n", o.episodes,
-              o.classes.c_str(), scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none",
-              o.threads, o.out_dir.c_str());
-  std::fflush(stdout);
-  const std::vector<StressClassReport> reports = RunVerification(scenario, options, [](const std::string& line) {
-    std::printf("%s\n", line.c_str());
-    std::fflush(stdout);
-  });
+// Writes the output folder of `reports` and prints the verdicts (rank 0's part).
+void WriteVerifyResults(const VerifyOptions& o, const DockingScenario& scenario,
+                        const std::vector<StressClassReport>& reports) {
   std::vector<StressClassSummary> sums;
   for (const StressClassReport& r : reports) sums.push_back(SummarizeStressClass(r));
   const std::string& dir = o.out_dir;
@@ -158,6 +144,38 @@ int RunVerify(const VerifyOptions& o) {
                 sums[c].verdict.c_str());
   }
   std::printf("results in %s: report.md summary.json episodes.csv figures worst/\n", dir.c_str());
+}
+
+}  // namespace
+
+int RunVerify(const VerifyOptions& o, const MpiSession& session) {
+  VerificationOptions options;
+  options.classes = ParseClasses(o.classes);
+  options.episodes = o.episodes;
+  options.threads = o.threads;
+  options.seed = o.seed;
+  ValidateVerificationOptions(options);
+  DockingScenario scenario = o.config.empty() ? DockingScenario() : LoadDockingScenario(o.config);
+  ApplyGuardOptions("", o.filter, &scenario);
+  const bool root = session.is_root();
+  if (root) {
+    const std::string ranks = session.size() > 1 ? " on each of " + std::to_string(session.size()) + " MPI ranks" : "";
+    std::printf("verify: %d episode(s) per class, classes %s, safety filter %s, %d thread(s)%s, into %s\n",
+                o.episodes, o.classes.c_str(),
+                scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none", o.threads,
+                ranks.c_str(), o.out_dir.c_str());
+    std::fflush(stdout);
+  }
+  ThreadPool pool(o.threads);
+  const std::vector<StressClassReport> reports = RunVerification(
+      scenario, options,
+      [root](const std::string& line) {
+        if (!root) return;
+        std::printf("%s\n", line.c_str());
+        std::fflush(stdout);
+      },
+      MakeDistributedBatchRunner(session, pool));
+  if (root) WriteVerifyResults(o, scenario, reports);
   return 0;
 }
 

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "mpi_session.h"
+
 namespace safedock::apps {
 
 /// Options of `safedock verify`.
@@ -20,6 +22,9 @@ struct VerifyOptions {
 
 /// Runs the classes; writes DIR/summary.json, DIR/report.md, DIR/episodes.csv,
 /// figures and DIR/worst/<class>_<rank>/ (replay folders). Returns 0; throws on bad input.
-int RunVerify(const VerifyOptions& options);
+/// Over several ranks of `session`, every batch of episodes is spread over them
+/// (MakeDistributedBatchRunner, each rank on options.threads threads); rank 0 alone
+/// prints and writes, and the results equal one process's.
+int RunVerify(const VerifyOptions& options, const MpiSession& session);
 
 }  // namespace safedock::apps

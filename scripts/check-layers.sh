@@ -4,7 +4,7 @@
 # planning/ and learning/, every "safedock/..." include must start with one of the
 # prefixes its folder may use (the table below, the same as the architecture doc's),
 # and no public header may include a heavy library (SUNDIALS, Boost, yaml-cpp,
-# CLI11, OMPL, Ipopt, FCL, nlohmann-json). Headers under an `internal/` folder are
+# CLI11, OMPL, Ipopt, FCL, nlohmann-json, MPI). Headers under an `internal/` folder are
 # private (not installed): their includes are layer-checked, the heavy ones allowed. apps/, bench/ and tests/ may use
 # everything. Prints each offending include as file:line and exits 1 if any.
 # Usage: check-layers.sh [SOURCE_DIR]
@@ -34,7 +34,7 @@ declare -A allowed=(
   [learning/pendulum]="common/ systems/framework/ systems/primitives/ systems/pendulum/ diagrams/diagram learning/nn/ learning/rl/ learning/environments/ learning/pendulum/"
   [learning/docking]="common/ systems/ diagrams/ learning/nn/ learning/rl/ learning/environments/ learning/docking/"
 )
-heavy='^#include <(sundials|cvode|arkode|nvector|sunmatrix|sunlinsol|boost/|yaml-cpp/|CLI/|ompl/|coin/|Ip[A-Z]|fcl/|nlohmann/)'
+heavy='^#include <(sundials|cvode|arkode|nvector|sunmatrix|sunlinsol|boost/|yaml-cpp/|CLI/|ompl/|coin/|Ip[A-Z]|fcl/|nlohmann/|mpi\.h>)'
 
 folder_of() {  # the longest key of `allowed` that is a folder prefix of $1
   local dir best=""
@@ -72,6 +72,12 @@ while IFS= read -r file; do
     done < <(grep -n -E "$heavy" "$file" || true)
   fi
 done < <(find $(ls -d common systems diagrams planning learning 2>/dev/null) -type f \( -name '*.h' -o -name '*.cc' \) | sort)
+
+# MPI lives in one file of the command: apps/mpi_session.cc (docs/cluster.md).
+while IFS= read -r hit; do
+  echo "check-layers: $hit includes MPI; only apps/mpi_session.cc may (the rest sees apps/mpi_session.h)" >&2
+  status=1
+done < <(grep -rn -E '^#include <mpi\.h>' --include='*.h' --include='*.cc' $(ls -d common systems diagrams planning learning apps bench 2>/dev/null) | grep -v '^apps/mpi_session.cc:' || true)
 
 if [ $checked -eq 0 ]; then
   echo "check-layers: no sources found under $root" >&2

@@ -18,6 +18,7 @@ packages=(
   libbenchmark-dev
   libfcl-dev
   gnuplot-nox
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -16,3 +16,21 @@ if(TARGET safedock_cli)
   target_link_libraries(verify_cli_test PRIVATE nlohmann_json::nlohmann_json)
   add_dependencies(verify_cli_test safedock_cli)
 endif()
+# The bytes ranks exchange, RankShare, and MpiSession's one-process fallback (the apps'
+# sources compiled in, without SAFEDOCK_WITH_MPI).
+safedock_add_test(episode_result_bytes_test episode_result_bytes_test.cc
+  ${CMAKE_SOURCE_DIR}/apps/episode_result_bytes.cc ${CMAKE_SOURCE_DIR}/apps/mpi_session.cc
+  ${CMAKE_SOURCE_DIR}/apps/distributed_verification.cc ${CMAKE_SOURCE_DIR}/apps/test_failure.cc)
+# `mpirun -np 2 safedock verify|experiment` against one process; registered only when
+# the command is built with MPI (MPI_C_FOUND in the top-level CMakeLists.txt).
+if(TARGET safedock_cli AND MPI_C_FOUND)
+  set(_safedock_mpirun "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2")
+  if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI")
+    # CI runs as root in a container with fewer cores than ranks.
+    string(APPEND _safedock_mpirun " --allow-run-as-root --oversubscribe")
+  endif()
+  safedock_add_test(mpi_cli_test mpi_cli_test.cc)
+  target_compile_definitions(mpi_cli_test PRIVATE SAFEDOCK_CLI="$<TARGET_FILE:safedock_cli>"
+                                                  SAFEDOCK_MPIRUN_2="${_safedock_mpirun}")
+  add_dependencies(mpi_cli_test safedock_cli)
+endif()

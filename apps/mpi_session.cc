@@ -1,0 +1,152 @@
+#include "mpi_session.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#ifdef SAFEDOCK_WITH_MPI
+// The C API only: Open MPI's and MPICH's mpi.h pull in the deprecated C++ bindings
+// (which need libmpi_cxx) when compiled as C++, unless told not to.
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
+
+namespace safedock::apps {
+
+std::vector<int> RankShare(int n, int rank, int size) {
+  if (size < 1 || rank < 0 || rank >= size) {
+    throw std::invalid_argument("RankShare: rank " + std::to_string(rank) + " of " + std::to_string(size));
+  }
+  std::vector<int> share;
+  for (int k = rank; k < n; k += size) share.push_back(k);
+  return share;
+}
+
+#ifdef SAFEDOCK_WITH_MPI
+
+namespace {
+
+// Throws std::runtime_error naming `what` if an MPI call did not succeed.
+void Check(int code, const char* what) {
+  if (code == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  throw std::runtime_error(std::string("MPI: ") + what + " failed: " + std::string(text, length));
+}
+
+}  // namespace
+
+MpiSession::MpiSession(int* argc, char*** argv) {
+  int already = 0;
+  Check(MPI_Initialized(&already), "MPI_Initialized");
+  if (!already) {
+    Check(MPI_Init(argc, argv), "MPI_Init");
+    initialized_here_ = true;
+  }
+  // Errors are returned, not fatal, so that they become exceptions with a message.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  Check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
+  Check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");
+}
+
+MpiSession::~MpiSession() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (initialized_here_ && !finalized) MPI_Finalize();
+}
+
+bool MpiSession::built_with_mpi() { return true; }
+
+std::vector<std::string> MpiSession::AllGather(const std::string& bytes) const {
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw std::length_error("MpiSession::AllGather: " + std::to_string(bytes.size()) + " bytes on one rank");
+  }
+  int mine = static_cast<int>(bytes.size());
+  std::vector<int> sizes(static_cast<std::size_t>(size_));
+  Check(MPI_Allgather(&mine, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Allgather");
+  std::vector<int> offsets(sizes.size());
+  long long total = 0;
+  for (std::size_t r = 0; r < sizes.size(); ++r) {
+    offsets[r] = static_cast<int>(total);
+    total += sizes[r];
+    if (total > std::numeric_limits<int>::max()) {
+      throw std::length_error("MpiSession::AllGather: more than 2^31 - 1 bytes in all");
+    }
+  }
+  std::string all(static_cast<std::size_t>(total), '\0');
+  Check(MPI_Allgatherv(bytes.data(), mine, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE,
+                       MPI_COMM_WORLD),
+        "MPI_Allgatherv");
+  std::vector<std::string> out;
+  for (std::size_t r = 0; r < sizes.size(); ++r) out.push_back(all.substr(offsets[r], sizes[r]));
+  return out;
+}
+
+std::string MpiSession::Broadcast(const std::string& bytes, int root) const {
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw std::length_error("MpiSession::Broadcast: " + std::to_string(bytes.size()) + " bytes");
+  }
+  int n = static_cast<int>(bytes.size());
+  Check(MPI_Bcast(&n, 1, MPI_INT, root, MPI_COMM_WORLD), "MPI_Bcast");
+  std::string out = rank_ == root ? bytes : std::string(static_cast<std::size_t>(n), '\0');
+  Check(MPI_Bcast(out.data(), n, MPI_BYTE, root, MPI_COMM_WORLD), "MPI_Bcast");
+  return out;
+}
+
+void MpiSession::Barrier() const { Check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier"); }
+
+void MpiSession::Abort(int code) const {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);  // MPI_Abort does not return; in case an implementation does
+}
+
+#else  // one process
+
+namespace {
+
+// The number of processes a launcher started, from its environment (1 if none says).
+int LauncherWorldSize() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MPI_LOCALNRANKS"}) {
+    if (const char* value = std::getenv(name)) {
+      const int n = std::atoi(value);
+      if (n > 1) return n;
+    }
+  }
+  return 1;
+}
+
+}  // namespace
+
+MpiSession::MpiSession(int*, char***) {
+  if (const int n = LauncherWorldSize(); n > 1) {
+    throw std::runtime_error("this safedock was built without MPI but started as one of " + std::to_string(n) +
+                             " processes (mpirun?): every process would run the whole job; install "
+                             "libopenmpi-dev (scripts/install-deps.sh) and rebuild, or run one process");
+  }
+}
+
+MpiSession::~MpiSession() = default;
+
+bool MpiSession::built_with_mpi() { return false; }
+
+std::vector<std::string> MpiSession::AllGather(const std::string& bytes) const { return {bytes}; }
+
+std::string MpiSession::Broadcast(const std::string& bytes, int) const { return bytes; }
+
+void MpiSession::Barrier() const {}
+
+void MpiSession::Abort(int code) const {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::exit(code);
+}
+
+#endif
+
+}  // namespace safedock::apps

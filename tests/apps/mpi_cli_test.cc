@@ -1,0 +1,154 @@
+// `mpirun -np 2 safedock verify|experiment` against one process: the same results,
+// whatever the number of ranks; a failing rank ends the job. Registered only when the
+// command is built with MPI; SAFEDOCK_MPIRUN_2 is the launcher for two ranks.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "tests/support/run_cli.h"
+#include "tests/support/temp_folder.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using safedock::testing::CliRun;
+using safedock::testing::ReadAll;
+using safedock::testing::RunCli;
+using safedock::testing::TempFolder;
+
+// Runs `env mpirun -np 2 safedock <args>` under a generous timeout, so that a job that
+// hangs in a collective fails the test (exit code 124) instead of stalling the suite.
+CliRun RunOnTwoRanks(const std::string& args, const std::string& env = "") {
+  const std::string command =
+      env + " timeout 300 " + SAFEDOCK_MPIRUN_2 + " " + SAFEDOCK_CLI + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string output;
+  char buffer[512];
+  while (fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
+}
+
+// `text` without the lines that contain `word` (the timing fields).
+std::string WithoutLines(const std::string& text, const std::string& word) {
+  std::istringstream in(text);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(word) == std::string::npos) out += line + "\n";
+  }
+  return out;
+}
+
+// A CSV without its columns named in `drop` (header-named: the timing columns).
+std::string WithoutColumns(const std::string& csv, const std::vector<std::string>& drop) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cut(line);
+    for (std::string cell; std::getline(cut, cell, ',');) cells.push_back(cell);
+    if (keep.empty()) {
+      for (const auto& name : cells) keep.push_back(std::find(drop.begin(), drop.end(), name) == drop.end());
+    }
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (c >= keep.size() || keep[c]) out += cells[c] + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::size_t Count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST_CASE("mpirun -np 2 safedock verify gives one process's results") {
+  TempFolder tmp("mpi_verify");
+  const std::string args = "verify --episodes 20 --classes random,greedy,search,noise --threads 1 --out ";
+  const CliRun one = RunCli(args + (tmp.path / "one").string());
+  INFO(one.output);
+  REQUIRE(one.exit_code == 0);
+  const CliRun two = RunOnTwoRanks(args + (tmp.path / "two").string());
+  INFO(two.output);
+  REQUIRE(two.exit_code == 0);
+  CHECK(two.output.find("on each of 2 MPI ranks") != std::string::npos);
+  CHECK(Count(two.output, "results in ") == 1);  // rank 0 alone prints and writes
+  const std::string summary = ReadAll(tmp.path / "one" / "summary.json");
+  REQUIRE(summary.find("wall_time_s") != std::string::npos);
+  CHECK(WithoutLines(ReadAll(tmp.path / "two" / "summary.json"), "wall_time_s") ==
+        WithoutLines(summary, "wall_time_s"));
+  CHECK(ReadAll(tmp.path / "two" / "episodes.csv") == ReadAll(tmp.path / "one" / "episodes.csv"));
+  for (const char* worst : {"random_1", "greedy_1", "search_1", "noise_1"}) {
+    CHECK(ReadAll(tmp.path / "two" / "worst" / worst / "episode.yaml") ==
+          ReadAll(tmp.path / "one" / "worst" / worst / "episode.yaml"));
+  }
+}
+
+// As tests/apps/learning_cli_test.cc: two environments x 60 steps, seconds per run.
+const char* kTinyConfig =
+    "iterations: 2\nnum_environments: 2\nsteps_per_environment: 60\nhidden: [8, 8]\nnum_epochs: 2\n"
+    "minibatch_size: 60\nevaluate_every: 1\nevaluation_episodes: 3\ncheckpoint_every: 1\nseed: 7\n";
+
+TEST_CASE("mpirun -np 2 safedock experiment --seeds 2 gives one process's runs and report") {
+  TempFolder tmp("mpi_experiment");
+  std::ofstream(tmp.path / "tiny.yaml") << kTinyConfig;
+  const std::string args = "experiment --seeds 2 --threads 1 --config " + (tmp.path / "tiny.yaml").string() + " --out ";
+  const CliRun one = RunCli(args + (tmp.path / "one").string());
+  INFO(one.output);
+  REQUIRE(one.exit_code == 0);
+  const CliRun two = RunOnTwoRanks(args + (tmp.path / "two").string());
+  INFO(two.output);
+  REQUIRE(two.exit_code == 0);
+  CHECK(two.output.find("rank 1 [funnel on seed 8]") != std::string::npos);  // runs 2 and 3 of 4: seed 8
+  CHECK(Count(two.output, "report: ") == 1);
+  const std::vector<std::string> timing = {"collect_s", "update_s"};  // progress.csv's timing columns
+  for (const char* seed : {"seed_7", "seed_8"}) {
+    for (const char* arm : {"funnel_on", "funnel_off"}) {
+      for (const char* file : {"progress.csv", "evaluation.csv", "evaluation_episodes.csv", "psi1_after.csv"}) {
+        const fs::path a = tmp.path / "one" / seed / arm / file, b = tmp.path / "two" / seed / arm / file;
+        INFO(a.string());
+        REQUIRE(fs::exists(b));
+        CHECK(WithoutColumns(ReadAll(b), timing) == WithoutColumns(ReadAll(a), timing));
+      }
+    }
+  }
+  for (const char* file : {"series_return.csv", "series_evaluation.csv", "funnel_off_exit_times.csv"}) {
+    CHECK(ReadAll(tmp.path / "two" / file) == ReadAll(tmp.path / "one" / file));
+  }
+  CHECK(WithoutLines(ReadAll(tmp.path / "two" / "report.md"), "Wall time") ==
+        WithoutLines(ReadAll(tmp.path / "one" / "report.md"), "Wall time"));
+}
+
+TEST_CASE("a failing rank ends the whole job with its error, not a hang") {
+  TempFolder tmp("mpi_fail");
+  for (const char* command : {"verify --episodes 4 --classes random", "experiment --iterations 1"}) {
+    const CliRun run = RunOnTwoRanks(std::string(command) + " --out " + (tmp.path / "out").string(),
+                                     "SAFEDOCK_TEST_FAIL_RANK=1");
+    INFO(run.output);
+    CHECK(run.exit_code != 0);
+    CHECK(run.exit_code != 124);  // timeout: the job hung
+    CHECK(run.output.find("safedock: error (rank 1 of 2): ") != std::string::npos);
+    CHECK(run.output.find("injected failure on rank 1") != std::string::npos);
+  }
+}
+
+TEST_CASE("commands that do not spread over ranks refuse to run on two") {
+  const CliRun run = RunOnTwoRanks("config");
+  INFO(run.output);
+  CHECK(run.exit_code != 0);
+  CHECK(run.output.find("runs as one process, not on 2 MPI ranks") != std::string::npos);
+}
+
+}  // namespace
