@@ -245,14 +245,16 @@ struct TrainingJob {
   std::string out_dir, label;
 };
 
-// The 2K runs, seed by seed, the funnel arm first.
+// The 2K runs: every seed's funnel-on run, then every seed's funnel-off run. Dealt
+// round robin (RankShare), so that when the ranks divide the seeds each rank gets as
+// many of the costlier funnel-on runs (whole 60 s episodes) as of the others.
 std::vector<TrainingJob> TrainingJobs(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
                                       const std::string& dir) {
   std::vector<TrainingJob> jobs;
-  for (std::uint64_t seed : seeds) {
-    const std::string base = seeds.size() == 1 ? dir : dir + "/seed_" + std::to_string(seed);
-    const std::string tag = seeds.size() == 1 ? "" : " seed " + std::to_string(seed);
-    for (const bool funnel : {true, false}) {
+  for (const bool funnel : {true, false}) {
+    for (std::uint64_t seed : seeds) {
+      const std::string base = seeds.size() == 1 ? dir : dir + "/seed_" + std::to_string(seed);
+      const std::string tag = seeds.size() == 1 ? "" : " seed " + std::to_string(seed);
       DockingTrainingConfig c = on;
       c.ppo.seed = seed;
       c.scenario.funnel_enabled = funnel;
@@ -278,7 +280,7 @@ std::vector<SeedRun> TrainAll(const DockingTrainingConfig& on, const std::vector
   std::vector<SeedRun> runs;
   if (!session.is_root()) return runs;
   for (std::size_t k = 0; k < seeds.size(); ++k) {
-    runs.push_back({seeds[k], ReadArm(jobs[2 * k].out_dir), ReadArm(jobs[2 * k + 1].out_dir)});
+    runs.push_back({seeds[k], ReadArm(jobs[k].out_dir), ReadArm(jobs[seeds.size() + k].out_dir)});
   }
   return runs;
 }

@@ -25,7 +25,9 @@ safedock_add_test(episode_result_bytes_test episode_result_bytes_test.cc
 # the command is built with MPI (MPI_C_FOUND in the top-level CMakeLists.txt).
 if(TARGET safedock_cli AND MPI_C_FOUND)
   set(_safedock_mpirun "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2")
-  if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI")
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _safedock_mpiexec_version
+                  ERROR_QUIET RESULT_VARIABLE _safedock_mpiexec_result)
+  if(_safedock_mpiexec_version MATCHES "Open MPI|OpenRTE")
     # CI runs as root in a container with fewer cores than ranks.
     string(APPEND _safedock_mpirun " --allow-run-as-root --oversubscribe")
   endif()
