@@ -1,5 +1,7 @@
 #include "mpi_session.h"
 
+#include <stdlib.h>  // setenv
+
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -41,6 +43,11 @@ void Check(int code, const char* what) {
 }  // namespace
 
 MpiSession::MpiSession(int* argc, char*** argv) {
+  // A rank that waits in a collective for slower ones yields its core (Open MPI spins
+  // otherwise): the collectives are rare (one per batch of episodes) and their latency
+  // does not matter, but a spinning rank takes a core from another rank's threads on a
+  // shared or oversubscribed node. The user's own setting wins.
+  ::setenv("OMPI_MCA_mpi_yield_when_idle", "1", /*overwrite=*/0);
   int already = 0;
   Check(MPI_Initialized(&already), "MPI_Initialized");
   if (!already) {

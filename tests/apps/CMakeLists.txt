@@ -28,8 +28,9 @@ if(TARGET safedock_cli AND MPI_C_FOUND)
   execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _safedock_mpiexec_version
                   ERROR_QUIET RESULT_VARIABLE _safedock_mpiexec_result)
   if(_safedock_mpiexec_version MATCHES "Open MPI|OpenRTE")
-    # CI runs as root in a container with fewer cores than ranks.
-    string(APPEND _safedock_mpirun " --allow-run-as-root --oversubscribe")
+    # CI runs as root in a container with fewer cores than ranks; containers may forbid
+    # the cross-process memory copies of Open MPI's shared-memory transport.
+    set(_safedock_mpirun "env OMPI_MCA_btl_vader_single_copy_mechanism=none ${_safedock_mpirun} --allow-run-as-root --oversubscribe")
   endif()
   safedock_add_test(mpi_cli_test mpi_cli_test.cc)
   target_compile_definitions(mpi_cli_test PRIVATE SAFEDOCK_CLI="$<TARGET_FILE:safedock_cli>"
