@@ -18,6 +18,30 @@
 
 namespace safedock::apps {
 
+namespace {
+
+// Whether an MPI launcher (mpirun/mpiexec of Open MPI or MPICH, Slurm's srun) started
+// this process, from the variables it sets.
+[[maybe_unused]] bool StartedByLauncher() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "SLURM_STEP_NUM_TASKS"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+// The number of processes a launcher started, from its environment (1 if none says).
+[[maybe_unused]] int LauncherWorldSize() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "SLURM_STEP_NUM_TASKS"}) {
+    if (const char* value = std::getenv(name)) {
+      const int n = std::atoi(value);
+      if (n > 1) return n;
+    }
+  }
+  return 1;
+}
+
+}  // namespace
+
 std::vector<int> RankShare(int n, int rank, int size) {
   if (size < 1 || rank < 0 || rank >= size) {
     throw std::invalid_argument("RankShare: rank " + std::to_string(rank) + " of " + std::to_string(size));
@@ -43,6 +67,9 @@ void Check(int code, const char* what) {
 }  // namespace
 
 MpiSession::MpiSession(int* argc, char*** argv) {
+  // Outside a launcher this is one process, and MPI stays untouched: a singleton
+  // MPI_Init costs Open MPI most of a second and a helper daemon per command.
+  if (!StartedByLauncher()) return;
   // A rank that waits in a collective for slower ones yields its core (Open MPI spins
   // otherwise): the collectives are rare (one per batch of episodes) and their latency
   // does not matter, but a spinning rank takes a core from another rank's threads on a
@@ -61,14 +88,16 @@ MpiSession::MpiSession(int* argc, char*** argv) {
 }
 
 MpiSession::~MpiSession() {
+  if (!initialized_here_) return;
   int finalized = 0;
   MPI_Finalized(&finalized);
-  if (initialized_here_ && !finalized) MPI_Finalize();
+  if (!finalized) MPI_Finalize();
 }
 
 bool MpiSession::built_with_mpi() { return true; }
 
 std::vector<std::string> MpiSession::AllGather(const std::string& bytes) const {
+  if (size_ == 1) return {bytes};  // also outside a launcher, where MPI is not initialized
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     throw std::length_error("MpiSession::AllGather: " + std::to_string(bytes.size()) + " bytes on one rank");
   }
@@ -94,6 +123,7 @@ std::vector<std::string> MpiSession::AllGather(const std::string& bytes) const {
 }
 
 std::string MpiSession::Broadcast(const std::string& bytes, int root) const {
+  if (size_ == 1) return bytes;
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     throw std::length_error("MpiSession::Broadcast: " + std::to_string(bytes.size()) + " bytes");
   }
@@ -104,31 +134,20 @@ std::string MpiSession::Broadcast(const std::string& bytes, int root) const {
   return out;
 }
 
-void MpiSession::Barrier() const { Check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier"); }
+void MpiSession::Barrier() const {
+  if (size_ > 1) Check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
+}
 
 void MpiSession::Abort(int code) const {
   std::fflush(stdout);
   std::fflush(stderr);
-  MPI_Abort(MPI_COMM_WORLD, code);
-  std::_Exit(code);  // MPI_Abort does not return; in case an implementation does
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (initialized) MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);  // not initialized (outside a launcher), or an MPI_Abort that returned
 }
 
 #else  // one process
-
-namespace {
-
-// The number of processes a launcher started, from its environment (1 if none says).
-int LauncherWorldSize() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MPI_LOCALNRANKS"}) {
-    if (const char* value = std::getenv(name)) {
-      const int n = std::atoi(value);
-      if (n > 1) return n;
-    }
-  }
-  return 1;
-}
-
-}  // namespace
 
 MpiSession::MpiSession(int*, char***) {
   if (const int n = LauncherWorldSize(); n > 1) {

@@ -8,19 +8,21 @@
 namespace safedock::apps {
 
 /// The processes that run one `safedock` command together. Built with MPI
-/// (SAFEDOCK_WITH_MPI, apps/ only), it owns MPI_Init and MPI_Finalize and its
-/// collectives span MPI_COMM_WORLD; built without, it is rank 0 of 1 and the
-/// collectives are the identity. MPI appears in apps/mpi_session.cc only, never in a
-/// library header. One session per process, created first thing in main().
+/// (SAFEDOCK_WITH_MPI, apps/ only) and started by a launcher (mpirun, mpiexec, srun),
+/// it owns MPI_Init and MPI_Finalize and its collectives span MPI_COMM_WORLD. Built
+/// without MPI, or started without a launcher, it is rank 0 of 1, MPI is not
+/// initialized and the collectives are the identity. MPI appears in
+/// apps/mpi_session.cc only, never in a library header. One session per process,
+/// created first thing in main().
 class MpiSession {
  public:
-  /// Initializes MPI (if built with it). Without MPI, throws std::runtime_error when
+  /// Initializes MPI (if built with it and started by a launcher). Without MPI, throws std::runtime_error when
   /// the launcher's environment says this process is one of several (a binary built
   /// without MPI under `mpirun -np 2` would otherwise run everything twice).
   MpiSession(int* argc, char*** argv);
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
-  /// Finalizes MPI (if built with it and initialized here).
+  /// Finalizes MPI (if it initialized it).
   ~MpiSession();
 
   /// Whether this build of safedock uses MPI.
@@ -39,7 +41,7 @@ class MpiSession {
   std::string Broadcast(const std::string& bytes, int root = 0) const;
   /// Waits until every rank is here. Collective.
   void Barrier() const;
-  /// Ends every rank of the job with `code` (MPI_Abort; without MPI, std::exit). Does not return.
+  /// Ends every rank of the job with `code` (MPI_Abort; one process: std::exit). Does not return.
   [[noreturn]] void Abort(int code) const;
 
  private:
