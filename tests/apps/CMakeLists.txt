@@ -24,7 +24,7 @@ safedock_add_test(episode_result_bytes_test episode_result_bytes_test.cc
 # `mpirun -np 2 safedock verify|experiment` against one process; registered only when
 # the command is built with MPI (MPI_C_FOUND in the top-level CMakeLists.txt).
 if(TARGET safedock_cli AND MPI_C_FOUND)
-  set(_safedock_mpirun "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2")
+  set(_safedock_mpirun "${MPIEXEC_EXECUTABLE}")
   execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _safedock_mpiexec_version
                   ERROR_QUIET RESULT_VARIABLE _safedock_mpiexec_result)
   if(_safedock_mpiexec_version MATCHES "Open MPI|OpenRTE")
@@ -33,7 +33,8 @@ if(TARGET safedock_cli AND MPI_C_FOUND)
     set(_safedock_mpirun "env OMPI_MCA_btl_vader_single_copy_mechanism=none ${_safedock_mpirun} --allow-run-as-root --oversubscribe")
   endif()
   safedock_add_test(mpi_cli_test mpi_cli_test.cc)
+  # The launcher up to the number of ranks: "<mpiexec> [flags] -n".
   target_compile_definitions(mpi_cli_test PRIVATE SAFEDOCK_CLI="$<TARGET_FILE:safedock_cli>"
-                                                  SAFEDOCK_MPIRUN_2="${_safedock_mpirun}")
+                                                  SAFEDOCK_MPIRUN="${_safedock_mpirun} ${MPIEXEC_NUMPROC_FLAG}")
   add_dependencies(mpi_cli_test safedock_cli)
 endif()

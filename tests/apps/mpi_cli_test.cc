@@ -1,6 +1,7 @@
-// `mpirun -np 2 safedock verify|experiment` against one process: the same results,
+// `mpirun -np N safedock verify|experiment` against one process: the same results,
 // whatever the number of ranks; a failing rank ends the job. Registered only when the
-// command is built with MPI; SAFEDOCK_MPIRUN_2 is the launcher for two ranks.
+// command is built with MPI; SAFEDOCK_MPIRUN is the launcher up to its rank count
+// ("mpiexec [flags] -n").
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -24,11 +25,11 @@ using safedock::testing::ReadAll;
 using safedock::testing::RunCli;
 using safedock::testing::TempFolder;
 
-// Runs `env mpirun -np 2 safedock <args>` under a generous timeout, so that a job that
-// hangs in a collective fails the test (exit code 124) instead of stalling the suite.
-CliRun RunOnTwoRanks(const std::string& args, const std::string& env = "") {
-  const std::string command =
-      env + " timeout 300 " + SAFEDOCK_MPIRUN_2 + " " + SAFEDOCK_CLI + " " + args + " 2>&1";
+// Runs `env mpirun -np <ranks> safedock <args>` under a generous timeout, so that a job
+// that hangs in a collective fails the test (exit code 124) instead of stalling the suite.
+CliRun RunOnRanks(int ranks, const std::string& args, const std::string& env = "") {
+  const std::string command = env + " timeout 300 " + SAFEDOCK_MPIRUN + " " + std::to_string(ranks) + " " +
+                              SAFEDOCK_CLI + " " + args + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   REQUIRE(pipe != nullptr);
   std::string output;
@@ -74,25 +75,32 @@ std::size_t Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-TEST_CASE("mpirun -np 2 safedock verify gives one process's results") {
+TEST_CASE("mpirun -np 2 and -np 3 safedock verify give one process's results") {
   TempFolder tmp("mpi_verify");
+  // 20 episodes and the search's generations of 50: 3 ranks get unequal shares.
   const std::string args = "verify --episodes 20 --classes random,greedy,search,noise --threads 1 --out ";
   const CliRun one = RunCli(args + (tmp.path / "one").string());
   INFO(one.output);
   REQUIRE(one.exit_code == 0);
-  const CliRun two = RunOnTwoRanks(args + (tmp.path / "two").string());
-  INFO(two.output);
-  REQUIRE(two.exit_code == 0);
-  CHECK(two.output.find("on each of 2 MPI ranks") != std::string::npos);
-  CHECK(Count(two.output, "results in ") == 1);  // rank 0 alone prints and writes
   const std::string summary = ReadAll(tmp.path / "one" / "summary.json");
   REQUIRE(summary.find("wall_time_s") != std::string::npos);
-  CHECK(WithoutLines(ReadAll(tmp.path / "two" / "summary.json"), "wall_time_s") ==
-        WithoutLines(summary, "wall_time_s"));
-  CHECK(ReadAll(tmp.path / "two" / "episodes.csv") == ReadAll(tmp.path / "one" / "episodes.csv"));
-  for (const char* worst : {"random_1", "greedy_1", "search_1", "noise_1"}) {
-    CHECK(ReadAll(tmp.path / "two" / "worst" / worst / "episode.yaml") ==
-          ReadAll(tmp.path / "one" / "worst" / worst / "episode.yaml"));
+  for (const int ranks : {2, 3}) {
+    const fs::path out = tmp.path / ("ranks_" + std::to_string(ranks));
+    const CliRun run = RunOnRanks(ranks, args + out.string());
+    INFO(run.output);
+    REQUIRE(run.exit_code == 0);
+    CHECK(run.output.find("on each of " + std::to_string(ranks) + " MPI ranks") != std::string::npos);
+    CHECK(Count(run.output, "results in ") == 1);  // rank 0 alone prints and writes
+    CHECK(Count(run.output, "verify: random 20/20 episodes") == 1);
+    CHECK(WithoutLines(ReadAll(out / "summary.json"), "wall_time_s") == WithoutLines(summary, "wall_time_s"));
+    CHECK(ReadAll(out / "episodes.csv") == ReadAll(tmp.path / "one" / "episodes.csv"));
+    for (const char* worst : {"random_1", "greedy_1", "search_1", "noise_1"}) {
+      for (const char* file : {"episode.yaml", "scenario.yaml"}) {
+        CHECK(ReadAll(out / "worst" / worst / file) == ReadAll(tmp.path / "one" / "worst" / worst / file));
+      }
+    }
+    CHECK(ReadAll(out / "worst" / "search_1" / "actions.csv") ==
+          ReadAll(tmp.path / "one" / "worst" / "search_1" / "actions.csv"));
   }
 }
 
@@ -101,40 +109,47 @@ const char* kTinyConfig =
     "iterations: 2\nnum_environments: 2\nsteps_per_environment: 60\nhidden: [8, 8]\nnum_epochs: 2\n"
     "minibatch_size: 60\nevaluate_every: 1\nevaluation_episodes: 3\ncheckpoint_every: 1\nseed: 7\n";
 
-TEST_CASE("mpirun -np 2 safedock experiment --seeds 2 gives one process's runs and report") {
+TEST_CASE("mpirun -np 2 and -np 5 safedock experiment --seeds 2 give one process's runs and report") {
   TempFolder tmp("mpi_experiment");
   std::ofstream(tmp.path / "tiny.yaml") << kTinyConfig;
   const std::string args = "experiment --seeds 2 --threads 1 --config " + (tmp.path / "tiny.yaml").string() + " --out ";
   const CliRun one = RunCli(args + (tmp.path / "one").string());
   INFO(one.output);
   REQUIRE(one.exit_code == 0);
-  const CliRun two = RunOnTwoRanks(args + (tmp.path / "two").string());
-  INFO(two.output);
-  REQUIRE(two.exit_code == 0);
-  CHECK(two.output.find("rank 1 [funnel on seed 8]") != std::string::npos);  // runs 2 and 3 of 4: seed 8
-  CHECK(Count(two.output, "report: ") == 1);
   const std::vector<std::string> timing = {"collect_s", "update_s"};  // progress.csv's timing columns
-  for (const char* seed : {"seed_7", "seed_8"}) {
-    for (const char* arm : {"funnel_on", "funnel_off"}) {
-      for (const char* file : {"progress.csv", "evaluation.csv", "evaluation_episodes.csv", "psi1_after.csv"}) {
-        const fs::path a = tmp.path / "one" / seed / arm / file, b = tmp.path / "two" / seed / arm / file;
-        INFO(a.string());
-        REQUIRE(fs::exists(b));
-        CHECK(WithoutColumns(ReadAll(b), timing) == WithoutColumns(ReadAll(a), timing));
+  for (const int ranks : {2, 5}) {  // 5 ranks for 4 runs: rank 4 idles
+    const fs::path out = tmp.path / ("ranks_" + std::to_string(ranks));
+    const CliRun run = RunOnRanks(ranks, args + out.string());
+    INFO(run.output);
+    REQUIRE(run.exit_code == 0);
+    // Runs: seed 7 on, seed 8 on, seed 7 off, seed 8 off, dealt round robin.
+    CHECK(run.output.find("rank 1 [funnel on seed 8]") != std::string::npos);
+    CHECK(run.output.find(ranks == 2 ? "rank 1 [funnel off seed 8]" : "rank 3 [funnel off seed 8]") !=
+          std::string::npos);
+    CHECK(run.output.find("rank 4 [") == std::string::npos);
+    CHECK(Count(run.output, "report: ") == 1);
+    for (const char* seed : {"seed_7", "seed_8"}) {
+      for (const char* arm : {"funnel_on", "funnel_off"}) {
+        for (const char* file : {"progress.csv", "evaluation.csv", "evaluation_episodes.csv", "psi1_after.csv"}) {
+          const fs::path a = tmp.path / "one" / seed / arm / file, b = out / seed / arm / file;
+          INFO(b.string());
+          REQUIRE(fs::exists(b));
+          CHECK(WithoutColumns(ReadAll(b), timing) == WithoutColumns(ReadAll(a), timing));
+        }
       }
     }
+    for (const char* file : {"series_return.csv", "series_evaluation.csv", "funnel_off_exit_times.csv"}) {
+      CHECK(ReadAll(out / file) == ReadAll(tmp.path / "one" / file));
+    }
+    CHECK(WithoutLines(ReadAll(out / "report.md"), "Wall time") ==
+          WithoutLines(ReadAll(tmp.path / "one" / "report.md"), "Wall time"));
   }
-  for (const char* file : {"series_return.csv", "series_evaluation.csv", "funnel_off_exit_times.csv"}) {
-    CHECK(ReadAll(tmp.path / "two" / file) == ReadAll(tmp.path / "one" / file));
-  }
-  CHECK(WithoutLines(ReadAll(tmp.path / "two" / "report.md"), "Wall time") ==
-        WithoutLines(ReadAll(tmp.path / "one" / "report.md"), "Wall time"));
 }
 
 TEST_CASE("a failing rank ends the whole job with its error, not a hang") {
   TempFolder tmp("mpi_fail");
   for (const char* command : {"verify --episodes 4 --classes random", "experiment --iterations 1"}) {
-    const CliRun run = RunOnTwoRanks(std::string(command) + " --out " + (tmp.path / "out").string(),
+    const CliRun run = RunOnRanks(2, std::string(command) + " --out " + (tmp.path / "out").string(),
                                      "SAFEDOCK_TEST_FAIL_RANK=1");
     INFO(run.output);
     CHECK(run.exit_code != 0);
@@ -145,7 +160,7 @@ TEST_CASE("a failing rank ends the whole job with its error, not a hang") {
 }
 
 TEST_CASE("commands that do not spread over ranks refuse to run on two") {
-  const CliRun run = RunOnTwoRanks("config");
+  const CliRun run = RunOnRanks(2, "config");
   INFO(run.output);
   CHECK(run.exit_code != 0);
   CHECK(run.output.find("runs as one process, not on 2 MPI ranks") != std::string::npos);
