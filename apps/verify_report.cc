@@ -13,26 +13,33 @@ namespace safedock::apps {
 
 namespace {
 
-std::string F(double v, int decimals = 4) { return FormatFixed(v, decimals); }
+// `v` with `decimals` decimals; a value that rounds to zero is written 0 (not -0.0000).
+std::string F(double v, int decimals = 4) {
+  return std::abs(v) < 0.5 * std::pow(10.0, -decimals) ? FormatFixed(0.0, decimals) : FormatFixed(v, decimals);
+}
+
+// A number for a table cell: fixed for moderate values, shortest form for huge ones.
+std::string Cell(double v, int decimals) { return std::abs(v) < 1e6 ? F(v, decimals) : FormatForMessage(v, 3); }
 
 std::string QuantileCells(const std::vector<double>& q) {
-  if (q.size() != 5) return "- | - | -";
-  return F(q[1]) + " | " + F(q[3]) + " | " + F(q[4]);
+  if (q.size() != 5) return "-";
+  return F(q[1]) + " / " + F(q[3]) + " / " + F(q[4]);
 }
 
 std::string VerdictTable(const std::vector<StressClassReport>& reports, const std::vector<StressClassSummary>& sums) {
   std::string md =
       "| class | episodes | violations | measured exits | max\\|e1\\| p50 / p99 / max | max\\|e2\\| p50 / p99 / max | "
-      "min margin 1 - max\\|e2\\| | peak funnel input | mean interventions | time [s] |\n"
+      "min margin 1 - max\\|e2\\| | peak funnel demand | mean interventions | time [s] |\n"
       "|---|---:|---:|---:|---|---|---:|---:|---:|---:|\n";
   for (std::size_t c = 0; c < reports.size(); ++c) {
     const StressClassSummary& s = sums[c];
     md += "| " + std::string(StressClassName(reports[c].stress)) + " | " + std::to_string(s.episodes) + " | " +
           std::to_string(s.violations) + " | " + std::to_string(s.measured_exits) + " | " +
           QuantileCells(s.e1_quantiles) + " | " + QuantileCells(s.e2_quantiles) + " | " + F(s.min_margin) + " | " +
-          F(s.peak_correction, 3) + " | " + F(s.mean_interventions, 2) + " | " + F(reports[c].wall_time_s, 1) + " |\n";
+          Cell(s.peak_correction, 3) + " | " + F(s.mean_interventions, 2) + " | " + F(reports[c].wall_time_s, 1) + " |\n";
   }
-  md += "\n";
+  md += "\nThe peak funnel demand is the largest |u - u_rl| the filter asked for, before the actuators "
+        "(under saturation it grows without bound near the boundary).\n\n";
   for (std::size_t c = 0; c < reports.size(); ++c) {
     md += "- **" + std::string(StressClassName(reports[c].stress)) + "**: " + sums[c].verdict + "\n";
   }

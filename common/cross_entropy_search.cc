@@ -9,18 +9,11 @@
 #include <string>
 
 #include "safedock/common/format.h"
+#include "safedock/common/random_numbers.h"
 
 namespace safedock {
 
 namespace {
-
-double Uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-double StandardNormal(std::mt19937_64& rng) {
-  constexpr double kTwoPi = 6.283185307179586476925286766559;
-  const double radius = std::sqrt(-2.0 * std::log(1.0 - Uniform(rng)));
-  return radius * std::cos(kTwoPi * Uniform(rng));
-}
 
 void CheckArguments(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, const CrossEntropyOptions& o) {
   if (lower.size() < 1 || lower.size() != upper.size()) {
@@ -70,9 +63,12 @@ CrossEntropyResult CrossEntropySearch(
   CrossEntropyResult result;
   result.best_value = -std::numeric_limits<double>::infinity();
   for (int g = 0; g < options.generations; ++g) {
-    for (int j = 0; j < options.population; ++j) {
-      for (Eigen::Index i = 0; i < n; ++i) {
-        candidates(i, j) = std::clamp(mean[i] + stddev[i] * StandardNormal(rng), lower[i], upper[i]);
+    for (Eigen::Index k = 0; k < candidates.size(); k += 2) {  // column-major: candidate by candidate
+      const auto [z0, z1] = StandardNormalPair(rng);
+      candidates(k) = std::clamp(mean[k % n] + stddev[k % n] * z0, lower[k % n], upper[k % n]);
+      if (k + 1 < candidates.size()) {
+        const Eigen::Index i = (k + 1) % n;
+        candidates(k + 1) = std::clamp(mean[i] + stddev[i] * z1, lower[i], upper[i]);
       }
     }
     evaluate(candidates, &values);

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "safedock/common/format.h"
+#include "safedock/common/random_numbers.h"
 #include "safedock/diagrams/simulator.h"
 #include "safedock/diagrams/simulator_status.h"
 #include "safedock/systems/control/activity_recorder.h"
@@ -208,11 +209,7 @@ DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, std::uint6
 }
 
 std::uint64_t DockingNoiseSeed(std::uint64_t seed) {
-  std::uint64_t z = seed ^ 0x6e6f697365ULL;  // SplitMix64's finaliser on the seed, salted with "noise"
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  return SplitMix64(seed ^ 0x6e6f697365ULL);  // salted with "noise"
 }
 
 double DockingExitReward(const DockingScenario& scenario, double time, double e_norm) {

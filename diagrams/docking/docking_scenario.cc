@@ -88,13 +88,15 @@ std::optional<std::string> FunnelPreconditionFailure(const DockingScenario& s, c
 
 // The plant's parameters, the actuator limit and the measurement noise.
 void CheckPerturbations(const DockingScenario& s, const Reporter& fail) {
-  try {
-    s.plant.Validate();
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    const std::string field = what.substr(what.find(": ") + 2, what.find(' ', what.find(": ") + 2) - what.find(": ") - 2);
-    fail({"plant." + field, "plant"}, "plant: " + what.substr(what.find(": ") + 2));
+  const SatelliteParameters& p = s.plant;
+  for (const auto& [value, key] : {std::pair{p.body_mass, "body_mass"}, {p.body_length, "body_length"},
+                                   {p.body_width, "body_width"}, {p.body_height, "body_height"},
+                                   {p.link1_mass, "link1_mass"}, {p.link2_mass, "link2_mass"},
+                                   {p.link_radius, "link_radius"}, {p.link1_length, "link1_length"},
+                                   {p.link2_length, "link2_length"}}) {
+    RequirePositive(value, std::string("plant.") + key, fail);
   }
+  RequireFinite(Eigen::Matrix<double, 3, 1>(p.shoulder), "plant.shoulder", fail);
   RequireNonNegative(s.input_limit, "actuators.input_limit", fail);
   RequireNonNegative(s.measurement_noise.y_sigma, "measurement_noise.y_sigma", fail);
   RequireNonNegative(s.measurement_noise.y_dot_sigma, "measurement_noise.y_dot_sigma", fail);

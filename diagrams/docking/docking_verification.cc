@@ -8,8 +8,10 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 
 #include "safedock/common/format.h"
+#include "safedock/common/random_numbers.h"
 #include "safedock/common/thread_pool.h"
 #include "safedock/diagrams/docking/docking_diagram.h"
 #include "safedock/systems/control/funnel_function.h"
@@ -29,31 +31,19 @@ constexpr ClassName kClassNames[] = {{StressClass::kRandom, "random"},         {
                                      {StressClass::kSearch, "search"},         {StressClass::kMismatch, "mismatch"},
                                      {StressClass::kSaturation, "saturation"}, {StressClass::kNoise, "noise"}};
 
-// SplitMix64's finaliser.
-std::uint64_t Mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+std::uint64_t Mix(std::uint64_t z) { return SplitMix64(z); }
 
 // The seed of episode `index` of `stress` under the verification seed `seed`.
 std::uint64_t EpisodeSeed(std::uint64_t seed, StressClass stress, int index) {
   return Mix(Mix(Mix(seed) ^ static_cast<std::uint64_t>(stress)) ^ static_cast<std::uint64_t>(index));
 }
 
-double Uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double Uniform(std::mt19937_64& rng) { return UniformUnit(rng); }
 
 // A direction drawn uniformly on the unit sphere of R^9.
 Eigen::Matrix<double, 9, 1> UnitVector(std::mt19937_64& rng) {
-  constexpr double kTwoPi = 6.283185307179586476925286766559;
   Eigen::Matrix<double, 10, 1> z;
-  for (int i = 0; i < 10; i += 2) {
-    const double radius = std::sqrt(-2.0 * std::log(1.0 - Uniform(rng)));
-    const double angle = kTwoPi * Uniform(rng);
-    z[i] = radius * std::cos(angle);
-    z[i + 1] = radius * std::sin(angle);
-  }
+  for (int i = 0; i < 10; i += 2) std::tie(z[i], z[i + 1]) = StandardNormalPair(rng);
   const Eigen::Matrix<double, 9, 1> v = z.head<9>();
   return v / v.norm();
 }

@@ -1,3 +1,4 @@
+#include "safedock/common/random_numbers.h"
 #include "safedock/systems/control/uniform_random_policy.h"
 
 #include <cmath>
@@ -28,10 +29,8 @@ UniformRandomPolicy::UniformRandomPolicy(int observation_size, const Eigen::Vect
 void UniformRandomPolicy::Act(const Eigen::Ref<const Eigen::VectorXd>& observation, std::mt19937_64& rng,
                               Eigen::Ref<Eigen::VectorXd> action) const {
   CheckSizes("UniformRandomPolicy", observation.size(), action.size());
-  constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
   for (Eigen::Index i = 0; i < action.size(); ++i) {
-    const double u = static_cast<double>(rng() >> 11) * kTwoToMinus53;  // in [0, 1)
-    action[i] = lower_[i] + u * (upper_[i] - lower_[i]);
+    action[i] = lower_[i] + UniformUnit(rng) * (upper_[i] - lower_[i]);
   }
 }
 

@@ -4,15 +4,9 @@
 #include <stdexcept>
 
 #include "safedock/common/format.h"
+#include "safedock/common/random_numbers.h"
 
 namespace safedock {
-
-namespace {
-
-// A uniform double in [0, 1) from the top 53 bits of one draw.
-double Uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-}  // namespace
 
 SampledGaussianNoise::SampledGaussianNoise(const Eigen::VectorXd& sigma, double period, std::uint64_t seed,
                                            std::string name)
@@ -45,13 +39,10 @@ void SampledGaussianNoise::SetSeed(Context* context, std::uint64_t seed) const {
 void SampledGaussianNoise::Draw(Context* c) const {
   std::mt19937_64& rng = c->get_mutable_abstract_state<std::mt19937_64>(rng_);
   VectorView w = c->get_mutable_discrete_state_vector();
-  constexpr double kTwoPi = 6.283185307179586476925286766559;
   for (Eigen::Index i = 0; i < w.size(); i += 2) {
-    // Box-Muller: two independent standard normals from two uniforms, u1 in (0, 1].
-    const double radius = std::sqrt(-2.0 * std::log(1.0 - Uniform(rng)));
-    const double angle = kTwoPi * Uniform(rng);
-    w[i] = sigma_[i] * radius * std::cos(angle);
-    if (i + 1 < w.size()) w[i + 1] = sigma_[i + 1] * radius * std::sin(angle);
+    const auto [z0, z1] = StandardNormalPair(rng);
+    w[i] = sigma_[i] * z0;
+    if (i + 1 < w.size()) w[i + 1] = sigma_[i + 1] * z1;
   }
 }
 

@@ -56,11 +56,9 @@ TEST_CASE("CrossEntropySearch is deterministic for a seed, and bad settings are 
   CrossEntropyOptions o;
   o.seed = 9;
   CHECK(CrossEntropySearch(lower, upper, o, f).best == CrossEntropySearch(lower, upper, o, f).best);
+  const std::vector<double> nine = CrossEntropySearch(lower, upper, o, f).generation_best;
   o.seed = 10;
-  CHECK(CrossEntropySearch(lower, upper, o, f).generation_best != [&] {
-    o.seed = 9;
-    return CrossEntropySearch(lower, upper, o, f).generation_best;
-  }());
+  CHECK(CrossEntropySearch(lower, upper, o, f).generation_best != nine);
   CrossEntropyOptions bad;
   bad.elites = 0;
   CHECK_THROWS_AS(CrossEntropySearch(lower, upper, bad, f), std::invalid_argument);

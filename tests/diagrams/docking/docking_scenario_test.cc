@@ -310,9 +310,9 @@ TEST_CASE("Out-of-range values are reported with their path, value, range and li
   CheckError("integrator:\n  fixed_step: 0\n", 2, "integrator.fixed_step = 0 is out of range");
   CheckError("integrator:\n  witness_tolerance: 0\n", 2, "integrator.witness_tolerance = 0 is out of range");
   CheckError("log_period: -0.1\n", 1, "log_period = -0.1 is out of range");
-  CheckError("horizon: 60\nplant:\n  link1_mass: 2\n  body_mass: -300\n", 4, "plant: body_mass must be positive",
-             "got -300");
-  CheckError("plant:\n  shoulder: [0.4, .nan, 0.25]\n", 2, "plant: shoulder must be finite");
+  CheckError("horizon: 60\nplant:\n  link1_mass: 2\n  body_mass: -300\n", 4, "plant.body_mass = -300 is out of range",
+             "expected 0 < body_mass < inf");
+  CheckError("plant:\n  shoulder: [0.4, .nan, 0.25]\n", 2, "plant.shoulder[1] = nan is not finite");
   CheckError("actuators:\n  input_limit: -2\n", 2, "actuators.input_limit = -2 is out of range");
   CheckError("measurement_noise:\n  y_sigma: -1e-3\n", 2, "measurement_noise.y_sigma = -0.001 is out of range");
   CheckError("measurement_noise:\n  y_dot_sigma: .inf\n", 2, "measurement_noise.y_dot_sigma = inf is out of range");
