@@ -5,6 +5,8 @@
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/crc32.h"
 #include "safedock/common/csv.h"
+#include "safedock/common/output_folder.h"
+#include "safedock/common/output_lock.h"
 #include "safedock/common/thread_pool.h"
 #include "safedock/common/trajectories/polynomial_piece.h"
 #include "safedock/common/trajectories/quintic_spline.h"

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
+#include "safedock/common/output_folder.h"
 
 namespace safedock::apps {
 
@@ -27,8 +27,7 @@ double RestToRest(double delta, double duration, double t) {
 }  // namespace
 
 int RunDemo(const DemoOptions& options) {
-  namespace fs = std::filesystem;
-  fs::create_directories(options.out_dir);
+  OutputFolder out = OutputFolder::Folder(options.out_dir);  // all results or none
   const double t_final = 30.0, dt = 0.02, duration = 20.0;
   const Eigen::Vector3d delta(std::numbers::pi / 4, std::numbers::pi / 2, -std::numbers::pi / 3);
   InputSchedule schedule;
@@ -64,7 +63,7 @@ int RunDemo(const DemoOptions& options) {
     }
     momentum += "\n";
   }
-  const std::string dir = options.out_dir;
+  const std::string dir = out.path();
   WriteFileAtomically(dir + "/trajectory.csv", TrajectoryCsv(rows));
   WriteFileAtomically(dir + "/momentum.csv", momentum);
   const Eigen::Matrix<double, 18, 1>& last = rows.back().state;
@@ -98,13 +97,14 @@ int RunDemo(const DemoOptions& options) {
                  " using 1:(sqrt($2**2+$3**2+$4**2)+1e-18) with lines lw 2 title '|p| [kg m/s]',"
                  " '' using 1:(sqrt($5**2+$6**2+$7**2)+1e-18) with lines lw 2 title '|L| [kg m^2/s]'\n",
              "the momentum figure");
+  out.Commit();
 
   std::cout << "demo: arm manoeuvre of " << t_final << " s simulated in " << seconds << " s (" << options.integrator
             << ")\n"
             << "  final body attitude (phi, theta, psi) = (" << last[3] << ", " << last[4] << ", " << last[5]
             << ") rad\n"
             << "  max |p| = " << max_p << " kg m/s, max |L| = " << max_l << " kg m^2/s (both should be ~0)\n"
-            << "results in " << dir << ": trajectory.csv momentum.csv summary.json arm_joints.png body_attitude.png "
+            << "results in " << out.final_path() << ": trajectory.csv momentum.csv summary.json arm_joints.png body_attitude.png "
                "momentum.png\n";
   return 0;
 }

@@ -391,6 +391,27 @@ std::string FiguresSection(int evaluation_episodes) {
   return md.str();
 }
 
+// The experiment, inside its locked folder (detail::WithRunFolder).
+int ExperimentInto(const std::string& dir, const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
+                   int threads) {
+  ClaimFolder(dir, SettingsText(on, seeds));
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, threads);
+  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
+
+  const std::vector<rl::ExperimentSeries> per_seed = PerSeedSeries(runs, on.evaluation_episodes);
+  const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
+  WriteSeriesFigures(dir, runs, on.evaluation_episodes);
+  WritePsi1Figures(dir, runs.front());
+  WriteFileAtomically(dir + "/report.md", ReportHeader(on, seeds, minutes, threads) +
+                                              ClaimsSection(verdicts, runs, per_seed) +
+                                              FiguresSection(on.evaluation_episodes) +
+                                              Diagnostics(dir, runs, static_cast<int>(std::lround(on.scenario.horizon))));
+  Print("report: " + dir + "/report.md");
+  for (const auto& v : verdicts) Print("  " + v.claim + ": " + rl::VerdictName(v.verdict) + " (" + v.evidence + ")");
+  return 0;
+}
+
 }  // namespace
 
 int RunExperiment(const TrainOptions& options) {
@@ -402,22 +423,7 @@ int RunExperiment(const TrainOptions& options) {
   const DockingTrainingConfig on = detail::ConfigFrom(options);
   const std::vector<std::uint64_t> seeds = ExperimentSeeds(options.seeds, on);
   const std::string dir = options.out_dir;
-  ClaimFolder(dir, SettingsText(on, seeds));
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, options.threads);
-  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
-
-  const std::vector<rl::ExperimentSeries> per_seed = PerSeedSeries(runs, on.evaluation_episodes);
-  const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
-  WriteSeriesFigures(dir, runs, on.evaluation_episodes);
-  WritePsi1Figures(dir, runs.front());
-  WriteFileAtomically(dir + "/report.md", ReportHeader(on, seeds, minutes, options.threads) +
-                                              ClaimsSection(verdicts, runs, per_seed) +
-                                              FiguresSection(on.evaluation_episodes) +
-                                              Diagnostics(dir, runs, static_cast<int>(std::lround(on.scenario.horizon))));
-  Print("report: " + dir + "/report.md");
-  for (const auto& v : verdicts) Print("  " + v.claim + ": " + rl::VerdictName(v.verdict) + " (" + v.evidence + ")");
-  return 0;
+  return detail::WithRunFolder(dir, "", [&] { return ExperimentInto(dir, on, seeds, options.threads); });
 }
 
 }  // namespace safedock::apps

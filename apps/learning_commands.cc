@@ -16,6 +16,8 @@
 #include "simulate_command.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
+#include "safedock/common/output_folder.h"
+#include "safedock/common/output_lock.h"
 #include "safedock/learning/docking/docking_training.h"
 #include "safedock/learning/environments/vector_environment.h"
 #include "safedock/learning/docking/docking_environment.h"
@@ -67,8 +69,19 @@ DockingTrainingConfig detail::ConfigFrom(const TrainOptions& o) {
   return c;
 }
 
-int detail::TrainOne(const DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume,
-                     int threads, const std::string& label) {
+namespace {
+
+// Whether `dir` holds a checkpoint file anywhere below it.
+bool HoldsCheckpoint(const std::string& dir) {
+  std::error_code error;
+  for (fs::recursive_directory_iterator it(dir, error), end; !error && it != end; it.increment(error)) {
+    if (it->path().extension() == ".ckpt" && it->is_regular_file(error)) return true;
+  }
+  return false;
+}
+
+int TrainInto(const DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume, int threads,
+              const std::string& label) {
   rl::DockingTrainingRun run(config, out_dir, threads);
   if (!resume.empty()) {
     run.Resume(resume);
@@ -87,6 +100,29 @@ int detail::TrainOne(const DockingTrainingConfig& config, const std::string& out
   run.Run([&](const std::string& line) { Print(label + line); });
   return 0;
 }
+
+}  // namespace
+
+int detail::WithRunFolder(const std::string& dir, const std::string& label, const std::function<int()>& body) {
+  const OutputLock lock(dir);
+  for (const std::string& stale : RemoveStaleTemporaryFiles(dir)) {
+    Print(label + "removed " + stale + ", a temporary file left by a run that was killed");
+  }
+  std::error_code error;
+  const bool is_new = !fs::exists(fs::symlink_status(dir, error));
+  try {
+    return body();
+  } catch (...) {
+    if (is_new && !HoldsCheckpoint(dir)) fs::remove_all(dir, error);
+    throw;
+  }
+}
+
+int detail::TrainOne(const DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume,
+                     int threads, const std::string& label) {
+  return WithRunFolder(out_dir, label, [&] { return TrainInto(config, out_dir, resume, threads, label); });
+}
+
 
 namespace {
 
@@ -120,7 +156,7 @@ int RunEvaluate(const EvaluateOptions& options) {
   return RunSimulate(sim);
 }
 
-int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long steps, int threads) {
+int RunValidatePendulum(const std::string& out_folder, std::uint64_t seed, long steps, int threads) {
   CheckThreads(threads);
   constexpr long kMaxSteps = 4096L * 1000000L;  // a million iterations (an int counts them)
   if (steps < 4096 || steps > kMaxSteps) {
@@ -135,7 +171,8 @@ int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long ste
   rl::PpoTrainer trainer(c, 3, 1);
   trainer.updater().set_num_threads(threads);
   rl::VectorEnvironment eval_envs(factory, 10, threads);
-  fs::create_directories(out_dir);
+  OutputFolder out = OutputFolder::Folder(out_folder);  // all results or none
+  const std::string& out_dir = out.path();
   std::string csv = "iteration,steps,train_return,eval_return_mean,eval_return_std\n";
   const int iterations = static_cast<int>((steps + 4095) / 4096);
   auto evaluate = [&](double* mean, double* sd) {
@@ -173,11 +210,12 @@ int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long ste
                  "title 'greedy evaluation (100 episodes, mean +- sd)', -172 with lines dt 2 lw 2 title "
                  "'rl-baselines3-zoo PPO'\n",
              "the Pendulum curve");
+  out.Commit();
   const bool within = std::abs(mean - (-172.0)) <= 104.0;
   Print("after " + std::to_string(trainer.total_samples()) + " steps: " + Fixed(mean, 1) + " +- " + Fixed(sd, 1) +
         " over 100 greedy episodes; rl-baselines3-zoo: -172 +- 104 -> " +
         (within ? "within the published spread" : "OUTSIDE the published spread"));
-  Print("results in " + out_dir + ": pendulum_curve.csv pendulum_curve.png");
+  Print("results in " + out.final_path() + ": pendulum_curve.csv pendulum_curve.png");
   return within ? 0 : 3;
 }
 

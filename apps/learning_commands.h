@@ -3,6 +3,7 @@
 /// `safedock train`, `evaluate`, `experiment` and `validate pendulum`: the learning commands.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -54,7 +55,14 @@ std::string Fixed(double v, int digits);
 void CheckThreads(int threads);
 /// The training config of `options` (file, --funnel, --iterations, --seed), validated.
 rl::DockingTrainingConfig ConfigFrom(const TrainOptions& options);
-/// Trains (or resumes) one run into `out_dir`, progress lines prefixed by `label`.
+/// Runs `body` on a run folder that later runs reuse on purpose (train's --resume,
+/// experiment): holds the folder's OutputLock (a second run on it is refused, naming
+/// the pid), first removes the stale temporaries of killed runs (RemoveStaleTemporaryFiles,
+/// printed with `label`), and if `body` throws while the folder, which did not exist
+/// before, holds no checkpoint (*.ckpt) yet, removes it: a run that fails before its
+/// first checkpoint leaves nothing new behind. Returns what `body` returns.
+int WithRunFolder(const std::string& dir, const std::string& label, const std::function<int()>& body);
+/// Trains (or resumes) one run into `out_dir` (in WithRunFolder), progress lines prefixed by `label`.
 int TrainOne(const rl::DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume,
              int threads, const std::string& label);
 }  // namespace detail

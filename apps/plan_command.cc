@@ -10,6 +10,7 @@
 #include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
+#include "safedock/common/output_folder.h"
 #include "safedock/diagrams/docking/docking_diagram.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
 #include "safedock/planning/reference_planner.h"
@@ -43,6 +44,13 @@ void RequireInRange(double value, const char* option, double upper, const char* 
   }
 }
 
+// `path` without a ".yaml" or ".yml" ending: REF.csv and the figures go beside REF.yaml.
+std::string Stem(std::string path) {
+  if (path.size() > 5 && path.substr(path.size() - 5) == ".yaml") path.resize(path.size() - 5);
+  else if (path.size() > 4 && path.substr(path.size() - 4) == ".yml") path.resize(path.size() - 4);
+  return path;
+}
+
 }  // namespace
 
 int RunPlan(const PlanOptions& o) {
@@ -56,6 +64,8 @@ int RunPlan(const PlanOptions& o) {
   if (!o.goal.empty() && o.goal.size() != 3) {
     throw std::invalid_argument("--goal takes 3 numbers (theta1 psi1 theta2 in rad), got " + std::to_string(o.goal.size()));
   }
+  // Refuses an --out that is a folder (or in use) before planning; the files appear together on Commit.
+  OutputFolder out = OutputFolder::FilesBeside(o.out);
   const Scene scene = o.scene.empty() ? DefaultDockingScene() : LoadScene(o.scene);
   const CollisionWorld world(scene);
   ReferencePlanOptions options;
@@ -93,9 +103,8 @@ int RunPlan(const PlanOptions& o) {
   std::printf("  certificate (funnel radius up to %.4f): %s, %.1f ms\n", plan.max_radius,
               plan.certificate.Summary().c_str(), 1e3 * plan.certify_time);
 
-  std::string stem = o.out;
-  if (stem.size() > 5 && stem.substr(stem.size() - 5) == ".yaml") stem.resize(stem.size() - 5);
-  else if (stem.size() > 4 && stem.substr(stem.size() - 4) == ".yml") stem.resize(stem.size() - 4);
+  const std::string name = std::filesystem::path(out.final_path()).filename().string();
+  const std::string stem = out.File(Stem(name)), final_stem = Stem(out.final_path());
   const std::string csv = stem + ".csv";
   WriteFileAtomically(csv, ReferencePlanCsv(plan, world, 0.05));
   if (o.plots) {
@@ -119,10 +128,10 @@ int RunPlan(const PlanOptions& o) {
         "lw 2 dt 2 title 'needed by the tube', '' using 1:13 with lines lw 1 title 'slack of the tightest pair'\n";
     Plot(clearance, stem + "_clearance.png", "the clearance figure");
   }
-  // The reference file last: it appears only when everything else is done.
-  WriteFileAtomically(o.out, ReferencePlanYaml(plan, world, options));
-  std::printf("wrote %s, %s%s\n", o.out.c_str(), csv.c_str(),
-              o.plots ? (", " + stem + "_joints.png, " + stem + "_clearance.png").c_str() : "");
+  WriteFileAtomically(out.File(name), ReferencePlanYaml(plan, world, options));
+  out.Commit();  // the reference file last: it appears only when everything else is in place
+  std::printf("wrote %s, %s%s\n", out.final_path().c_str(), (final_stem + ".csv").c_str(),
+              o.plots ? (", " + final_stem + "_joints.png, " + final_stem + "_clearance.png").c_str() : "");
   if (!plan.certificate.certified) {
     std::printf("warning: the reference is NOT certified for this funnel (exit status 2)\n");
     return 2;

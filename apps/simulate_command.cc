@@ -13,6 +13,7 @@
 #include "docking_runs.h"
 #include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
+#include "safedock/common/output_folder.h"
 #include "safedock/diagrams/docking/docking_episode.h"
 #include "safedock/learning/docking/learned_policy.h"
 #include "safedock/systems/control/uniform_random_policy.h"
@@ -125,15 +126,14 @@ void PlotE2(const std::string& dir, int episodes, double lambda) {
 }  // namespace
 
 int RunSimulate(const SimulateOptions& options) {
-  namespace fs = std::filesystem;
   const Episodes episodes = EpisodesFrom(options);
   const DockingDiagram& docking = episodes.docking;
   const DockingScenario& scenario = docking.scenario;
   if (scenario.log_period <= 0.0) {
     throw std::invalid_argument("safedock simulate writes trajectories: the scenario's log_period must be > 0");
   }
-  fs::create_directories(options.out_dir);
-  const std::string& dir = options.out_dir;
+  OutputFolder out = OutputFolder::Folder(options.out_dir);  // all results or none
+  const std::string& dir = out.path();
   std::printf("simulating %d episode(s) of %.0f s, safety filter %s, %s\n", options.episodes, scenario.horizon,
               docking.filter_name().c_str(), PolicyLabel(options).c_str());
   const auto results = RunAndWriteEpisodes(docking, options.episodes, episodes.seed_of, options.threads, dir);
@@ -143,6 +143,7 @@ int RunSimulate(const SimulateOptions& options) {
     PlotArmTracking(dir);
     PlotE2(dir, options.episodes, scenario.lambda);
   }
+  out.Commit();
   int violations = 0;
   std::size_t interventions = 0;
   double wall = 0.0, ret = 0.0;
@@ -155,7 +156,7 @@ int RunSimulate(const SimulateOptions& options) {
   const double n = static_cast<double>(results.size());
   std::printf("mean return %.3f, %d violation(s), %zu intervention(s) in %d episode(s); %.1f ms per episode\n",
               ret / n, violations, interventions, options.episodes, 1e3 * wall / n);
-  std::printf("results in %s: episode_NNN.csv summary.json%s\n", dir.c_str(),
+  std::printf("results in %s: episode_NNN.csv summary.json%s\n", out.final_path().c_str(),
               options.figures ? " arm_tracking.png e2_norm.png" : "");
   return 0;
 }

@@ -1,5 +1,7 @@
 safedock_object_library(safedock_common
   atomic_file.cc
+  output_lock.cc
+  output_folder.cc
   internal/yaml_reader.cc
   crc32.cc
   format.cc

@@ -7,8 +7,12 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <vector>
+
+#include "safedock/common/internal/process.h"
 
 namespace safedock {
 
@@ -32,10 +36,51 @@ void SyncFolderOf(const std::string& path) {
   ::close(fd);
 }
 
+// For a temporary file name of WriteFileAtomically: its writer's pid, 0 for the
+// older form without one (".ckpt.tmp.XXXXXX"); nothing for any other name.
+std::optional<long> TemporaryWriter(const std::string& name) {
+  const std::string::size_type at = name.rfind(".tmp.");
+  if (at == std::string::npos || at == 0) return std::nullopt;
+  const std::string tail = name.substr(at + 5);
+  auto is_random = [](const std::string& s) {
+    return s.size() == 6 && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789") ==
+                                std::string::npos;
+  };
+  const std::string::size_type dot = tail.find('.');
+  if (dot != std::string::npos && dot > 0 && dot <= 9 && is_random(tail.substr(dot + 1)) &&
+      tail.find_first_not_of("0123456789") == dot) {
+    return std::stol(tail.substr(0, dot));
+  }
+  const bool checkpoint = at >= 5 && name.compare(at - 5, 5, ".ckpt") == 0;
+  if (checkpoint && is_random(tail)) return 0;
+  return std::nullopt;
+}
+
 }  // namespace
 
+std::vector<std::string> RemoveStaleTemporaryFiles(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> removed;
+  std::error_code error;
+  if (!fs::is_directory(folder, error)) return removed;
+  fs::recursive_directory_iterator it(folder, fs::directory_options::skip_permission_denied, error), end;
+  if (error) throw std::runtime_error("cannot list '" + folder + "': " + error.message());
+  for (; it != end; it.increment(error)) {
+    if (error) throw std::runtime_error("cannot list '" + folder + "': " + error.message());
+    if (!it->is_regular_file(error)) continue;
+    const std::optional<long> writer = TemporaryWriter(it->path().filename().string());
+    if (!writer || internal::IsProcessRunning(*writer)) continue;
+    const std::string path = it->path().string();
+    if (::unlink(path.c_str()) != 0) {
+      throw std::runtime_error("cannot remove the stale temporary file '" + path + "': " + std::strerror(errno));
+    }
+    removed.push_back(path);
+  }
+  return removed;
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& contents) {
-  std::string tmpl = path + ".tmp.XXXXXX";
+  std::string tmpl = path + ".tmp." + std::to_string(::getpid()) + ".XXXXXX";
   std::vector<char> name(tmpl.begin(), tmpl.end());
   name.push_back('\0');
   const int fd = ::mkstemp(name.data());

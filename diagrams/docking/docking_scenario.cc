@@ -123,6 +123,13 @@ void Check(const DockingScenario& s, const Reporter& fail) {
   }
 
   RequirePositive(s.horizon, "horizon", fail);
+  if (s.policy_period > 0.0 && !(s.horizon / s.policy_period <= kMaxPolicyStepsPerEpisode)) {
+    fail({"horizon", "policy.period"},
+         "horizon = " + FormatDouble(s.horizon) + " s is " + FormatForMessage(s.horizon / s.policy_period) +
+             " policy periods of " + FormatDouble(s.policy_period) + " s, expected at most " +
+             FormatForMessage(kMaxPolicyStepsPerEpisode) + " (horizon <= " +
+             FormatForMessage(kMaxPolicyStepsPerEpisode * s.policy_period) + " s)");
+  }
   if (s.reference.empty()) fail({"reference"}, "reference is empty, expected 'paper' or the path of a reference file");
   RequireFinite(s.initial_state, "initial_state", fail);
 

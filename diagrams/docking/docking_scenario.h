@@ -65,6 +65,9 @@ DockingScenario ParseDockingScenario(const std::string& yaml, const std::string&
 DockingScenario LoadDockingScenario(const std::string& path);
 /// The scenario as commented YAML that ParseDockingScenario reads back identically.
 std::string DockingScenarioToYaml(const DockingScenario& scenario);
+/// The most policy periods an episode may last (horizon / policy.period): an episode
+/// ends, and its per-step records fit in memory (the seed's: 600).
+inline constexpr double kMaxPolicyStepsPerEpisode = 1e7;
 /// Throws std::invalid_argument if any value is out of range (as the parser does).
 void ValidateDockingScenario(const DockingScenario& scenario);
 /// Throws std::invalid_argument if the (valid) scenario's initial state breaks the

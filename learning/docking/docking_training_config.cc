@@ -6,6 +6,7 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "safedock/common/format.h"
 #include "safedock/common/input_file.h"
@@ -19,24 +20,71 @@ DockingTrainingConfig::DockingTrainingConfig() {
 
 namespace {
 
+using Fail = std::function<void(const char*, const std::string&)>;
+using Limits = DockingTrainingLimits;
+
+// "1 <= value <= upper" for integer `key`.
+void RequireCount(std::int64_t value, const char* key, std::int64_t upper, const Fail& fail) {
+  if (value < 1 || value > upper) {
+    fail(key, std::string(key) + " = " + std::to_string(value) + " is out of range, expected 1 <= " + key +
+                  " <= " + std::to_string(upper));
+  }
+}
+
+// The sizes: counts, their products, the networks (computed in 64 bits, before anything is allocated).
+void CheckSizes(const DockingTrainingConfig& c, const Fail& fail) {
+  RequireCount(c.iterations, "iterations", Limits::kMaxIterations, fail);
+  RequireCount(c.num_environments, "num_environments", Limits::kMaxEnvironments, fail);
+  RequireCount(c.steps_per_environment, "steps_per_environment", Limits::kMaxSamplesPerIteration, fail);
+  const std::int64_t batch = std::int64_t{c.num_environments} * c.steps_per_environment;
+  if (batch > Limits::kMaxSamplesPerIteration) {
+    fail("steps_per_environment", "num_environments x steps_per_environment = " + std::to_string(c.num_environments) +
+                                      " x " + std::to_string(c.steps_per_environment) + " = " + std::to_string(batch) +
+                                      " samples per iteration is out of range, expected at most " +
+                                      std::to_string(Limits::kMaxSamplesPerIteration));
+  }
+  RequireCount(c.evaluation_episodes, "evaluation_episodes", Limits::kMaxEvaluationEpisodes, fail);
+  RequireCount(c.ppo.update.num_epochs, "num_epochs", Limits::kMaxEpochs, fail);
+  RequireCount(c.ppo.update.minibatch_size, "minibatch_size", Limits::kMaxSamplesPerIteration, fail);
+  const std::vector<int>& hidden = c.ppo.model.hidden;
+  if (hidden.empty() || hidden.size() > static_cast<std::size_t>(Limits::kMaxHiddenLayers)) {
+    fail("hidden", "hidden has " + std::to_string(hidden.size()) + " layer widths, expected 1 to " +
+                       std::to_string(Limits::kMaxHiddenLayers));
+  }
+  std::int64_t parameters = 0, in = Limits::kObservationBound;
+  for (int h : hidden) {
+    RequireCount(h, "hidden", Limits::kMaxHiddenWidth, fail);
+    parameters += (in + 1) * h;
+    in = h;
+  }
+  parameters += (in + 1) * Limits::kActionBound;
+  if (parameters > Limits::kMaxNetworkParameters) {
+    fail("hidden", "hidden gives networks of " + std::to_string(parameters) + " parameters (counted with " +
+                       std::to_string(Limits::kObservationBound) + " inputs), expected at most " +
+                       std::to_string(Limits::kMaxNetworkParameters));
+  }
+  const double log_period = c.scenario.log_period > 0.0 ? c.scenario.log_period : 0.1;
+  const double samples = c.evaluation_episodes * (c.scenario.horizon / log_period);
+  if (!(samples <= Limits::kMaxEvaluationSamples)) {
+    fail("evaluation_episodes", "evaluation_episodes x horizon / log period = " + std::to_string(c.evaluation_episodes) +
+                                    " x " + FormatYamlDouble(c.scenario.horizon) + " s / " +
+                                    FormatYamlDouble(log_period) + " s = " + FormatForMessage(samples) +
+                                    " logged samples per evaluation, expected at most " +
+                                    FormatForMessage(Limits::kMaxEvaluationSamples));
+  }
+}
+
 // The checks; `fail(key, message)` throws, naming the key's line if it can.
-void Check(const DockingTrainingConfig& c, const std::function<void(const char*, const std::string&)>& fail) {
+void Check(const DockingTrainingConfig& c, const Fail& fail) {
   auto require = [&](bool ok, const char* key, const std::string& value, const char* expected) {
     if (!ok) fail(key, std::string(key) + " = " + value + " is out of range, expected " + expected);
   };
   const PpoTrainerConfig& p = c.ppo;
-  require(c.iterations >= 1, "iterations", std::to_string(c.iterations), ">= 1");
-  require(c.num_environments >= 1, "num_environments", std::to_string(c.num_environments), ">= 1");
-  require(c.steps_per_environment >= 1, "steps_per_environment", std::to_string(c.steps_per_environment), ">= 1");
+  CheckSizes(c, fail);
   require(c.evaluate_every >= 0, "evaluate_every", std::to_string(c.evaluate_every), ">= 0");
-  require(c.evaluation_episodes >= 1, "evaluation_episodes", std::to_string(c.evaluation_episodes), ">= 1");
   require(c.checkpoint_every >= 1, "checkpoint_every", std::to_string(c.checkpoint_every), ">= 1");
   require(p.gamma >= 0.0 && p.gamma <= 1.0, "gamma", FormatYamlDouble(p.gamma), "0 <= gamma <= 1");
   require(p.lambda >= 0.0 && p.lambda <= 1.0, "lambda", FormatYamlDouble(p.lambda), "0 <= lambda <= 1");
-  require(!p.model.hidden.empty(), "hidden", "[]", "at least one layer width");
-  for (int h : p.model.hidden) require(h >= 1, "hidden", std::to_string(h), "widths >= 1");
-  require(p.update.num_epochs >= 1, "num_epochs", std::to_string(p.update.num_epochs), ">= 1");
-  require(p.update.minibatch_size >= 1, "minibatch_size", std::to_string(p.update.minibatch_size), ">= 1");
   require(p.update.learning_rate >= 0.0 && std::isfinite(p.update.learning_rate), "learning_rate",
           FormatYamlDouble(p.update.learning_rate), "0 <= learning_rate < inf");
   require(p.update.max_grad_norm >= 0.0 && std::isfinite(p.update.max_grad_norm), "max_grad_norm",
@@ -103,6 +151,12 @@ void ReadPpo(YamlMapReader& r, PpoTrainerConfig* p) {
   p->gamma = r.Optional("gamma", p->gamma);
   p->lambda = r.Optional("lambda", p->lambda);
   if (const auto hidden = r.Find("hidden")) {
+    // A list longer than any network is refused before its elements are read.
+    const std::size_t layers = hidden->node().IsSequence() ? hidden->node().size() : 0;
+    if (layers > static_cast<std::size_t>(DockingTrainingLimits::kMaxHiddenLayers)) {
+      hidden->Fail("hidden has " + std::to_string(layers) + " layer widths, expected 1 to " +
+                   std::to_string(DockingTrainingLimits::kMaxHiddenLayers));
+    }
     p->model.hidden.clear();
     for (const YamlValue& width : hidden->Elements("a list of layer widths, e.g. [256, 256]")) {
       p->model.hidden.push_back(width.Int());

@@ -2,6 +2,7 @@
 /// @file
 /// DockingTrainingConfig: everything a PPO training run on the docking task depends on.
 
+#include <cstdint>
 #include <string>
 
 #include "safedock/diagrams/docking/docking_diagram.h"
@@ -30,6 +31,27 @@ struct DockingTrainingConfig {
 
   /// The seed's configuration.
   DockingTrainingConfig();
+};
+
+/// The limits of a training config, refused with the key, its line and the value: they
+/// keep every size and product of sizes far inside int and the memory of a machine.
+struct DockingTrainingLimits {
+  static constexpr int kMaxIterations = 10'000'000;
+  static constexpr int kMaxEnvironments = 10'000;
+  /// num_environments x steps_per_environment: the samples of one iteration.
+  static constexpr std::int64_t kMaxSamplesPerIteration = 1'000'000;
+  static constexpr int kMaxEpochs = 10'000;
+  static constexpr int kMaxEvaluationEpisodes = 100'000;
+  static constexpr int kMaxHiddenLayers = 16;
+  static constexpr int kMaxHiddenWidth = 4096;
+  /// Weights and biases of one network, counted with kObservationBound inputs and
+  /// kActionBound outputs (the docking task has at most 37 and 2 x 9).
+  static constexpr std::int64_t kMaxNetworkParameters = 20'000'000;
+  static constexpr int kObservationBound = 64;
+  static constexpr int kActionBound = 18;
+  /// evaluation_episodes x horizon / log period (0.1 s if the scenario logs nothing):
+  /// the psi1 samples an evaluation with trajectories keeps.
+  static constexpr double kMaxEvaluationSamples = 5e7;
 };
 
 /// Reads a training config from YAML text; keys left out keep their defaults, a

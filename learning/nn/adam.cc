@@ -1,6 +1,7 @@
 #include "safedock/learning/nn/adam.h"
 
 #include <cmath>
+#include <cstdio>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -13,6 +14,13 @@ namespace safedock::nn {
 namespace {
 
 constexpr int kAdamFormatVersion = 1;
+
+// `x` for a message ("nan", "-1", "3.5e+38").
+std::string Text(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", x);
+  return buffer;
+}
 
 void CheckOptions(const AdamOptions& o) {
   if (!(o.learning_rate >= 0.0)) throw std::invalid_argument("Adam: learning rate must be >= 0");
@@ -118,7 +126,7 @@ void Adam<T>::Write(std::ostream& os) const {
 }
 
 template <typename T>
-Adam<T> Adam<T>::Read(std::istream& is) {
+Adam<T> Adam<T>::Read(std::istream& is, std::int64_t expected_parameters) {
   detail::TokenReader in(is, "Adam");
   in.Expect("safedock-adam");
   const std::int64_t version = in.NextInteger("version");
@@ -137,20 +145,36 @@ Adam<T> Adam<T>::Read(std::istream& is) {
   o.epsilon = in.NextDouble("epsilon");
   in.Expect("max_grad_norm");
   o.max_grad_norm = in.NextDouble("max_grad_norm");
+  for (const double x : {o.learning_rate, o.beta1, o.beta2, o.epsilon, o.max_grad_norm}) {
+    if (!std::isfinite(x)) in.Fail("an option is " + Text(x) + ", expected finite options");
+  }
   in.Expect("step");
   const std::int64_t step = in.NextInteger("step");
+  if (step < 0) in.Fail("step = " + std::to_string(step) + " is negative, expected >= 0");
   in.Expect("parameters");
   const std::int64_t n = in.NextInteger("parameter count");
   if (n < 0 || n > (std::int64_t{1} << 31) - 1) in.Fail("bad parameter count " + std::to_string(n));
+  if (expected_parameters >= 0 && n != expected_parameters) {
+    in.Fail("the moments have " + std::to_string(n) + " entries, expected " + std::to_string(expected_parameters) +
+            " (the network's parameters)");
+  }
   Eigen::VectorXd m(n), v(n);
   in.Expect("m");
   in.NextDoubles("first moment", m);
   in.Expect("v");
   in.NextDoubles("second moment", v);
   in.ExpectEnd();
+  const Vector mt = m.cast<T>(), vt = v.cast<T>();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::string at = " " + std::to_string(i) + " of " + std::to_string(n) + " is ";
+    if (!std::isfinite(mt[i])) in.Fail("first moment" + at + Text(m[i]) + ", expected a finite number");
+    if (!std::isfinite(vt[i]) || !(vt[i] >= T(0))) {
+      in.Fail("second moment" + at + Text(v[i]) + ", expected a finite number >= 0");
+    }
+  }
   try {
     Adam<T> adam(static_cast<int>(n), o);
-    adam.SetState(m.cast<T>(), v.cast<T>(), step);
+    adam.SetState(mt, vt, step);
     return adam;
   } catch (const std::invalid_argument& e) {
     in.Fail(e.what());

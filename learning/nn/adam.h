@@ -70,8 +70,10 @@ class Adam {
   /// doubles, like Mlp::Write).
   void Write(std::ostream& os) const;
   /// Reads what Write wrote (numbers rounded to T); throws std::runtime_error naming the problem, with
-  /// "truncated" for a stream that ends early.
-  static Adam Read(std::istream& is);
+  /// "truncated" for a stream that ends early. Refused: non-finite options, a negative
+  /// step count, moments that are not finite (in T) or second moments < 0, and, if
+  /// `expected_parameters` >= 0, a parameter count other than it (before reading the moments).
+  static Adam Read(std::istream& is, std::int64_t expected_parameters = -1);
 
  private:
   AdamOptions options_;

@@ -85,7 +85,10 @@ ActorCritic ActorCritic::Read(std::istream& is) {
   in.ExpectEnd();
   if (policy.out_dim() % 2 != 0 || value.out_dim() != 1 || policy.in_dim() != value.in_dim() ||
       normalizer.mean().size() != policy.in_dim()) {
-    in.Fail("inconsistent network sizes");
+    in.Fail("inconsistent sizes: policy " + std::to_string(policy.in_dim()) + " -> " + std::to_string(policy.out_dim()) +
+            " (expected an even output: mean and log std), value " + std::to_string(value.in_dim()) + " -> " +
+            std::to_string(value.out_dim()) + " (expected 1), observation normaliser of " +
+            std::to_string(normalizer.mean().size()) + " (expected the networks' input size)");
   }
   ActorCriticConfig config;
   config.normalize_observations = normalize == 1;

@@ -156,9 +156,7 @@ void PpoTrainer::RestoreFromCheckpoint(const Checkpoint& checkpoint) {
   auto read_adam = [&](const char* name, int expected) {
     std::istringstream is(checkpoint.Get(name));
     try {
-      nn::Adam<float> adam = nn::Adam<float>::Read(is);
-      if (adam.first_moment().size() != expected) throw std::runtime_error("parameter count does not match the network");
-      return adam;
+      return nn::Adam<float>::Read(is, expected);
     } catch (const std::runtime_error& e) {
       fail(name, e.what());
     }

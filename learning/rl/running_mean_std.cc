@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "safedock/common/format.h"
 #include "safedock/learning/nn/text_io.h"
 
 namespace safedock::rl {
@@ -63,14 +64,29 @@ RunningMeanStd RunningMeanStd::Read(std::istream& is) {
   const std::int64_t size = in.NextInteger("size");
   if (size < 1 || size > 1000000) in.Fail("bad size");
   const std::int64_t count = in.NextInteger("count");
-  if (count < 0) in.Fail("bad count");
+  if (count < 0) in.Fail("count = " + std::to_string(count) + " is negative, expected >= 0");
   const double epsilon = in.NextDouble("epsilon");
   const double clip = in.NextDouble("clip");
+  for (const auto& [name, value] : {std::pair{"epsilon", epsilon}, std::pair{"clip", clip}}) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      in.Fail(std::string(name) + " = " + FormatForMessage(value) + ", expected 0 < " + name + " < inf");
+    }
+  }
   RunningMeanStd r(static_cast<int>(size), epsilon, clip);
   r.count_ = count;
   in.NextDoubles("mean", r.mean_);
   in.NextDoubles("variance", r.variance_);
   in.ExpectEnd();
+  const std::string of = " of " + std::to_string(size) + " is ";
+  for (Eigen::Index i = 0; i < r.mean_.size(); ++i) {
+    if (!std::isfinite(r.mean_[i])) {
+      in.Fail("mean " + std::to_string(i) + of + FormatForMessage(r.mean_[i]) + ", expected a finite number");
+    }
+    if (!(r.variance_[i] >= 0.0) || !std::isfinite(r.variance_[i])) {
+      in.Fail("variance " + std::to_string(i) + of + FormatForMessage(r.variance_[i]) +
+              ", expected a finite number >= 0");
+    }
+  }
   return r;
 }
 

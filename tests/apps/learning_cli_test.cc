@@ -240,6 +240,24 @@ TEST_CASE("train --resume and evaluate: a checksummed checkpoint with bad values
   CHECK_THAT(done.output, Catch::Contains("the run is already complete (iteration 1 of 1)"));
   CHECK_FALSE(fs::exists(dir / "again/progress.csv"));
 
+  // A run killed while writing checkpoints left temporaries: the next run on the folder removes them.
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) ::_exit(0);
+  REQUIRE(::waitpid(child, nullptr, 0) == child);  // `child` names no process now
+  const fs::path stale = dir / "run/checkpoints" / ("latest.ckpt.tmp." + std::to_string(child) + ".Ab12Cd");
+  const fs::path legacy = dir / "run/checkpoints/iteration_000001.ckpt.tmp.Xy34Zw";
+  const fs::path in_flight = dir / "run/checkpoints" / ("latest.ckpt.tmp." + std::to_string(::getpid()) + ".Qw12Er");
+  for (const fs::path& p : {stale, legacy, in_flight}) Write(p, std::string(100000, 'x'));
+  const Run cleaned = RunCli("train " + config + " --out " + (dir / "run").string() + " --resume " + latest.string());
+  INFO(cleaned.output);
+  CHECK(cleaned.exit_code == 0);
+  CHECK_THAT(cleaned.output, Catch::Contains("removed " + stale.string() + ", a temporary file left by a run that was killed"));
+  CHECK_FALSE(fs::exists(stale));
+  CHECK_FALSE(fs::exists(legacy));
+  CHECK(fs::exists(in_flight));  // this process runs: its file may be in use
+  fs::remove(in_flight);
+
   RewriteSection(latest, "model", dir / "nan.ckpt", [](std::string model) {
     const auto at = model.find("parameters ");
     const auto first = model.find_first_of(" \n", model.find_first_of(" \n", at) + 1) + 1;  // the first value
@@ -249,6 +267,35 @@ TEST_CASE("train --resume and evaluate: a checksummed checkpoint with bad values
     return learner.replace(learner.find("iteration 1"), 11, "iteration -4");
   });
   RewriteSection(latest, "progress", dir / "empty.ckpt", [](const std::string&) { return std::string(); });
+  // The observation normaliser: its variance line is the fifth of its block.
+  auto normaliser_line = [](std::string& model, int line) {
+    std::size_t at = model.find("safedock-running-mean-std");
+    for (int k = 0; k < line; ++k) at = model.find('\n', at) + 1;
+    return at;
+  };
+  RewriteSection(latest, "model", dir / "nan_variance.ckpt", [&](std::string model) {
+    const std::size_t at = normaliser_line(model, 4);
+    return model.replace(at, model.find_first_of(" \n", at) - at, "nan");
+  });
+  RewriteSection(latest, "model", dir / "negative_count.ckpt", [&](std::string model) {
+    const std::size_t at = model.find(' ', normaliser_line(model, 1)) + 1;
+    return model.replace(at, model.find('\n', at) - at, "-5");
+  });
+  // Adam: a negative second moment (the first value after "v"), a moment vector of the wrong size.
+  RewriteSection(latest, "policy_adam", dir / "negative_moment.ckpt", [](std::string adam) {
+    const std::size_t at = adam.find("\nv\n") + 3;
+    return adam.replace(at, adam.find('\n', at) - at, "-1");
+  });
+  std::string parameters;
+  RewriteSection(latest, "value_adam", dir / "moment_size.ckpt", [&](std::string adam) {
+    const std::size_t at = adam.find("\nparameters ") + 12, end = adam.find('\n', at);
+    parameters = adam.substr(at, end - at);
+    return adam.replace(at, end - at, std::to_string(std::stol(parameters) + 1));
+  });
+  RewriteSection(latest, "policy_adam", dir / "negative_step.ckpt", [](std::string adam) {
+    const std::size_t at = adam.find("\nstep ") + 6;
+    return adam.replace(at, adam.find('\n', at) - at, "-3");
+  });
   struct Case {
     std::string command, file, expected;
   };
@@ -258,6 +305,17 @@ TEST_CASE("train --resume and evaluate: a checksummed checkpoint with bad values
       {"train " + config + " --resume", "negative.ckpt", "section 'learner': iteration = -4 is negative, expected >= 0"},
       {"evaluate --episodes 1 --policy", "negative.ckpt", "section 'learner': iteration = -4 is negative"},
       {"train " + config + " --resume", "empty.ckpt", "section 'progress' is empty, expected its CSV header and rows"},
+      {"train " + config + " --resume", "nan_variance.ckpt", "section 'model': RunningMeanStd::Read: variance 0 of "},
+      {"evaluate --episodes 1 --policy", "nan_variance.ckpt", "section 'model': RunningMeanStd::Read: variance 0 of "},
+      {"train " + config + " --resume", "negative_count.ckpt",
+       "section 'model': RunningMeanStd::Read: count = -5 is negative, expected >= 0"},
+      {"train " + config + " --resume", "negative_moment.ckpt",
+       "section 'policy_adam': Adam::Read: second moment 0 of "},
+      {"train " + config + " --resume", "moment_size.ckpt",
+       "section 'value_adam': Adam::Read: the moments have " + std::to_string(std::stol(parameters) + 1) +
+           " entries, expected " + parameters + " (the network's parameters)"},
+      {"train " + config + " --resume", "negative_step.ckpt",
+       "section 'policy_adam': Adam::Read: step = -3 is negative, expected >= 0"},
   };
   for (const Case& c : cases) {
     const std::string path = (dir / c.file).string();
@@ -266,8 +324,15 @@ TEST_CASE("train --resume and evaluate: a checksummed checkpoint with bad values
     CHECK(run.exit_code == 1);
     CHECK_THAT(run.output, Catch::Contains("safedock: error: checkpoint '" + path + "' " + c.expected));
   }
-  CHECK_FALSE(fs::exists(dir / "x/progress.csv"));
-  CHECK_FALSE(fs::exists(dir / "x/summary.json"));
+  for (const char* file : {"nan_variance.ckpt", "negative_moment.ckpt"}) {
+    const Run run = RunCli("train " + config + " --resume " + (dir / file).string() + " --out " + (dir / "x").string());
+    CHECK_THAT(run.output, Catch::Contains(std::string(file) == "nan_variance.ckpt"
+                                               ? " is nan, expected a finite number >= 0"
+                                               : " is -1, expected a finite number >= 0"));
+  }
+  // A refused checkpoint leaves no output folder, no temporary sibling and no lock file.
+  CHECK_FALSE(fs::exists(dir / "x"));
+  for (const auto& entry : fs::directory_iterator(dir)) CHECK(entry.path().filename().string().rfind("x.", 0) != 0);
   fs::remove_all(dir);
 }
 

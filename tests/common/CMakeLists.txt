@@ -2,6 +2,8 @@
 safedock_add_test(common_test
   crc32_test.cc
   atomic_file_test.cc
+  output_lock_test.cc
+  output_folder_test.cc
   format_test.cc)
 # common/trajectories/: the polynomial pieces and the quintic spline.
 safedock_add_test(trajectories_test

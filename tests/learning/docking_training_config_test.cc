@@ -22,7 +22,7 @@ std::string Error(const std::string& yaml) {
   return "";
 }
 
-TEST_CASE("Training config: keys left out keep the seed's defaults; a written config reads back") {
+TEST_CASE("Training config: keys left out keep the seed's defaults, and a written config reads back") {
   const DockingTrainingConfig defaults;
   const DockingTrainingConfig empty = Parse("");
   CHECK(empty.iterations == defaults.iterations);
@@ -68,6 +68,34 @@ TEST_CASE("Training config: a key given twice is refused (it used to take the la
   CHECK(Error("learning_rate: 0.001\niterations: 2\nlearning_rate: 0.1\n") ==
         "t.yaml:3: duplicate key 'learning_rate' (first given at line 1)");
   CHECK(Error("seed: 1\nseed: 1\n") == "t.yaml:2: duplicate key 'seed' (first given at line 1)");
+}
+
+TEST_CASE("Training config: sizes beyond the limits are refused with the key, line and value before allocating") {
+  // A million layer widths: refused from the list's length, not after reading them.
+  std::string huge = "hidden: [";
+  for (int i = 0; i < 1000000; ++i) huge += i ? ", 8" : "8";
+  CHECK(Error(huge + "]\n") == "t.yaml:1: hidden has 1000000 layer widths, expected 1 to 16");
+  CHECK(Error("hidden: []\n") == "t.yaml:1: hidden has 0 layer widths, expected 1 to 16");
+  CHECK(Error("iterations: 2\nhidden: [8, 0]\n") == "t.yaml:2: hidden = 0 is out of range, expected 1 <= hidden <= 4096");
+  CHECK(Error("hidden: [100000, 100000]\n") ==
+        "t.yaml:1: hidden = 100000 is out of range, expected 1 <= hidden <= 4096");
+  CHECK(Error("hidden: [4096, 4096, 4096]\n") ==
+        "t.yaml:1: hidden gives networks of 33902610 parameters (counted with 64 inputs), expected at most 20000000");
+  CHECK(Parse("hidden: [4096, 4096]\n").ppo.model.hidden.size() == 2);  // 17 M parameters: allowed
+  // Products that overflowed int: 100000 x 100000 environments x steps.
+  CHECK(Error("num_environments: 10000\nsteps_per_environment: 100000\n") ==
+        "t.yaml:2: num_environments x steps_per_environment = 10000 x 100000 = 1000000000 samples per iteration is "
+        "out of range, expected at most 1000000");
+  CHECK(Error("num_environments: 100000\n") ==
+        "t.yaml:1: num_environments = 100000 is out of range, expected 1 <= num_environments <= 10000");
+  CHECK(Error("steps_per_environment: 2000000000\n") ==
+        "t.yaml:1: steps_per_environment = 2000000000 is out of range, expected 1 <= steps_per_environment <= 1000000");
+  CHECK(Error("iterations: 0\n") == "t.yaml:1: iterations = 0 is out of range, expected 1 <= iterations <= 10000000");
+  CHECK(Error("num_epochs: 2000000000\n") ==
+        "t.yaml:1: num_epochs = 2000000000 is out of range, expected 1 <= num_epochs <= 10000");
+  CHECK(Error("evaluation_episodes: 100000\n") ==
+        "t.yaml:1: evaluation_episodes x horizon / log period = 100000 x 60.0 s / 0.1 s = 6e+07 logged samples per "
+        "evaluation, expected at most 5e+07");
 }
 
 }  // namespace

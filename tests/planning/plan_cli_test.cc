@@ -10,8 +10,11 @@
 #include <catch2/catch.hpp>
 
 #include "safedock/common/csv.h"
+#include "safedock/common/output_lock.h"
 #include "safedock/common/trajectories/reference_file.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
+#include "tests/support/run_cli.h"
+#include "tests/support/temp_folder.h"
 
 namespace safedock {
 namespace {
@@ -100,6 +103,31 @@ TEST_CASE("safedock plan: failures are clear errors and write no reference") {
   CHECK_THAT(r.output, Catch::Contains("planner 'dijkstra' is unknown"));
   CHECK_FALSE(fs::exists(out));
   fs::remove_all(dir);
+}
+
+TEST_CASE("safedock plan: --out naming a folder is refused before planning, and the files appear all or none") {
+  testing::TempFolder dir("safedock_plan_cli_output");
+  fs::create_directories(dir.path / "ref.yaml");
+  Run r = RunCli("plan --out " + (dir.path / "ref.yaml").string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("safedock: error: '" + (dir.path / "ref.yaml").string() +
+                                       "' is a folder, expected the name of a file to write"));
+  CHECK_THAT(r.output, !Catch::Contains("planning:"));
+  fs::remove(dir.path / "ref.yaml");
+  // The figures fail (no gnuplot) after REF.csv is written: neither it nor REF.yaml appears.
+  const std::string out = (dir.path / "ref.yaml").string();
+  const testing::CliRun failed = testing::RunCliWith("env PATH=/nonexistent", "plan --out " + out);
+  INFO(failed.output);
+  CHECK(failed.exit_code == 1);
+  CHECK_THAT(failed.output, Catch::Contains("gnuplot was not found"));
+  CHECK(fs::is_empty(dir.path));
+  // A reference being planned into the same file: refused, naming the pid.
+  const OutputLock held(out);
+  r = RunCli("plan --out " + out);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("the output folder '" + out + "' is in use by process " +
+                                       std::to_string(::getpid())));
+  CHECK_THAT(r.output, !Catch::Contains("planning:"));
 }
 
 TEST_CASE("safedock plan: a non-finite or out-of-range duration or time limit or iteration budget is refused") {

@@ -15,9 +15,10 @@ struct CliRun {
   std::string output;
 };
 
-/// Runs `safedock <args>` through the shell and waits for it.
-inline CliRun RunCli(const std::string& args) {
-  const std::string command = std::string(SAFEDOCK_CLI) + " " + args + " 2>&1";
+/// Runs `<shell_prefix> safedock <args>` through the shell (/bin/sh) and waits for it;
+/// the prefix sets up the run, e.g. "env PATH=/nonexistent" or "ulimit -f 32;".
+inline CliRun RunCliWith(const std::string& shell_prefix, const std::string& args) {
+  const std::string command = shell_prefix + " " + std::string(SAFEDOCK_CLI) + " " + args + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   REQUIRE(pipe != nullptr);
   std::string output;
@@ -26,5 +27,8 @@ inline CliRun RunCli(const std::string& args) {
   const int status = pclose(pipe);
   return {WEXITSTATUS(status), output};
 }
+
+/// Runs `safedock <args>` through the shell and waits for it.
+inline CliRun RunCli(const std::string& args) { return RunCliWith("", args); }
 
 }  // namespace safedock::testing

@@ -356,6 +356,13 @@ TEST_CASE("ValidateDockingScenario checks a programmatic scenario") {
   CHECK_THROWS_WITH(ValidateDockingScenario(s), Contains("funnel.phi.r_inf = nan is out of range"));
 }
 
+TEST_CASE("A horizon of more policy periods than an episode may last is refused with the key, line and value") {
+  CHECK(ParseError("horizon: 1e9\n") ==
+        "scenario.yaml:1: horizon = 1e+09 s is 1e+09 policy periods of 1 s, expected at most 1e+07 "
+        "(horizon <= 1e+07 s)");
+  CHECK(ParseError("horizon: 1e6\n").empty());
+}
+
 TEST_CASE("LoadDockingScenario reads a file and names it in messages") {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("docking_scenario_test_" + std::to_string(::getpid()));
@@ -380,7 +387,7 @@ TEST_CASE("LoadDockingScenario reads a file and names it in messages") {
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("The safety filter is chosen in the scenario; contradictions and bad kinds are refused") {
+TEST_CASE("The safety filter is chosen in the scenario, and contradictions and bad kinds are refused") {
   const DockingScenario cbf =
       ParseDockingScenario("safety_filter:\n  kind: cbf\n  cbf: {k0: 2.5, k1: 4}\n", "s.yaml");
   CHECK(cbf.funnel_enabled);
