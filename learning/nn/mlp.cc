@@ -1,6 +1,8 @@
 #include "safedock/learning/nn/mlp.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -21,8 +23,14 @@ template <typename T>
 Mlp<T>::Mlp(std::vector<int> sizes, Activation hidden_activation)
     : sizes_(std::move(sizes)), hidden_activation_(hidden_activation) {
   if (sizes_.size() < 2) throw std::invalid_argument("Mlp: needs at least two sizes (input and output)");
-  for (int s : sizes_) {
-    if (s <= 0) throw std::invalid_argument("Mlp: sizes must be positive, got " + std::to_string(s));
+  std::int64_t parameters = 0;
+  for (std::size_t l = 0; l < sizes_.size(); ++l) {
+    if (sizes_[l] <= 0) throw std::invalid_argument("Mlp: sizes must be positive, got " + std::to_string(sizes_[l]));
+    if (l + 1 < sizes_.size()) parameters += (std::int64_t{sizes_[l]} + 1) * std::max(sizes_[l + 1], 0);
+    if (parameters > kMaxParameters) {
+      throw std::invalid_argument("Mlp: the sizes give more than " + std::to_string(kMaxParameters) + " parameters (" +
+                                  std::to_string(parameters) + " in the first " + std::to_string(l + 1) + " layer(s))");
+    }
   }
   layers_.reserve(sizes_.size() - 1);
   for (std::size_t l = 0; l + 1 < sizes_.size(); ++l) layers_.emplace_back(sizes_[l], sizes_[l + 1]);
@@ -215,7 +223,13 @@ Mlp<T> Mlp<T>::Read(std::istream& is) {
     if (s <= 0 || s > (1 << 24)) in.Fail("bad layer size " + std::to_string(s));
     sizes.push_back(static_cast<int>(s));
   }
-  Mlp<T> mlp(std::move(sizes), act);
+  Mlp<T> mlp = [&] {
+    try {
+      return Mlp<T>(std::move(sizes), act);
+    } catch (const std::invalid_argument& e) {
+      in.Fail(e.what());
+    }
+  }();
   in.Expect("parameters");
   const std::int64_t n = in.NextInteger("parameter count");
   if (n != mlp.num_parameters()) {

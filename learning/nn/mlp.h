@@ -2,6 +2,7 @@
 /// @file
 /// Mlp: a multilayer perceptron (Dense layers, hidden activation, linear output).
 
+#include <cstdint>
 #include <iosfwd>
 #include <random>
 #include <vector>
@@ -32,8 +33,13 @@ class Mlp {
   using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
   using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
 
-  /// At least two sizes, all positive. Parameters start at zero; call an Init*.
+  /// At least two sizes, all positive, giving at most kMaxParameters weights and
+  /// biases (counted in 64 bits before anything is allocated; std::invalid_argument
+  /// otherwise). Parameters start at zero; call an Init*.
   Mlp(std::vector<int> sizes, Activation hidden_activation);
+
+  /// The most parameters an Mlp holds (2^28: 1 GiB of floats, far inside int).
+  static constexpr std::int64_t kMaxParameters = std::int64_t{1} << 28;
 
   const std::vector<int>& sizes() const { return sizes_; }
   int in_dim() const { return sizes_.front(); }

@@ -107,6 +107,9 @@ TEST_CASE("Mlp forward equals the composition of its layers") {
 TEST_CASE("Mlp checks its sizes and the call order") {
   CHECK_THROWS_AS(Mlp<double>({4}, Activation::kTanh), std::invalid_argument);
   CHECK_THROWS_AS(Mlp<double>({4, 0, 2}, Activation::kTanh), std::invalid_argument);
+  // Sizes whose product overflows int (2^24 x 2^24) are refused before anything is allocated.
+  CHECK_THROWS_WITH(Mlp<float>({37, 1 << 24, 1 << 24, 18}, Activation::kTanh),
+                    "Mlp: the sizes give more than 268435456 parameters (637534208 in the first 1 layer(s))");
   Mlp<double> mlp({3, 4, 2}, Activation::kRelu);
   CHECK_THROWS_AS(mlp.Backward(Eigen::MatrixXd::Zero(2, 1)), std::logic_error);
   CHECK_THROWS_AS(mlp.Forward(Eigen::MatrixXd::Zero(2, 1)), std::invalid_argument);
@@ -178,6 +181,8 @@ TEST_CASE("Mlp serialization round trips bitwise and refuses truncated streams")
   wrong_version.replace(wrong_version.find(" 1\n"), 3, " 9\n");
   std::istringstream wv(wrong_version);
   CHECK_THROWS_WITH(Mlp<double>::Read(wv), Catch::Contains("unsupported format version 9"));
+  std::istringstream huge("safedock-mlp 1\nactivation tanh\nsizes 3 16777216 16777216 18\nparameters 0\nend\n");
+  CHECK_THROWS_WITH(Mlp<double>::Read(huge), Catch::StartsWith("Mlp::Read: Mlp: the sizes give more than 268435456"));
   std::istringstream garbage("hello world\n");
   CHECK_THROWS_WITH(Mlp<double>::Read(garbage), Catch::Contains("expected 'safedock-mlp'"));
 }
