@@ -14,6 +14,8 @@ endfunction()
 add_test(NAME check_layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME check_layers_selftest
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_layers_selftest.sh ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
+# No test name holds a ';' (ctest would split it, and the case would never run).
+add_test(NAME check_test_names COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_test_names.sh ${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(common)
 add_subdirectory(systems)
 add_subdirectory(diagrams)

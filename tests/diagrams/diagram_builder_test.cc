@@ -74,7 +74,7 @@ TEST_CASE("A loop through state (an integrator or a hold) is not algebraic") {
   }
 }
 
-TEST_CASE("Unnamed systems get unique names from their type; a built builder is spent") {
+TEST_CASE("Unnamed systems get unique names from their type, and a built builder is spent") {
   DiagramBuilder b("d");
   auto* a = b.AddSystem<ConstantVectorSource>(Eigen::Vector2d(1, 2));
   auto* c = b.AddSystem<ConstantVectorSource>(Eigen::Vector2d(1, 2));

@@ -112,7 +112,7 @@ TEST_CASE("LearnedPolicy: the same episode under the CBF filter and the funnel a
   CheckSameEpisode(scenario, DockingObservation::kFull, FunnelExitTest::kSampledComponents, 1.0, false);
 }
 
-TEST_CASE("LearnedPolicy: deterministic acts are the clipped, scaled mean; bad input is refused", "[learned_policy]") {
+TEST_CASE("LearnedPolicy: deterministic acts are the clipped, scaled mean, and bad input is refused", "[learned_policy]") {
   const auto model = RandomModel(18, 0.5, 5);
   const DockingScenario s;
   LearnedPolicy policy(model, s.action_lower, s.action_upper);

@@ -34,7 +34,7 @@ TEST_CASE("CollisionWorld: the spec's pair list (body-link1 and link1-link2 adja
   CHECK_FALSE(names.count("link1/link2"));
 }
 
-TEST_CASE("CollisionWorld: link distances equal the independent ones; nearest points lie on both surfaces") {
+TEST_CASE("CollisionWorld: link distances equal the independent ones, and nearest points lie on both surfaces") {
   // Tolerances: the independent value is bracketed by [lower, upper] of a 2000-point
   // axis sampling (bracket width <= 0.5 mm); FCL's (libccd GJK) distances are
   // accurate to about 1e-6 m whatever tolerance is requested, hence 2e-6 m.

@@ -143,7 +143,7 @@ double MinBarrierUnderAdversary(const ControlBarrierFilter* filter, const Funnel
   return *min_h;
 }
 
-TEST_CASE("ControlBarrierFilter: the error stays in the funnel against an adversary; without it, it leaves", "[cbf]") {
+TEST_CASE("ControlBarrierFilter: the error stays in the funnel against an adversary, and without it, it leaves", "[cbf]") {
   const FunnelFunction phi = FunnelFunction::ExponentiallyShrinking(0.8, 0.3, 0.4);
   ControlBarrierFilter filter(std::make_shared<ToyModel>(), phi, ControlBarrierGains{1.0, 2.0, 0.0});
   double guarded = 0.0, unguarded = 0.0;

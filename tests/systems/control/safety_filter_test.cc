@@ -53,7 +53,7 @@ TEST_CASE("SafetyFilterBlock: the loop's ports, outputs from one Filter() call")
   CHECK(block.GetOutputPort("intervention_rate").Eval(*c)[0] == 0.0);
 }
 
-TEST_CASE("NoSafetyFilter lets u_rl through; bad filters are refused") {
+TEST_CASE("NoSafetyFilter lets u_rl through, and bad filters are refused") {
   SafetyFilterBlock block(std::make_shared<NoSafetyFilter>(3, 1, 2));
   auto c = block.CreateDefaultContext();
   for (int i = 0; i < 6; ++i) block.get_input_port(i).FixValue(c.get(), Eigen::VectorXd::Ones(i == 0 ? 3 : 1));

@@ -40,7 +40,7 @@ TEST_CASE("UniformRandomPolicy: actions lie in the box, are uniform, and follow 
   }
 }
 
-TEST_CASE("UniformRandomPolicy: a degenerate box gives its point; bad boxes are rejected") {
+TEST_CASE("UniformRandomPolicy: a degenerate box gives its point, and bad boxes are rejected") {
   std::mt19937_64 rng(1);
   Eigen::VectorXd a(1);
   UniformRandomPolicy(0, Eigen::VectorXd::Constant(1, 0.3), Eigen::VectorXd::Constant(1, 0.3))
