@@ -7,8 +7,9 @@
 namespace safedock::apps {
 
 /// Runs gnuplot on `script` (which sets its own terminal and output). Throws
-/// std::runtime_error with gnuplot's messages if it is missing or fails; `what`
-/// names the figure in the message.
+/// std::runtime_error with gnuplot's messages if it is missing or fails, or if a PNG
+/// the script's "set output" lines name is not whole afterwards (gnuplot exits 0 on a
+/// full disk); `what` names the figure in the message.
 void RunGnuplot(const std::string& script, const std::string& what);
 
 /// Quotes `text` for a gnuplot string literal.

@@ -92,6 +92,22 @@ TEST_CASE("demo and simulate: a file that cannot be written names its path and t
   CHECK(Entries(dir.path).empty());
 }
 
+TEST_CASE("validate pendulum: a figure gnuplot could not write whole fails the command, and nothing is left") {
+  TempFolder dir;
+  const std::string out = (dir.path / "pendulum").string();
+  // pendulum_curve.csv fits in 16 KiB, its figure does not; gnuplot itself exits 0.
+  const CliRun run = RunCliWith(kSmallFileLimit, "validate pendulum --steps 4096 --out " + out);
+  INFO(run.output);
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains("safedock: error: gnuplot did not write the whole figure '" + out + ".tmp.") &&
+                             Catch::Contains("/pendulum_curve.png' while drawing the Pendulum curve (16384 bytes "
+                                             "without a PNG end): is the disk full?"));
+  CHECK(Entries(dir.path).empty());
+  const CliRun whole = RunCli("validate pendulum --steps 4096 --out " + out);  // without the limit: the figure
+  CHECK(whole.exit_code != 1);
+  CHECK(fs::file_size(out + "/pendulum_curve.png") > 16384);
+}
+
 TEST_CASE("simulate: a folder that does not hold safedock results is refused before any work, untouched") {
   TempFolder dir;
   const fs::path run = dir.path / "training";
