@@ -143,7 +143,7 @@ TEST_CASE("Every command writing a folder refuses one in use, naming the folder 
   CHECK(Entries(dir.path) == std::vector<std::string>{"busy.lock", "tiny.yaml"});
 }
 
-TEST_CASE("train: a failure before the first checkpoint leaves no run folder") {
+TEST_CASE("train and experiment: a failure before the first checkpoint leaves no run folder") {
   TempFolder dir;
   std::ofstream(dir.path / "tiny.yaml") << kTinyConfig;
   const std::string out = (dir.path / "run").string();
@@ -153,6 +153,15 @@ TEST_CASE("train: a failure before the first checkpoint leaves no run folder") {
   CHECK(run.exit_code == 1);
   CHECK_THAT(run.output, Catch::Contains("safedock: error: cannot write '" + out + "/psi1_before.csv': " +
                                          std::strerror(EFBIG)));
+  CHECK(Entries(dir.path) == std::vector<std::string>{"tiny.yaml"});
+  // experiment: the same failure in its first run leaves neither that run's folder nor the experiment's.
+  const std::string exp = (dir.path / "experiment").string();
+  const CliRun experiment =
+      RunCliWith(kSmallFileLimit, "experiment --config " + (dir.path / "tiny.yaml").string() + " --out " + exp);
+  INFO(experiment.output);
+  CHECK(experiment.exit_code == 1);
+  CHECK_THAT(experiment.output, Catch::Contains("cannot write '" + exp + "/funnel_on/psi1_before.csv': " +
+                                                std::strerror(EFBIG)));
   CHECK(Entries(dir.path) == std::vector<std::string>{"tiny.yaml"});
 }
 
