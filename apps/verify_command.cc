@@ -10,6 +10,7 @@
 #include "verify_report.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
+#include "safedock/common/output_folder.h"
 #include "safedock/diagrams/docking/docking_verification.h"
 
 #include <nlohmann/json.hpp>
@@ -132,6 +133,7 @@ int RunVerify(const VerifyOptions& o) {
   ValidateVerificationOptions(options);
   DockingScenario scenario = o.config.empty() ? DockingScenario() : LoadDockingScenario(o.config);
   ApplyGuardOptions("", o.filter, &scenario);
+  OutputFolder out = OutputFolder::Folder(o.out_dir);  // locked now; all results or none
   std::printf("verify: %d episode(s) per class, classes %s, safety filter %s, %d thread(s), into %s\n", o.episodes,
               o.classes.c_str(), scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none",
               o.threads, o.out_dir.c_str());
@@ -142,8 +144,7 @@ int RunVerify(const VerifyOptions& o) {
   });
   std::vector<StressClassSummary> sums;
   for (const StressClassReport& r : reports) sums.push_back(SummarizeStressClass(r));
-  const std::string& dir = o.out_dir;
-  std::filesystem::create_directories(dir);
+  const std::string& dir = out.path();
   for (const StressClassReport& r : reports) {
     for (std::size_t k = 0; k < r.worst.size(); ++k) {
       WriteVerificationEpisode(dir + "/worst/" + WorstName(r, k), r.worst[k], r.worst_results[k]);
@@ -157,7 +158,8 @@ int RunVerify(const VerifyOptions& o) {
     std::printf("  %-10s %6d episodes: %s\n", StressClassName(reports[c].stress), sums[c].episodes,
                 sums[c].verdict.c_str());
   }
-  std::printf("results in %s: report.md summary.json episodes.csv figures worst/\n", dir.c_str());
+  out.Commit();
+  std::printf("results in %s: report.md summary.json episodes.csv figures worst/\n", out.final_path().c_str());
   return 0;
 }
 

@@ -77,6 +77,7 @@ TEST_CASE("verify refuses bad input before writing anything") {
     CHECK(run.exit_code == 1);
     CHECK(run.output.find("error") != std::string::npos);
     CHECK_FALSE(fs::exists(out));
+    CHECK(fs::is_empty(tmp.path));  // no temporary sibling, no lock file
   }
 }
 
