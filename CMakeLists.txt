@@ -7,6 +7,9 @@ option(SAFEDOCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SAFEDOCK_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SAFEDOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SAFEDOCK_BUILD_APPS "Build the safedock command" ON)
+# The readers' fuzz targets as libFuzzer programs (clang only; scripts/fuzz.sh).
+# Without it, tests/fuzz/ builds them with a deterministic mutation driver for ctest.
+option(SAFEDOCK_FUZZ "Build the fuzz targets with libFuzzer, ASan and UBSan (clang)" OFF)
 # The dense kernels of the networks are compiled for several instruction sets and
 # chosen at run time (learning/nn/dense_kernels.h), so the default build is fast
 # and no build flag changes the library's ABI.
@@ -38,6 +41,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(SAFEDOCK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SAFEDOCK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SAFEDOCK_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for libFuzzer in every object; the fuzz targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -88,6 +100,8 @@ endif()
 if(SAFEDOCK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(SAFEDOCK_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SAFEDOCK_BUILD_BENCH)
   add_subdirectory(bench)

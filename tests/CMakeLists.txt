@@ -27,3 +27,5 @@ add_subdirectory(learning)
 if(SAFEDOCK_BUILD_PLANNING)
   add_subdirectory(planning)
 endif()
+# The readers' fuzz targets (with the mutation driver unless SAFEDOCK_FUZZ).
+add_subdirectory(fuzz)

@@ -1,8 +1,11 @@
 #include "safedock/common/internal/yaml_reader.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
@@ -27,6 +30,44 @@ std::string Describe(const YAML::Node& node) {
 std::string_view WithoutPlus(std::string_view text) {
   if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
   return text;
+}
+
+// Refuses what yaml-cpp 0.7's LoadAll never returns from: a ',' at the top level
+// (yaml-cpp issue 1040, found by tests/fuzz). Its parser reads a null document there
+// without taking the token, so LoadAll adds null documents until memory runs out. This
+// handler sees each document's start: one that starts where the previous one did is
+// that loop.
+class StalledDocumentCheck final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (started_ && mark.pos == last_start_.pos) {
+      throw YAML::ParserException(mark, "unexpected ',' outside a flow sequence or map");
+    }
+    started_ = true;
+    last_start_ = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  bool started_ = false;
+  YAML::Mark last_start_;
+};
+
+// YAML::LoadAll(text), refusing the input it would loop on.
+std::vector<YAML::Node> LoadAllDocuments(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  StalledDocumentCheck check;
+  while (parser.HandleNextDocument(check)) {
+  }
+  return YAML::LoadAll(text);
 }
 
 }  // namespace
@@ -60,7 +101,7 @@ YamlDocument::YamlDocument(std::string source, std::string root_name)
 YamlMapReader YamlDocument::Root(const std::string& text) {
   std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(text);
+    documents = LoadAllDocuments(text);
   } catch (const YAML::Exception& e) {
     Fail(e.mark, "YAML syntax error" +
                      (e.mark.is_null() ? std::string() : " at column " + std::to_string(e.mark.column + 1)) + ": " +

@@ -78,7 +78,11 @@ std::uint64_t TrainedDockingPolicy::EpisodeSeed(std::uint64_t seed, int episode)
 }
 
 TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool deterministic) {
-  const Checkpoint checkpoint = Checkpoint::Load(path);
+  return ReadTrainedDockingPolicy(Checkpoint::Load(path), deterministic);
+}
+
+TrainedDockingPolicy ReadTrainedDockingPolicy(const Checkpoint& checkpoint, bool deterministic) {
+  const std::string& path = checkpoint.source();
   checkpoint.RequireKind("safedock-docking-training");
   const DockingTrainingConfig config = ParseDockingTrainingConfig(checkpoint.Get("config"), path + " [config]", "");
   TrainedDockingPolicy t;

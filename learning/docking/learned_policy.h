@@ -11,6 +11,7 @@
 #include "safedock/diagrams/docking/docking_diagram.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
 #include "safedock/learning/rl/actor_critic.h"
+#include "safedock/learning/rl/checkpoint.h"
 #include "safedock/systems/control/policy.h"
 
 namespace safedock::rl {
@@ -69,5 +70,8 @@ struct TrainedDockingPolicy {
 /// std::runtime_error or std::invalid_argument naming the file and the section for an
 /// unreadable, corrupt or wrong-kind checkpoint.
 TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool deterministic = true);
+/// As LoadTrainedDockingPolicy, from a checkpoint already read (Checkpoint::Parse);
+/// messages name checkpoint.source().
+TrainedDockingPolicy ReadTrainedDockingPolicy(const Checkpoint& checkpoint, bool deterministic = true);
 
 }  // namespace safedock::rl

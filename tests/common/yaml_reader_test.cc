@@ -159,5 +159,18 @@ TEST_CASE("YamlDocument: syntax errors, several documents and lines for later ch
   CHECK_THROWS_WITH(document.Fail({"z"}, "z is wrong"), "f.yaml: z is wrong");
 }
 
+// Found by tests/fuzz: yaml-cpp 0.7's LoadAll never returns on a ',' at the top level
+// (it adds null documents until memory runs out; yaml-cpp issue 1040).
+TEST_CASE("YamlDocument: a ',' at the top level is a syntax error, not a hang") {
+  for (const std::string yaml : {",", ",iterations: 2\n", "a: 1\n...\n,\n", ",\n,\n"}) {
+    INFO(yaml);
+    CHECK_THAT(Error(yaml, [](YamlMapReader&) {}),
+               StartsWith("f.yaml:") && Contains("YAML syntax error") && Contains("unexpected ','"));
+  }
+  // Commas where YAML allows them still read.
+  YamlDocument document("f.yaml", "the file");
+  CHECK(document.Root("a: [1, 2]\nb: {c: 3, d: 4}\ne: x, y\n").Required<std::string>("e") == "x, y");
+}
+
 }  // namespace
 }  // namespace safedock::internal

@@ -1,0 +1,2 @@
+,funnel:
+  enabled: true

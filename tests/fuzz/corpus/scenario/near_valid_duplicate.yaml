@@ -1,0 +1,2 @@
+horizon: 60.0
+horizon: 30

@@ -1,0 +1,2 @@
+grasp:
+  standoff: -0.35

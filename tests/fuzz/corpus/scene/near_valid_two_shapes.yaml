@@ -1,0 +1,5 @@
+target:
+  parts:
+    - name: a
+      box: [1, 1, 1]
+      cylinder: {radius: 1, length: 1}

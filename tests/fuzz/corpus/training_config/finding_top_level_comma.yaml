@@ -1,0 +1,2 @@
+,iterations: 2
+learning_rate: 0.1

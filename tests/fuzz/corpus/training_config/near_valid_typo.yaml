@@ -1,0 +1,2 @@
+iterations: 2
+learnin_rate: 0.1

@@ -1,0 +1,25 @@
+observation: full
+violation_test: continuous
+iterations: 500
+num_environments: 67
+steps_per_environment: 60
+evaluate_every: 10
+evaluation_episodes: 100
+checkpoint_every: 10
+seed: 0
+gamma: 0.9
+lambda: 1.0
+hidden: [256, 256]
+activation: relu
+normalize_observations: true
+num_epochs: 30
+minibatch_size: 128
+learning_rate: 5.0e-05
+max_grad_norm: 0.5
+kl_target: 0.01
+kl_coeff: 0.2
+clip_param: 0.3
+vf_clip_param: 10.0
+vf_loss_coeff: 1.0
+entropy_coeff: 0.0
+standardize_advantages: false

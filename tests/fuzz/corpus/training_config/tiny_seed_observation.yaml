@@ -1,0 +1,11 @@
+iterations: 1
+num_environments: 1
+steps_per_environment: 30
+evaluate_every: 0
+evaluation_episodes: 1
+hidden: [1]
+num_epochs: 1
+minibatch_size: 30
+observation: seed
+activation: relu
+normalize_observations: true

@@ -1,0 +1,3 @@
+scenario: scenario.yaml
+observation: seed
+iterations: 2
