@@ -17,6 +17,9 @@ packages=(
   libbenchmark-dev
   libfcl-dev
   gnuplot-nox
+  # scripts/fuzz.sh (run by CI): clang, libFuzzer's runtime (a recommends of
+  # clang-14, which we do not install by default) and llvm-symbolizer for its reports
+  clang libclang-rt-14-dev llvm-14
 )
 
 missing=()

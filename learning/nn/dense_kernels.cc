@@ -13,16 +13,30 @@ struct Candidate {
 
 bool Always() { return true; }
 
+// Clang before 15 (Debian 12's clang-14, scripts/fuzz.sh) knows no level names in
+// __builtin_cpu_supports: it tests the levels' vector features it knows instead.
+#if defined(__clang__) && __clang_major__ < 15
+#define SAFEDOCK_CPU_HAS_V3()                                                                           \
+  (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") && \
+   __builtin_cpu_supports("bmi2"))
+#define SAFEDOCK_CPU_HAS_V4()                                                                                     \
+  (SAFEDOCK_CPU_HAS_V3() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&         \
+   __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+#else
+#define SAFEDOCK_CPU_HAS_V3() __builtin_cpu_supports("x86-64-v3")
+#define SAFEDOCK_CPU_HAS_V4() __builtin_cpu_supports("x86-64-v4")
+#endif
+
 #if defined(SAFEDOCK_HAVE_KERNELS_X86_64_V3)
 bool HasV3() {
   __builtin_cpu_init();
-  return __builtin_cpu_supports("x86-64-v3") != 0;
+  return SAFEDOCK_CPU_HAS_V3() != 0;
 }
 #endif
 #if defined(SAFEDOCK_HAVE_KERNELS_X86_64_V4)
 bool HasV4() {
   __builtin_cpu_init();
-  return __builtin_cpu_supports("x86-64-v4") != 0;
+  return SAFEDOCK_CPU_HAS_V4() != 0;
 }
 #endif
 
