@@ -142,11 +142,12 @@ Adam<T> Adam<T>::Read(std::istream& is) {
   in.Expect("parameters");
   const std::int64_t n = in.NextInteger("parameter count");
   if (n < 0 || n > (std::int64_t{1} << 31) - 1) in.Fail("bad parameter count " + std::to_string(n));
-  Eigen::VectorXd m(n), v(n);
+  // Read as the stream backs them: a corrupt count (up to 2^31 - 1) allocates nothing
+  // before the values are there (found by tests/fuzz).
   in.Expect("m");
-  in.NextDoubles("first moment", m);
+  const Eigen::VectorXd m = in.NextDoubleVector("first moment", n);
   in.Expect("v");
-  in.NextDoubles("second moment", v);
+  const Eigen::VectorXd v = in.NextDoubleVector("second moment", n);
   in.ExpectEnd();
   try {
     Adam<T> adam(static_cast<int>(n), o);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <istream>
+#include <limits>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -215,15 +216,20 @@ Mlp<T> Mlp<T>::Read(std::istream& is) {
     if (s <= 0 || s > (1 << 24)) in.Fail("bad layer size " + std::to_string(s));
     sizes.push_back(static_cast<int>(s));
   }
-  Mlp<T> mlp(std::move(sizes), act);
+  // The count comes from the sizes before anything is allocated: a corrupt file's
+  // sizes (up to 1000 layers of 2^24) must not allocate petabytes (found by tests/fuzz).
+  std::int64_t expected = 0;
+  for (std::size_t l = 0; l + 1 < sizes.size(); ++l) expected += (std::int64_t{sizes[l]} + 1) * sizes[l + 1];
+  if (expected > std::numeric_limits<int>::max()) {
+    in.Fail("the sizes give " + std::to_string(expected) + " parameters, more than an Mlp holds (" +
+            std::to_string(std::numeric_limits<int>::max()) + ")");
+  }
   in.Expect("parameters");
   const std::int64_t n = in.NextInteger("parameter count");
-  if (n != mlp.num_parameters()) {
-    in.Fail("parameter count " + std::to_string(n) + " does not match the sizes (" +
-            std::to_string(mlp.num_parameters()) + ")");
+  if (n != expected) {
+    in.Fail("parameter count " + std::to_string(n) + " does not match the sizes (" + std::to_string(expected) + ")");
   }
-  Eigen::VectorXd flat(n);
-  in.NextDoubles("parameter", flat);
+  const Eigen::VectorXd flat = in.NextDoubleVector("parameter", n);
   for (Eigen::Index i = 0; i < n; ++i) {
     if (!std::isfinite(flat[i])) {
       in.Fail("parameter " + std::to_string(i) + " of " + std::to_string(n) + " is " + std::to_string(flat[i]) +
@@ -231,6 +237,7 @@ Mlp<T> Mlp<T>::Read(std::istream& is) {
     }
   }
   in.ExpectEnd();
+  Mlp<T> mlp(std::move(sizes), act);
   mlp.SetParameters(flat.cast<T>());
   return mlp;
 }

@@ -1,11 +1,13 @@
 #include "safedock/learning/nn/text_io.h"
 
+#include <algorithm>
 #include <charconv>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 namespace safedock::nn::detail {
 
@@ -55,6 +57,13 @@ double TokenReader::NextDouble(const char* what) {
 
 void TokenReader::NextDoubles(const char* what, Eigen::Ref<Eigen::VectorXd> x) {
   for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = NextDouble(what);
+}
+
+Eigen::VectorXd TokenReader::NextDoubleVector(const char* what, std::int64_t count) {
+  std::vector<double> values;
+  values.reserve(static_cast<std::size_t>(std::clamp<std::int64_t>(count, 0, 4096)));
+  for (std::int64_t i = 0; i < count; ++i) values.push_back(NextDouble(what));
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
 void TokenReader::ExpectEnd() {

@@ -30,6 +30,10 @@ class TokenReader {
   double NextDouble(const char* what);
   /// Reads x.size() doubles into x.
   void NextDoubles(const char* what, Eigen::Ref<Eigen::VectorXd> x);
+  /// Reads `count` (>= 0) doubles. The storage grows with what the stream holds, so a
+  /// count the stream does not back (a corrupt file's 2^31) fails as truncated
+  /// instead of being allocated first.
+  Eigen::VectorXd NextDoubleVector(const char* what, std::int64_t count);
   /// Reads the final "end" marker.
   void ExpectEnd();
   [[noreturn]] void Fail(const std::string& message) const;

@@ -1,7 +1,11 @@
 #include "safedock/learning/nn/adam.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -143,6 +147,38 @@ TEST_CASE("Adam serialization round trips bitwise and the restored optimizer con
     std::istringstream truncated(text.substr(0, cut));
     CHECK_THROWS_WITH(Adam<double>::Read(truncated), Catch::Contains("Adam::Read: truncated"));
   }
+}
+
+// Found by tests/fuzz: a parameter count the stream does not back (up to 2^31 - 1)
+// allocated both moments (2 x 16 GB) before any value was read. Under an address-space
+// limit of 1 GB above what the process uses, reading must fail on the stream's
+// content, not with std::bad_alloc. (AddressSanitizer reserves terabytes of address
+// space, so the limit cannot be set there.)
+TEST_CASE("Adam::Read allocates only the moments the stream holds") {
+#if defined(__SANITIZE_ADDRESS__)
+  WARN("not checked under AddressSanitizer");
+#else
+  std::stringstream ss;
+  Adam<double>(3, AdamOptions{}).Write(ss);
+  std::string text = ss.str();
+  text.replace(text.find("parameters 3"), 12, "parameters 2147483647");
+  long pages = 0;
+  std::ifstream("/proc/self/statm") >> pages;
+  rlimit old{};
+  REQUIRE(getrlimit(RLIMIT_AS, &old) == 0);
+  rlimit limited = old;
+  limited.rlim_cur = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{1} << 30);
+  REQUIRE(setrlimit(RLIMIT_AS, &limited) == 0);
+  std::string what;
+  try {
+    std::istringstream in(text);
+    Adam<double>::Read(in);
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  REQUIRE(setrlimit(RLIMIT_AS, &old) == 0);
+  CHECK_THAT(what, Catch::Contains("Adam::Read: bad first moment 'v'"));
+#endif
 }
 
 }  // namespace

@@ -182,5 +182,18 @@ TEST_CASE("Mlp serialization round trips bitwise and refuses truncated streams")
   CHECK_THROWS_WITH(Mlp<double>::Read(garbage), Catch::Contains("expected 'safedock-mlp'"));
 }
 
+// Found by tests/fuzz: sizes that pass the per-layer bound (<= 2^24) were allocated
+// before their parameter count was checked (here 2^51 bytes: std::bad_alloc), and their
+// count overflowed an int.
+TEST_CASE("Mlp::Read checks the parameter count of the sizes before allocating the layers") {
+  std::istringstream huge("safedock-mlp 1\nactivation tanh\nsizes 3 16777216 16777216 18\nparameters 5\n0x1p+0\nend\n");
+  CHECK_THROWS_WITH(Mlp<double>::Read(huge), Catch::Contains("Mlp::Read: the sizes give 281475295477778 parameters, "
+                                                             "more than an Mlp holds (2147483647)"));
+  std::istringstream overflow("safedock-mlp 1\nactivation relu\nsizes 2 65536 65536\nparameters 7\nend\n");
+  CHECK_THROWS_WITH(Mlp<float>::Read(overflow), Catch::Contains("the sizes give 4295032832 parameters"));
+  std::istringstream mismatch("safedock-mlp 1\nactivation relu\nsizes 2 4 3\nparameters 7\nend\n");
+  CHECK_THROWS_WITH(Mlp<float>::Read(mismatch), Catch::Contains("parameter count 7 does not match the sizes (15)"));
+}
+
 }  // namespace
 }  // namespace safedock::nn
