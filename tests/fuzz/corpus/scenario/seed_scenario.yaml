@@ -32,20 +32,3 @@ integrator:  # integration method and tolerances
   fixed_step: 0.001  # step of rk4 [s], > 0
   witness_tolerance: 1.0e-10  # width of rk4's bracket of a witness crossing [s], > 0
 log_period: 0.1  # trajectory CSV sample period [s], >= 0 (0: no trajectory log, for training)
-plant:  # the simulated plant (docs/model.md); the controllers' models keep the seed's values
-  body_mass: 300.0  # [kg], > 0
-  body_length: 1.0  # box edge along x_B [m], > 0
-  body_width: 0.5  # box edge along y_B [m], > 0
-  body_height: 0.5  # box edge along z_B [m], > 0
-  link1_mass: 1.0  # [kg], > 0
-  link2_mass: 1.0  # [kg], > 0
-  link_radius: 0.1  # both links [m], > 0
-  link1_length: 1.0  # [m], > 0
-  link2_length: 1.0  # [m], > 0
-  shoulder: [0.4, 0.0, 0.25]  # shoulder joint from the body's centre of mass, in B [m]
-actuators:
-  input_limit: 0.0  # 0: unsaturated (the seed's); k > 0: each input clipped to k times its RL bound
-measurement_noise:  # Gaussian, held for a sensor period, on what the filter and the policy read
-  y_sigma: 0.0  # on y [m, rad], >= 0 (0: exact)
-  y_dot_sigma: 0.0  # on y_dot [m/s, rad/s], >= 0
-  period: 0.05  # sensor period [s], > 0
