@@ -158,11 +158,12 @@ Adam<T> Adam<T>::Read(std::istream& is, std::int64_t expected_parameters) {
     in.Fail("the moments have " + std::to_string(n) + " entries, expected " + std::to_string(expected_parameters) +
             " (the network's parameters)");
   }
-  Eigen::VectorXd m(n), v(n);
+  // Read as the stream backs them: a corrupt count (up to 2^31 - 1) allocates nothing
+  // before the values are there (found by tests/fuzz).
   in.Expect("m");
-  in.NextDoubles("first moment", m);
+  const Eigen::VectorXd m = in.NextDoubleVector("first moment", n);
   in.Expect("v");
-  in.NextDoubles("second moment", v);
+  const Eigen::VectorXd v = in.NextDoubleVector("second moment", n);
   in.ExpectEnd();
   const Vector mt = m.cast<T>(), vt = v.cast<T>();
   for (Eigen::Index i = 0; i < n; ++i) {
