@@ -16,8 +16,12 @@ add_executable(safedock_cli
   learning_commands.cc
   experiment_command.cc
   verify_command.cc
-  verify_report.cc)
-set_target_properties(safedock_cli PROPERTIES OUTPUT_NAME safedock RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  verify_report.cc
+  version.cc)
+# Installed, the program finds libsafedock beside it in PREFIX/lib from any prefix.
+set_target_properties(safedock_cli PROPERTIES OUTPUT_NAME safedock RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+target_compile_definitions(safedock_cli PRIVATE SAFEDOCK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(safedock_cli PRIVATE safedock::safedock CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(SAFEDOCK_BUILD_PLANNING)
   target_compile_definitions(safedock_cli PRIVATE SAFEDOCK_WITH_PLANNING)  # plan_command.cc

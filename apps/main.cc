@@ -12,6 +12,7 @@
 #include "plan_command.h"
 #include "simulate_command.h"
 #include "verify_command.h"
+#include "version.h"
 
 namespace {
 
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   using namespace safedock::apps;
   CLI::App app{"safedock: Drake-style block diagrams for safe learning of satellite docking manoeuvres"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", VersionText(), "Print the version and the build options, then exit");
 
   DemoOptions demo;
   auto* demo_cmd = app.add_subcommand("demo", "Run the built-in default scenario (arm manoeuvre of the free-floating satellite)");

@@ -228,9 +228,9 @@ Mlp<T> Mlp<T>::Read(std::istream& is) {
   // sizes (up to 1000 layers of 2^24) must not allocate petabytes (found by tests/fuzz).
   std::int64_t expected = 0;
   for (std::size_t l = 0; l + 1 < sizes.size(); ++l) expected += (std::int64_t{sizes[l]} + 1) * sizes[l + 1];
-  if (expected > std::numeric_limits<int>::max()) {
+  if (expected > kMaxParameters) {
     in.Fail("the sizes give " + std::to_string(expected) + " parameters, more than an Mlp holds (" +
-            std::to_string(std::numeric_limits<int>::max()) + ")");
+            std::to_string(kMaxParameters) + ")");
   }
   in.Expect("parameters");
   const std::int64_t n = in.NextInteger("parameter count");

@@ -30,4 +30,17 @@ foreach(header IN LISTS installed_headers)
     message(FATAL_ERROR "installed header ${header} includes a private dependency: ${heavy}")
   endif()
 endforeach()
+# The installed program runs from its prefix with no environment variables (its
+# RUNPATH is $ORIGIN/../lib): --version, config and a one-episode simulate.
+set(installed "${WORK_DIR}/prefix/bin/safedock")
+foreach(args "--version" "config" "simulate;--episodes;1;--out;${WORK_DIR}/simulate")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "${installed}" ${args}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE run_out ERROR_VARIABLE run_err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the installed '${installed} ${args}' failed (${rc}):\n${run_out}\n${run_err}")
+  endif()
+endforeach()
+if(NOT EXISTS "${WORK_DIR}/simulate/summary.json")
+  message(FATAL_ERROR "the installed safedock simulate wrote no summary.json")
+endif()
 message(STATUS "consumer built and ran against the install tree: ${out}")

@@ -182,7 +182,7 @@ TEST_CASE("Mlp serialization round trips bitwise and refuses truncated streams")
   std::istringstream wv(wrong_version);
   CHECK_THROWS_WITH(Mlp<double>::Read(wv), Catch::Contains("unsupported format version 9"));
   std::istringstream huge("safedock-mlp 1\nactivation tanh\nsizes 3 16777216 16777216 18\nparameters 0\nend\n");
-  CHECK_THROWS_WITH(Mlp<double>::Read(huge), Catch::StartsWith("Mlp::Read: Mlp: the sizes give more than 268435456"));
+  CHECK_THROWS_WITH(Mlp<double>::Read(huge), Catch::StartsWith("Mlp::Read: the sizes give 281475295477778 parameters, more than an Mlp holds (268435456)"));
   std::istringstream garbage("hello world\n");
   CHECK_THROWS_WITH(Mlp<double>::Read(garbage), Catch::Contains("expected 'safedock-mlp'"));
 }
@@ -193,7 +193,7 @@ TEST_CASE("Mlp serialization round trips bitwise and refuses truncated streams")
 TEST_CASE("Mlp::Read checks the parameter count of the sizes before allocating the layers") {
   std::istringstream huge("safedock-mlp 1\nactivation tanh\nsizes 3 16777216 16777216 18\nparameters 5\n0x1p+0\nend\n");
   CHECK_THROWS_WITH(Mlp<double>::Read(huge), Catch::Contains("Mlp::Read: the sizes give 281475295477778 parameters, "
-                                                             "more than an Mlp holds (2147483647)"));
+                                                             "more than an Mlp holds (268435456)"));
   std::istringstream overflow("safedock-mlp 1\nactivation relu\nsizes 2 65536 65536\nparameters 7\nend\n");
   CHECK_THROWS_WITH(Mlp<float>::Read(overflow), Catch::Contains("the sizes give 4295032832 parameters"));
   std::istringstream mismatch("safedock-mlp 1\nactivation relu\nsizes 2 4 3\nparameters 7\nend\n");
