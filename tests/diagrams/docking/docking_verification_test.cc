@@ -179,3 +179,29 @@ TEST_CASE("verify: bad options are refused with the option's name") {
 
 }  // namespace
 }  // namespace safedock
+
+namespace safedock {
+namespace {
+
+TEST_CASE("verify: driven to the boundary with saturated actuators, an integrator that gives up counts as an exit") {
+  const VerificationOptions o = Small({StressClass::kSaturation}, 1);
+  int singular = 0, checked = 0;
+  for (int index = 0; index < 9 * 30 && singular == 0; index += 9) {  // level k = 1, every 9th episode
+    const VerificationEpisode e = MakeVerificationEpisode(StressClass::kSaturation, index, DockingScenario(), o);
+    REQUIRE(e.level == 1.0);
+    const DockingEpisodeResult r = RunVerificationEpisode(e);  // would throw IntegrationFailure without the rule
+    ++checked;
+    if (!r.violation_singular) continue;
+    ++singular;
+    CHECK(r.violated);
+    CHECK(TrueErrorLeftFunnel(r));
+    CHECK(std::max(r.max_e1_norm, r.max_e2_norm) >= 0.999);
+    CHECK_THAT(r.violation_message, Catch::Contains("could not go on") && Catch::Contains("singular"));
+    CHECK(r.end_time < e.scenario.horizon);
+  }
+  INFO(checked << " episodes checked");
+  CHECK(singular == 1);
+}
+
+}  // namespace
+}  // namespace safedock
