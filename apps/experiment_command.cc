@@ -423,6 +423,30 @@ std::string FiguresSection(int evaluation_episodes) {
   return md.str();
 }
 
+// The experiment: rank 0 claims `dir` (inside its lock, detail::WithRunFolder), every
+// rank trains its share of the runs, rank 0 writes the report once all are done.
+int ExperimentInto(const std::string& dir, const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
+                   int threads, const MpiSession& session) {
+  if (session.is_root()) ClaimFolder(dir, SettingsText(on, seeds));
+  session.Barrier();  // no rank writes into the folder before rank 0 has claimed it
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, threads, session);
+  if (!session.is_root()) return 0;
+  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
+
+  const std::vector<rl::ExperimentSeries> per_seed = PerSeedSeries(runs, on.evaluation_episodes);
+  const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
+  WriteSeriesFigures(dir, runs, on.evaluation_episodes);
+  WritePsi1Figures(dir, runs.front());
+  WriteFileAtomically(dir + "/report.md", ReportHeader(on, seeds, minutes, threads, session.size()) +
+                                              ClaimsSection(verdicts, runs, per_seed) +
+                                              FiguresSection(on.evaluation_episodes) +
+                                              Diagnostics(dir, runs, static_cast<int>(std::lround(on.scenario.horizon))));
+  Print("report: " + dir + "/report.md");
+  for (const auto& v : verdicts) Print("  " + v.claim + ": " + rl::VerdictName(v.verdict) + " (" + v.evidence + ")");
+  return 0;
+}
+
 }  // namespace
 
 int RunExperiment(const TrainOptions& options, const MpiSession& session) {
@@ -434,24 +458,10 @@ int RunExperiment(const TrainOptions& options, const MpiSession& session) {
   const DockingTrainingConfig on = detail::ConfigFrom(options);
   const std::vector<std::uint64_t> seeds = ExperimentSeeds(options.seeds, on);
   const std::string dir = options.out_dir;
-  if (session.is_root()) ClaimFolder(dir, SettingsText(on, seeds));
-  session.Barrier();  // no rank writes into the folder before rank 0 has claimed it
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, options.threads, session);
-  if (!session.is_root()) return 0;
-  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
-
-  const std::vector<rl::ExperimentSeries> per_seed = PerSeedSeries(runs, on.evaluation_episodes);
-  const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
-  WriteSeriesFigures(dir, runs, on.evaluation_episodes);
-  WritePsi1Figures(dir, runs.front());
-  WriteFileAtomically(dir + "/report.md", ReportHeader(on, seeds, minutes, options.threads, session.size()) +
-                                              ClaimsSection(verdicts, runs, per_seed) +
-                                              FiguresSection(on.evaluation_episodes) +
-                                              Diagnostics(dir, runs, static_cast<int>(std::lround(on.scenario.horizon))));
-  Print("report: " + dir + "/report.md");
-  for (const auto& v : verdicts) Print("  " + v.claim + ": " + rl::VerdictName(v.verdict) + " (" + v.evidence + ")");
-  return 0;
+  // Rank 0 holds the experiment folder's lock; the others write only their run
+  // folders (each under its own lock, detail::TrainOne).
+  if (!session.is_root()) return ExperimentInto(dir, on, seeds, options.threads, session);
+  return detail::WithRunFolder(dir, "", [&] { return ExperimentInto(dir, on, seeds, options.threads, session); });
 }
 
 }  // namespace safedock::apps

@@ -15,6 +15,7 @@
 #include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
+#include "safedock/common/output_folder.h"
 #include "safedock/diagrams/docking/docking_episode.h"
 #include "safedock/diagrams/docking/docking_verification.h"
 #include "safedock/learning/docking/learned_policy.h"
@@ -165,8 +166,8 @@ int RunReplay(const SimulateOptions& options) {
   // Log samples are extra integrator stops: the logged run may differ in the last digits.
   episode.scenario.log_period = 0.1;
   const DockingEpisodeResult logged = RunVerificationEpisode(episode);
-  const std::string& dir = options.out_dir;
-  std::filesystem::create_directories(dir);
+  OutputFolder out = OutputFolder::Folder(options.out_dir);  // all results or none
+  const std::string& dir = out.path();
   WriteFileAtomically(EpisodeCsvName(dir, 0), DockingEpisodeCsv(logged, episode.scenario));
   DockingEpisodeResult summary = logged;
   summary.log = VectorLog();
@@ -176,8 +177,10 @@ int RunReplay(const SimulateOptions& options) {
     PlotArmTracking(dir);
     PlotE2(dir, 1, episode.scenario.lambda);
   }
+  out.Commit();
   std::printf("the logged run (a sample every 0.1 s): max|e2| %s (exact run's %s); results in %s\n",
-              FormatDouble(logged.max_e2_norm).c_str(), FormatDouble(exact.max_e2_norm).c_str(), dir.c_str());
+              FormatDouble(logged.max_e2_norm).c_str(), FormatDouble(exact.max_e2_norm).c_str(),
+              out.final_path().c_str());
   return 0;
 }
 
@@ -192,8 +195,8 @@ int RunSimulate(const SimulateOptions& options) {
   if (scenario.log_period <= 0.0) {
     throw std::invalid_argument("safedock simulate writes trajectories: the scenario's log_period must be > 0");
   }
-  fs::create_directories(options.out_dir);
-  const std::string& dir = options.out_dir;
+  OutputFolder out = OutputFolder::Folder(options.out_dir);  // all results or none
+  const std::string& dir = out.path();
   std::printf("simulating %d episode(s) of %.0f s, safety filter %s, %s\n", options.episodes, scenario.horizon,
               docking.filter_name().c_str(), PolicyLabel(options).c_str());
   const auto results = RunAndWriteEpisodes(docking, options.episodes, episodes.seed_of, options.threads, dir);
@@ -203,6 +206,7 @@ int RunSimulate(const SimulateOptions& options) {
     PlotArmTracking(dir);
     PlotE2(dir, options.episodes, scenario.lambda);
   }
+  out.Commit();
   int violations = 0;
   std::size_t interventions = 0;
   double wall = 0.0, ret = 0.0;
@@ -215,7 +219,7 @@ int RunSimulate(const SimulateOptions& options) {
   const double n = static_cast<double>(results.size());
   std::printf("mean return %.3f, %d violation(s), %zu intervention(s) in %d episode(s); %.1f ms per episode\n",
               ret / n, violations, interventions, options.episodes, 1e3 * wall / n);
-  std::printf("results in %s: episode_NNN.csv summary.json%s\n", dir.c_str(),
+  std::printf("results in %s: episode_NNN.csv summary.json%s\n", out.final_path().c_str(),
               options.figures ? " arm_tracking.png e2_norm.png" : "");
   return 0;
 }

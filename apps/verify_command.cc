@@ -11,6 +11,7 @@
 #include "verify_report.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
+#include "safedock/common/output_folder.h"
 #include "safedock/common/thread_pool.h"
 #include "safedock/diagrams/docking/docking_verification.h"
 
@@ -123,13 +124,12 @@ std::string EpisodesCsv(const std::vector<StressClassReport>& reports) {
   return csv;
 }
 
-// Writes the output folder of `reports` and prints the verdicts (rank 0's part).
+// Writes the results of `reports` into `out`, commits it and prints the verdicts (rank 0's part).
 void WriteVerifyResults(const VerifyOptions& o, const DockingScenario& scenario,
-                        const std::vector<StressClassReport>& reports) {
+                        const std::vector<StressClassReport>& reports, OutputFolder& out) {
   std::vector<StressClassSummary> sums;
   for (const StressClassReport& r : reports) sums.push_back(SummarizeStressClass(r));
-  const std::string& dir = o.out_dir;
-  std::filesystem::create_directories(dir);
+  const std::string& dir = out.path();
   for (const StressClassReport& r : reports) {
     for (std::size_t k = 0; k < r.worst.size(); ++k) {
       WriteVerificationEpisode(dir + "/worst/" + WorstName(r, k), r.worst[k], r.worst_results[k]);
@@ -143,7 +143,31 @@ void WriteVerifyResults(const VerifyOptions& o, const DockingScenario& scenario,
     std::printf("  %-10s %6d episodes: %s\n", StressClassName(reports[c].stress), sums[c].episodes,
                 sums[c].verdict.c_str());
   }
-  std::printf("results in %s: report.md summary.json episodes.csv figures worst/\n", dir.c_str());
+  out.Commit();
+  std::printf("results in %s: report.md summary.json episodes.csv figures worst/\n", out.final_path().c_str());
+}
+
+// Runs the classes, each batch spread over the session's ranks; rank 0 prints.
+std::vector<StressClassReport> RunClasses(const VerifyOptions& o, const VerificationOptions& options,
+                                          const DockingScenario& scenario, const MpiSession& session) {
+  const bool root = session.is_root();
+  if (root) {
+    const std::string ranks = session.size() > 1 ? " on each of " + std::to_string(session.size()) + " MPI ranks" : "";
+    std::printf("verify: %d episode(s) per class, classes %s, safety filter %s, %d thread(s)%s, into %s\n",
+                o.episodes, o.classes.c_str(),
+                scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none", o.threads,
+                ranks.c_str(), o.out_dir.c_str());
+    std::fflush(stdout);
+  }
+  ThreadPool pool(o.threads);
+  return RunVerification(
+      scenario, options,
+      [root](const std::string& line) {
+        if (!root) return;
+        std::printf("%s\n", line.c_str());
+        std::fflush(stdout);
+      },
+      MakeDistributedBatchRunner(session, pool));
 }
 
 }  // namespace
@@ -157,25 +181,12 @@ int RunVerify(const VerifyOptions& o, const MpiSession& session) {
   ValidateVerificationOptions(options);
   DockingScenario scenario = o.config.empty() ? DockingScenario() : LoadDockingScenario(o.config);
   ApplyGuardOptions("", o.filter, &scenario);
-  const bool root = session.is_root();
-  if (root) {
-    const std::string ranks = session.size() > 1 ? " on each of " + std::to_string(session.size()) + " MPI ranks" : "";
-    std::printf("verify: %d episode(s) per class, classes %s, safety filter %s, %d thread(s)%s, into %s\n",
-                o.episodes, o.classes.c_str(),
-                scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none", o.threads,
-                ranks.c_str(), o.out_dir.c_str());
-    std::fflush(stdout);
+  if (!session.is_root()) {  // the other ranks run their shares and write nothing
+    RunClasses(o, options, scenario, session);
+    return 0;
   }
-  ThreadPool pool(o.threads);
-  const std::vector<StressClassReport> reports = RunVerification(
-      scenario, options,
-      [root](const std::string& line) {
-        if (!root) return;
-        std::printf("%s\n", line.c_str());
-        std::fflush(stdout);
-      },
-      MakeDistributedBatchRunner(session, pool));
-  if (root) WriteVerifyResults(o, scenario, reports);
+  OutputFolder out = OutputFolder::Folder(o.out_dir);  // locked now; all results or none
+  WriteVerifyResults(o, scenario, RunClasses(o, options, scenario, session), out);
   return 0;
 }
 

@@ -16,6 +16,11 @@ if(TARGET safedock_cli)
   target_link_libraries(verify_cli_test PRIVATE nlohmann_json::nlohmann_json)
   add_dependencies(verify_cli_test safedock_cli)
 endif()
+if(TARGET safedock_cli)
+  safedock_add_test(output_cli_test output_cli_test.cc)
+  target_compile_definitions(output_cli_test PRIVATE SAFEDOCK_CLI="$<TARGET_FILE:safedock_cli>")
+  add_dependencies(output_cli_test safedock_cli)
+endif()
 # The bytes ranks exchange, RankShare, and MpiSession's one-process fallback (the apps'
 # sources compiled in, without SAFEDOCK_WITH_MPI).
 safedock_add_test(episode_result_bytes_test episode_result_bytes_test.cc

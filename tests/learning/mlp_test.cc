@@ -107,6 +107,9 @@ TEST_CASE("Mlp forward equals the composition of its layers") {
 TEST_CASE("Mlp checks its sizes and the call order") {
   CHECK_THROWS_AS(Mlp<double>({4}, Activation::kTanh), std::invalid_argument);
   CHECK_THROWS_AS(Mlp<double>({4, 0, 2}, Activation::kTanh), std::invalid_argument);
+  // Sizes whose product overflows int (2^24 x 2^24) are refused before anything is allocated.
+  CHECK_THROWS_WITH(Mlp<float>({37, 1 << 24, 1 << 24, 18}, Activation::kTanh),
+                    "Mlp: the sizes give more than 268435456 parameters (637534208 in the first 1 layer(s))");
   Mlp<double> mlp({3, 4, 2}, Activation::kRelu);
   CHECK_THROWS_AS(mlp.Backward(Eigen::MatrixXd::Zero(2, 1)), std::logic_error);
   CHECK_THROWS_AS(mlp.Forward(Eigen::MatrixXd::Zero(2, 1)), std::invalid_argument);
@@ -178,8 +181,23 @@ TEST_CASE("Mlp serialization round trips bitwise and refuses truncated streams")
   wrong_version.replace(wrong_version.find(" 1\n"), 3, " 9\n");
   std::istringstream wv(wrong_version);
   CHECK_THROWS_WITH(Mlp<double>::Read(wv), Catch::Contains("unsupported format version 9"));
+  std::istringstream huge("safedock-mlp 1\nactivation tanh\nsizes 3 16777216 16777216 18\nparameters 0\nend\n");
+  CHECK_THROWS_WITH(Mlp<double>::Read(huge), Catch::StartsWith("Mlp::Read: the sizes give 281475295477778 parameters, more than an Mlp holds (268435456)"));
   std::istringstream garbage("hello world\n");
   CHECK_THROWS_WITH(Mlp<double>::Read(garbage), Catch::Contains("expected 'safedock-mlp'"));
+}
+
+// Found by tests/fuzz: sizes that pass the per-layer bound (<= 2^24) were allocated
+// before their parameter count was checked (here 2^51 bytes: std::bad_alloc), and their
+// count overflowed an int.
+TEST_CASE("Mlp::Read checks the parameter count of the sizes before allocating the layers") {
+  std::istringstream huge("safedock-mlp 1\nactivation tanh\nsizes 3 16777216 16777216 18\nparameters 5\n0x1p+0\nend\n");
+  CHECK_THROWS_WITH(Mlp<double>::Read(huge), Catch::Contains("Mlp::Read: the sizes give 281475295477778 parameters, "
+                                                             "more than an Mlp holds (268435456)"));
+  std::istringstream overflow("safedock-mlp 1\nactivation relu\nsizes 2 65536 65536\nparameters 7\nend\n");
+  CHECK_THROWS_WITH(Mlp<float>::Read(overflow), Catch::Contains("the sizes give 4295032832 parameters"));
+  std::istringstream mismatch("safedock-mlp 1\nactivation relu\nsizes 2 4 3\nparameters 7\nend\n");
+  CHECK_THROWS_WITH(Mlp<float>::Read(mismatch), Catch::Contains("parameter count 7 does not match the sizes (15)"));
 }
 
 }  // namespace

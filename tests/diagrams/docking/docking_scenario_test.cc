@@ -310,9 +310,9 @@ TEST_CASE("Out-of-range values are reported with their path, value, range and li
   CheckError("integrator:\n  fixed_step: 0\n", 2, "integrator.fixed_step = 0 is out of range");
   CheckError("integrator:\n  witness_tolerance: 0\n", 2, "integrator.witness_tolerance = 0 is out of range");
   CheckError("log_period: -0.1\n", 1, "log_period = -0.1 is out of range");
-  CheckError("horizon: 60\nplant:\n  link1_mass: 2\n  body_mass: -300\n", 4, "plant: body_mass must be positive",
-             "got -300");
-  CheckError("plant:\n  shoulder: [0.4, .nan, 0.25]\n", 2, "plant: shoulder must be finite");
+  CheckError("horizon: 60\nplant:\n  link1_mass: 2\n  body_mass: -300\n", 4, "plant.body_mass = -300 is out of range",
+             "expected 0 < body_mass < inf");
+  CheckError("plant:\n  shoulder: [0.4, .nan, 0.25]\n", 2, "plant.shoulder[1] = nan is not finite");
   CheckError("actuators:\n  input_limit: -2\n", 2, "actuators.input_limit = -2 is out of range");
   CheckError("measurement_noise:\n  y_sigma: -1e-3\n", 2, "measurement_noise.y_sigma = -0.001 is out of range");
   CheckError("measurement_noise:\n  y_dot_sigma: .inf\n", 2, "measurement_noise.y_dot_sigma = inf is out of range");
@@ -390,6 +390,13 @@ TEST_CASE("ValidateDockingScenario checks a programmatic scenario") {
   CHECK_THROWS_WITH(ValidateDockingScenario(s), Contains("funnel.phi.r_inf = nan is out of range"));
 }
 
+TEST_CASE("A horizon of more policy periods than an episode may last is refused with the key, line and value") {
+  CHECK(ParseError("horizon: 1e9\n") ==
+        "scenario.yaml:1: horizon = 1e+09 s is 1e+09 policy periods of 1 s, expected at most 1e+07 "
+        "(horizon <= 1e+07 s)");
+  CHECK(ParseError("horizon: 1e6\n").empty());
+}
+
 TEST_CASE("LoadDockingScenario reads a file and names it in messages") {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("docking_scenario_test_" + std::to_string(::getpid()));
@@ -414,7 +421,7 @@ TEST_CASE("LoadDockingScenario reads a file and names it in messages") {
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("The safety filter is chosen in the scenario; contradictions and bad kinds are refused") {
+TEST_CASE("The safety filter is chosen in the scenario, and contradictions and bad kinds are refused") {
   const DockingScenario cbf =
       ParseDockingScenario("safety_filter:\n  kind: cbf\n  cbf: {k0: 2.5, k1: 4}\n", "s.yaml");
   CHECK(cbf.funnel_enabled);
