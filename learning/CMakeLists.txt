@@ -54,7 +54,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND SAFEDOCK_HAS_MARCH_V3)
     # intrinsics as Eigen uses them (GCC bug 105593; the sanitizer build shows the
     # plain form).
     safedock_kernel_object(x86_64_v4 x86-64-v4 DenseKernelsX86_64V4 -march=x86-64-v4 -mtune=generic
-                           -Wno-maybe-uninitialized -Wno-uninitialized -Wno-array-bounds)
+                           $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized> -Wno-uninitialized -Wno-array-bounds)
     target_compile_definitions(safedock_learning PRIVATE SAFEDOCK_HAVE_KERNELS_X86_64_V4)
   endif()
 endif()
