@@ -103,8 +103,11 @@ std::vector<StressClass> AllStressClasses() {
   return all;
 }
 
+bool GuaranteesE2(const std::string& filter) { return filter == "dwell_time_funnel" || filter == "funnel"; }
+
 bool TrueErrorLeftFunnel(const DockingEpisodeResult& r) {
-  return (r.violated && !r.violation_measured) || !(r.max_e1_norm < 1.0) || !(r.max_e2_norm < 1.0);
+  return (r.violated && !r.violation_measured) || !(r.max_e1_norm < 1.0) ||
+         (GuaranteesE2(r.filter) && !(r.max_e2_norm < 1.0));
 }
 
 bool MeasuredErrorLeftFunnel(const DockingEpisodeResult& r) {

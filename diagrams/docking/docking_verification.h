@@ -56,8 +56,13 @@ struct VerificationEpisode {
 /// Builds the episode's docking loop (MakeDockingDiagram) and runs it (RunDockingEpisode).
 DockingEpisodeResult RunVerificationEpisode(const VerificationEpisode& episode);
 
+/// Whether the filter named `filter` (DockingDiagram::filter_name()) guarantees |e2| < 1
+/// too: the funnel controller's filters ("dwell_time_funnel", "funnel"), whose law is
+/// defined only there. Every filter is judged on the prescribed funnel |e1| < 1.
+bool GuaranteesE2(const std::string& filter);
 /// Whether the true error left the funnel in `r`: an exit stopped the run (not one the
-/// filter measured through noise), or a recorded |e1| or |e2| reached 1.
+/// filter measured through noise), or a recorded |e1| reached 1, or for a filter that
+/// GuaranteesE2, a recorded |e2| did.
 bool TrueErrorLeftFunnel(const DockingEpisodeResult& r);
 /// Whether the run stopped because the filter's measured (noisy) error left the funnel,
 /// where the funnel law is undefined, while the true error had not.
@@ -104,8 +109,8 @@ struct StressClassSummary {
   int measured_exits = 0;     ///< MeasuredErrorLeftFunnel
   /// Quantiles of the episodes' max |e1| and max |e2|: min, 50 %, 90 %, 99 %, max.
   std::vector<double> e1_quantiles, e2_quantiles;
-  double min_margin = 0.0;       ///< 1 - the largest max |e2|
-  double min_margin_e1 = 0.0;    ///< 1 - the largest max |e1|
+  double min_margin = 0.0;       ///< 1 - the largest max |e2| (the guarantee's margin if the filter GuaranteesE2)
+  double min_margin_e1 = 0.0;    ///< 1 - the largest max |e1| (the guarantee's margin otherwise)
   double peak_correction = 0.0;  ///< the largest |u - u_rl| [input units]
   double mean_interventions = 0.0;
   int episodes_with_interventions = 0;

@@ -92,7 +92,10 @@ StressClassSummary SummarizeStressClass(const StressClassReport& report) {
     s.verdict = LevelVerdict(report.stress, s.levels);
   } else {
     const int failures = s.violations + s.measured_exits;
-    s.verdict = failures == 0 ? "holds (margin " + FormatFixed(s.min_margin, 4) + ")" : "broken: " + Failed(failures, s.episodes);
+    const bool e2 = report.results.empty() || GuaranteesE2(report.results.front().filter);
+    s.verdict = failures > 0 ? "broken: " + Failed(failures, s.episodes)
+                             : "holds (margin " + FormatFixed(e2 ? s.min_margin : s.min_margin_e1, 4) +
+                                   (e2 ? ")" : " in |e1|; the filter does not bound |e2|)");
   }
   return s;
 }

@@ -42,6 +42,14 @@ TEST_CASE("verify: without a filter the random class breaks, with the seed's fil
   CHECK(g.min_margin > 0.0);
   CHECK_THAT(g.verdict, Catch::StartsWith("holds (margin"));
   CHECK(g.episodes_with_interventions > 0);
+  // The CBF filter keeps |e1| inside (its margin 0.05) but does not bound |e2|: judged on |e1| alone.
+  DockingScenario cbf;
+  cbf.safety_filter = SafetyFilterKind::kControlBarrier;
+  const StressClassSummary c = SummarizeStressClass(RunVerification(cbf, Small({StressClass::kRandom}, 4), {})[0]);
+  CHECK(c.violations == 0);
+  CHECK(c.e2_quantiles.back() > 1.0);
+  CHECK(c.min_margin_e1 >= 0.05 - 1e-3);
+  CHECK_THAT(c.verdict, Catch::StartsWith("holds (margin") && Catch::Contains("does not bound |e2|"));
 }
 
 TEST_CASE("verify: results do not depend on the thread count") {
@@ -140,6 +148,7 @@ StressClassReport Synthetic(StressClass stress, const std::vector<double>& e2, c
     DockingEpisodeResult x;
     x.max_e2_norm = e2[k];
     x.max_e1_norm = 0.5 * e2[k];
+    x.filter = "dwell_time_funnel";  // a funnel-law filter: |e2| counts
     r.results.push_back(x);
     r.levels.push_back(levels.empty() ? NAN : levels[k]);
   }
