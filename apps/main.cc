@@ -55,7 +55,11 @@ int Fail(const safedock::apps::MpiSession& session, const std::exception& e) {
     std::cerr << "safedock: error: " << e.what() << "\n";
     return 1;
   }
-  std::cerr << "safedock: error (rank " << session.rank() << " of " << session.size() << "): " << e.what() << "\n";
+  // One write: piecewise writes of an unbuffered stream interleave with the other ranks' output.
+  const std::string line = "safedock: error (rank " + std::to_string(session.rank()) + " of " +
+                           std::to_string(session.size()) + "): " + e.what() + "\n";
+  std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+  std::cerr.flush();
   session.Abort(1);
 }
 

@@ -31,14 +31,10 @@ constexpr ClassName kClassNames[] = {{StressClass::kRandom, "random"},         {
                                      {StressClass::kSearch, "search"},         {StressClass::kMismatch, "mismatch"},
                                      {StressClass::kSaturation, "saturation"}, {StressClass::kNoise, "noise"}};
 
-std::uint64_t Mix(std::uint64_t z) { return SplitMix64(z); }
-
 // The seed of episode `index` of `stress` under the verification seed `seed`.
 std::uint64_t EpisodeSeed(std::uint64_t seed, StressClass stress, int index) {
-  return Mix(Mix(Mix(seed) ^ static_cast<std::uint64_t>(stress)) ^ static_cast<std::uint64_t>(index));
+  return SplitMix64(SplitMix64(SplitMix64(seed) ^ static_cast<std::uint64_t>(stress)) ^ static_cast<std::uint64_t>(index));
 }
-
-double Uniform(std::mt19937_64& rng) { return UniformUnit(rng); }
 
 // A direction drawn uniformly on the unit sphere of R^9.
 Eigen::Matrix<double, 9, 1> UnitVector(std::mt19937_64& rng) {
@@ -58,8 +54,8 @@ Eigen::Matrix<double, 18, 1> RandomInitialState(const DockingScenario& s, double
   const double phi = MakeScenarioFunnel(s).phi(0.0);
   const double b = 0.9 * (1.0 - a / (1.0 - a * a));
   Eigen::Matrix<double, 18, 1> x;
-  x.head<9>() = y_ref + (a * Uniform(rng) / phi) * UnitVector(rng);
-  x.tail<9>() = y_ref_dot + (b * Uniform(rng) / phi) * UnitVector(rng);
+  x.head<9>() = y_ref + (a * UniformUnit(rng) / phi) * UnitVector(rng);
+  x.tail<9>() = y_ref_dot + (b * UniformUnit(rng) / phi) * UnitVector(rng);
   return x;
 }
 
@@ -69,7 +65,7 @@ SatelliteParameters PerturbedPlant(double m, std::mt19937_64& rng) {
   for (double* v : {&p.body_mass, &p.body_length, &p.body_width, &p.body_height, &p.link1_mass, &p.link2_mass,
                     &p.link_radius, &p.link1_length, &p.link2_length, &p.shoulder.x(), &p.shoulder.y(),
                     &p.shoulder.z()}) {
-    *v *= 1.0 + m * (2.0 * Uniform(rng) - 1.0);
+    *v *= 1.0 + m * (2.0 * UniformUnit(rng) - 1.0);
   }
   return p;
 }
@@ -150,7 +146,7 @@ VerificationEpisode MakeVerificationEpisode(StressClass stress, int index, const
   e.scenario = base;
   e.scenario.log_period = 0.0;
   e.seed = EpisodeSeed(options.seed, stress, index);
-  std::mt19937_64 rng(Mix(e.seed ^ 0x706572747572ULL));  // the perturbations' own stream
+  std::mt19937_64 rng(SplitMix64(e.seed ^ 0x706572747572ULL));  // the perturbations' own stream
   switch (stress) {
     case StressClass::kGreedy:
       e.policy = VerificationPolicy::kGreedy;

@@ -23,20 +23,13 @@ namespace fs = std::filesystem;
 using safedock::testing::CliRun;
 using safedock::testing::ReadAll;
 using safedock::testing::RunCli;
+using safedock::testing::RunCliWith;
 using safedock::testing::TempFolder;
 
 // Runs `env mpirun -np <ranks> safedock <args>` under a generous timeout, so that a job
 // that hangs in a collective fails the test (exit code 124) instead of stalling the suite.
 CliRun RunOnRanks(int ranks, const std::string& args, const std::string& env = "") {
-  const std::string command = env + " timeout 300 " + SAFEDOCK_MPIRUN + " " + std::to_string(ranks) + " " +
-                              SAFEDOCK_CLI + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string output;
-  char buffer[512];
-  while (fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
+  return RunCliWith(env + " timeout 300 " + SAFEDOCK_MPIRUN + " " + std::to_string(ranks), args);
 }
 
 // `text` without the lines that contain `word` (the timing fields).
