@@ -1,90 +1,18 @@
 #include "episode_result_bytes.h"
 
-#include <bit>
 #include <cstdint>
 #include <stdexcept>
 
 #include <Eigen/Core>
 
+#include "safedock/common/byte_codec.h"
+
 namespace safedock::apps {
 
 namespace {
 
-// Fixed-width little-endian fields, written byte by byte (so the host's byte order
-// does not matter).
-
 // A format tag and version: bytes from another version are refused, not misread.
 constexpr std::uint64_t kTag = 0x5344455231000001ULL;  // "SDER1", version 1
-
-class ByteWriter {
- public:
-  void U64(std::uint64_t v) {
-    for (int b = 0; b < 8; ++b) out_.push_back(static_cast<char>((v >> (8 * b)) & 0xffu));
-  }
-  void I64(std::int64_t v) { U64(static_cast<std::uint64_t>(v)); }
-  void F64(double v) { U64(std::bit_cast<std::uint64_t>(v)); }
-  void Bool(bool v) { U64(v ? 1 : 0); }
-  void Str(const std::string& s) {
-    U64(s.size());
-    out_ += s;
-  }
-  void F64s(const std::vector<double>& v) {
-    U64(v.size());
-    for (double x : v) F64(x);
-  }
-  std::string Take() { return std::move(out_); }
-
- private:
-  std::string out_;
-};
-
-class ByteReader {
- public:
-  explicit ByteReader(std::string_view in) : in_(in) {}
-  std::uint64_t U64() {
-    Need(8, "a number");
-    std::uint64_t v = 0;
-    for (int b = 0; b < 8; ++b) v |= std::uint64_t(static_cast<unsigned char>(in_[at_ + b])) << (8 * b);
-    at_ += 8;
-    return v;
-  }
-  std::int64_t I64() { return static_cast<std::int64_t>(U64()); }
-  double F64() { return std::bit_cast<double>(U64()); }
-  bool Bool() {
-    const std::uint64_t v = U64();
-    if (v > 1) Fail("a flag is " + std::to_string(v));
-    return v == 1;
-  }
-  std::string Str() {
-    const std::uint64_t n = U64();
-    Need(n, "a string");
-    std::string s(in_.substr(at_, n));
-    at_ += n;
-    return s;
-  }
-  std::vector<double> F64s() {
-    const std::uint64_t n = U64();
-    if (n > (in_.size() - at_) / 8) Fail("truncated a vector");
-    std::vector<double> v;
-    v.reserve(n);
-    for (std::uint64_t k = 0; k < n; ++k) v.push_back(F64());
-    return v;
-  }
-  void End() const {
-    if (at_ != in_.size()) Fail(std::to_string(in_.size() - at_) + " trailing bytes");
-  }
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw std::invalid_argument("DecodeEpisodeResults: " + what + " at byte " + std::to_string(at_) + " of " +
-                                std::to_string(in_.size()));
-  }
-
- private:
-  void Need(std::uint64_t n, const char* what) const {
-    if (n > in_.size() - at_ || n > (std::uint64_t(1) << 60)) Fail(std::string("truncated ") + what);
-  }
-  std::string_view in_;
-  std::size_t at_ = 0;
-};
 
 void WriteLog(const VectorLog& log, ByteWriter* w) {
   w->I64(log.size());
@@ -177,7 +105,7 @@ std::string EncodeEpisodeResults(const std::vector<DockingEpisodeResult>& result
 }
 
 std::vector<DockingEpisodeResult> DecodeEpisodeResults(std::string_view bytes) {
-  ByteReader r(bytes);
+  ByteReader r(bytes, "DecodeEpisodeResults");
   if (bytes.size() < 8 || r.U64() != kTag) {
     throw std::invalid_argument("DecodeEpisodeResults: not episode results of this version (wrong tag)");
   }

@@ -271,10 +271,22 @@ std::vector<SeedRun> TrainAll(const DockingTrainingConfig& on, const std::vector
                               const std::string& dir, int threads, const MpiSession& session) {
   const std::vector<TrainingJob> jobs = TrainingJobs(on, seeds, dir);
   ThrowIfTestFailureRank(session, "experiment");
-  const std::string rank = session.size() > 1 ? "rank " + std::to_string(session.rank()) + " " : "";
-  for (const int j : RankShare(static_cast<int>(jobs.size()), session.rank(), session.size())) {
+  const int num_jobs = static_cast<int>(jobs.size());
+  if (session.size() <= num_jobs) {
+    const std::string rank = session.size() > 1 ? "rank " + std::to_string(session.rank()) + " " : "";
+    for (const int j : RankShare(num_jobs, session.rank(), session.size())) {
+      const TrainingJob& job = jobs[static_cast<std::size_t>(j)];
+      detail::TrainOne(job.config, job.out_dir, "", threads, rank + job.label);
+    }
+  } else {
+    // More ranks than runs: run j trains data-parallel on the ranks r with r mod 2K = j
+    // (so the costlier funnel-on runs, first, get the extra ranks).
+    const int j = session.rank() % num_jobs;
+    const std::unique_ptr<rl::ProcessGroup> group = session.SplitGroup(j);
     const TrainingJob& job = jobs[static_cast<std::size_t>(j)];
-    detail::TrainOne(job.config, job.out_dir, "", threads, rank + job.label);
+    std::string ranks = j + num_jobs < session.size() ? "ranks " : "rank ";
+    for (int r = j; r < session.size(); r += num_jobs) ranks += (r == j ? "" : ",") + std::to_string(r);
+    detail::TrainOne(job.config, job.out_dir, "", threads, ranks + " " + job.label, group.get());
   }
   session.Barrier();
   std::vector<SeedRun> runs;

@@ -14,6 +14,7 @@
 #include "docking_runs.h"
 #include "gnuplot.h"
 #include "simulate_command.h"
+#include "test_failure.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/output_folder.h"
@@ -81,23 +82,29 @@ bool HoldsCheckpoint(const std::string& dir) {
 }
 
 int TrainInto(const DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume, int threads,
-              const std::string& label) {
-  rl::DockingTrainingRun run(config, out_dir, threads);
+              const std::string& label, const rl::ProcessGroup* group) {
+  rl::DockingTrainingRun run(config, out_dir, threads, group);
+  const bool root = group == nullptr || group->is_root();
+  auto print = [&](const std::string& line) {
+    if (root) Print(label + line);
+  };
   if (!resume.empty()) {
     run.Resume(resume);
     const int done = run.trainer().iteration();
-    Print(label + "resuming " + resume + " at iteration " + std::to_string(done));
+    print("resuming " + resume + " at iteration " + std::to_string(done));
     if (done >= config.iterations) {
-      Print(label + "the run is already complete (iteration " + std::to_string(done) + " of " +
+      print("the run is already complete (iteration " + std::to_string(done) + " of " +
             std::to_string(config.iterations) + "): nothing to train; raise --iterations to continue");
       return 0;
     }
   }
-  Print(label + "training " + std::to_string(config.iterations) + " iterations of " +
+  const int processes = group != nullptr ? group->size() : 1;
+  print("training " + std::to_string(config.iterations) + " iterations of " +
         std::to_string(config.num_environments * config.steps_per_environment) + " steps, funnel " +
         (config.scenario.funnel_enabled ? "on" : "off") + ", seed " + std::to_string(config.ppo.seed) + ", " +
-        std::to_string(threads) + " thread(s), into " + out_dir);
-  run.Run([&](const std::string& line) { Print(label + line); });
+        (processes > 1 ? std::to_string(processes) + " processes x " : std::string()) + std::to_string(threads) +
+        " thread(s), into " + out_dir);
+  run.Run(print);
   return 0;
 }
 
@@ -119,8 +126,10 @@ int detail::WithRunFolder(const std::string& dir, const std::string& label, cons
 }
 
 int detail::TrainOne(const DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume,
-                     int threads, const std::string& label) {
-  return WithRunFolder(out_dir, label, [&] { return TrainInto(config, out_dir, resume, threads, label); });
+                     int threads, const std::string& label, const rl::ProcessGroup* group) {
+  // Rank 0 of the group owns the folder (lock, cleanup); the others write nothing.
+  if (group != nullptr && !group->is_root()) return TrainInto(config, out_dir, resume, threads, label, group);
+  return WithRunFolder(out_dir, label, [&] { return TrainInto(config, out_dir, resume, threads, label, group); });
 }
 
 
@@ -131,9 +140,12 @@ using detail::TrainOne;
 
 }  // namespace
 
-int RunTrain(const TrainOptions& options) {
+int RunTrain(const TrainOptions& options, const MpiSession& session) {
   CheckThreads(options.threads);
-  return TrainOne(ConfigFrom(options), options.out_dir, options.resume, options.threads, "");
+  const rl::DockingTrainingConfig config = ConfigFrom(options);
+  ThrowIfTestFailureRank(session, "train");
+  const std::unique_ptr<rl::ProcessGroup> group = session.WorldGroup();
+  return TrainOne(config, options.out_dir, options.resume, options.threads, "", group.get());
 }
 
 int RunEvaluate(const EvaluateOptions& options) {

@@ -37,8 +37,10 @@ struct EvaluateOptions {
   std::string out_dir = "results/evaluate";
 };
 
-/// Trains (or resumes) one run; writes the run folder (see DockingTrainingRun).
-int RunTrain(const TrainOptions& options);
+/// Trains (or resumes) one run; writes the run folder (see DockingTrainingRun). Over
+/// several ranks of `session` the run is data-parallel (each rank a share of the
+/// environments, the same result as one process); rank 0 writes the folder.
+int RunTrain(const TrainOptions& options, const MpiSession& session);
 /// Runs the checkpoint's policy in the docking diagram (as `safedock simulate --policy
 /// CKPT`, without figures) for `episodes` episodes; writes episode CSVs and summary.json.
 int RunEvaluate(const EvaluateOptions& options);
@@ -66,9 +68,10 @@ rl::DockingTrainingConfig ConfigFrom(const TrainOptions& options);
 /// before, holds no checkpoint (*.ckpt) yet, removes it: a run that fails before its
 /// first checkpoint leaves nothing new behind. Returns what `body` returns.
 int WithRunFolder(const std::string& dir, const std::string& label, const std::function<int()>& body);
-/// Trains (or resumes) one run into `out_dir` (in WithRunFolder), progress lines prefixed by `label`.
+/// Trains (or resumes) one run into `out_dir` (in WithRunFolder), progress lines prefixed by `label`;
+/// data-parallel over `group` if it is not null (its rank 0 holds the folder and prints).
 int TrainOne(const rl::DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume,
-             int threads, const std::string& label);
+             int threads, const std::string& label, const rl::ProcessGroup* group = nullptr);
 }  // namespace detail
 /// Trains PPO on Pendulum-v1 for `steps` steps and compares with rl-baselines3-zoo's published result.
 int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long steps, int threads);

@@ -43,7 +43,7 @@ void RequireOneProcess(const safedock::apps::MpiSession& session, const std::str
   if (session.size() > 1) {
     throw std::invalid_argument("safedock " + command + " runs as one process, not on " +
                                 std::to_string(session.size()) +
-                                " MPI ranks (only verify and experiment spread over ranks)");
+                                " MPI ranks (only train, verify and experiment spread over ranks)");
   }
 }
 
@@ -211,14 +211,14 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 1;
   }
   try {
-    if (!*verify_cmd && !*experiment) RequireOneProcess(session, app.get_subcommands().front()->get_name());
+    if (!*verify_cmd && !*experiment && !*train_cmd) RequireOneProcess(session, app.get_subcommands().front()->get_name());
     if (*demo_cmd) return RunDemo(demo);
     if (*open_loop_cmd) return RunOpenLoop(open_loop);
     if (*simulate) return RunSimulate(sim);
     if (*graph) return RunGraph(graph_config, graph_funnel, graph_filter);
     if (*config) return RunConfig();
     if (*high_gain) return RunCheckHighGain(points);
-    if (*train_cmd) return RunTrain(train);
+    if (*train_cmd) return RunTrain(train, session);
     if (*experiment) return RunExperiment(experiment_options, session);
     if (*evaluate_cmd) return RunEvaluate(evaluate);
     if (*pendulum) return RunValidatePendulum(pendulum_out, pendulum_seed, pendulum_steps, pendulum_threads);

@@ -40,6 +40,14 @@ namespace {
   return 1;
 }
 
+// One process as a ProcessGroup.
+class LocalProcessGroup final : public rl::ProcessGroup {
+ public:
+  int rank() const override { return 0; }
+  int size() const override { return 1; }
+  std::vector<std::string> AllGather(const std::string& bytes) const override { return {bytes}; }
+};
+
 }  // namespace
 
 std::vector<int> RankShare(int n, int rank, int size) {
@@ -96,30 +104,81 @@ MpiSession::~MpiSession() {
 
 bool MpiSession::built_with_mpi() { return true; }
 
-std::vector<std::string> MpiSession::AllGather(const std::string& bytes) const {
-  if (size_ == 1) return {bytes};  // also outside a launcher, where MPI is not initialized
+namespace {
+
+// Every rank's `bytes` on every rank of `comm` (of `size` ranks): MPI_Allgather of the
+// sizes, then MPI_Allgatherv of the bytes.
+std::vector<std::string> AllGatherOn(MPI_Comm comm, int size, const std::string& bytes, const char* who) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-    throw std::length_error("MpiSession::AllGather: " + std::to_string(bytes.size()) + " bytes on one rank");
+    throw std::length_error(std::string(who) + ": " + std::to_string(bytes.size()) + " bytes on one rank");
   }
   int mine = static_cast<int>(bytes.size());
-  std::vector<int> sizes(static_cast<std::size_t>(size_));
-  Check(MPI_Allgather(&mine, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Allgather");
+  std::vector<int> sizes(static_cast<std::size_t>(size));
+  Check(MPI_Allgather(&mine, 1, MPI_INT, sizes.data(), 1, MPI_INT, comm), "MPI_Allgather");
   std::vector<int> offsets(sizes.size());
   long long total = 0;
   for (std::size_t r = 0; r < sizes.size(); ++r) {
     offsets[r] = static_cast<int>(total);
     total += sizes[r];
     if (total > std::numeric_limits<int>::max()) {
-      throw std::length_error("MpiSession::AllGather: more than 2^31 - 1 bytes in all");
+      throw std::length_error(std::string(who) + ": more than 2^31 - 1 bytes in all");
     }
   }
   std::string all(static_cast<std::size_t>(total), '\0');
-  Check(MPI_Allgatherv(bytes.data(), mine, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE,
-                       MPI_COMM_WORLD),
+  Check(MPI_Allgatherv(bytes.data(), mine, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE, comm),
         "MPI_Allgatherv");
   std::vector<std::string> out;
   for (std::size_t r = 0; r < sizes.size(); ++r) out.push_back(all.substr(offsets[r], sizes[r]));
   return out;
+}
+
+// The ranks of one communicator as a ProcessGroup; frees the communicator it owns.
+class MpiProcessGroup final : public rl::ProcessGroup {
+ public:
+  MpiProcessGroup(MPI_Comm comm, bool owned) : comm_(comm), owned_(owned) {
+    MPI_Comm_set_errhandler(comm_, MPI_ERRORS_RETURN);
+    Check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
+    Check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
+  }
+  ~MpiProcessGroup() override {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (owned_ && !finalized) MPI_Comm_free(&comm_);
+  }
+  MpiProcessGroup(const MpiProcessGroup&) = delete;
+  MpiProcessGroup& operator=(const MpiProcessGroup&) = delete;
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  std::vector<std::string> AllGather(const std::string& bytes) const override {
+    if (size_ == 1) return {bytes};
+    return AllGatherOn(comm_, size_, bytes, "ProcessGroup::AllGather");
+  }
+
+ private:
+  MPI_Comm comm_;
+  bool owned_;
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+}  // namespace
+
+std::vector<std::string> MpiSession::AllGather(const std::string& bytes) const {
+  if (size_ == 1) return {bytes};  // also outside a launcher, where MPI is not initialized
+  return AllGatherOn(MPI_COMM_WORLD, size_, bytes, "MpiSession::AllGather");
+}
+
+std::unique_ptr<rl::ProcessGroup> MpiSession::WorldGroup() const {
+  if (size_ == 1) return std::make_unique<LocalProcessGroup>();
+  return std::make_unique<MpiProcessGroup>(MPI_COMM_WORLD, false);
+}
+
+std::unique_ptr<rl::ProcessGroup> MpiSession::SplitGroup(int color) const {
+  if (color < 0) throw std::invalid_argument("MpiSession::SplitGroup: color " + std::to_string(color) + " < 0");
+  if (size_ == 1) return std::make_unique<LocalProcessGroup>();
+  MPI_Comm comm = MPI_COMM_NULL;
+  Check(MPI_Comm_split(MPI_COMM_WORLD, color, rank_, &comm), "MPI_Comm_split");
+  return std::make_unique<MpiProcessGroup>(comm, true);
 }
 
 std::string MpiSession::Broadcast(const std::string& bytes, int root) const {
@@ -166,6 +225,13 @@ std::vector<std::string> MpiSession::AllGather(const std::string& bytes) const {
 std::string MpiSession::Broadcast(const std::string& bytes, int) const { return bytes; }
 
 void MpiSession::Barrier() const {}
+
+std::unique_ptr<rl::ProcessGroup> MpiSession::WorldGroup() const { return std::make_unique<LocalProcessGroup>(); }
+
+std::unique_ptr<rl::ProcessGroup> MpiSession::SplitGroup(int color) const {
+  if (color < 0) throw std::invalid_argument("MpiSession::SplitGroup: color " + std::to_string(color) + " < 0");
+  return std::make_unique<LocalProcessGroup>();
+}
 
 void MpiSession::Abort(int code) const {
   std::fflush(stdout);

@@ -2,8 +2,11 @@
 /// @file
 /// MpiSession: the processes of one `safedock` run (MPI ranks, or one process).
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "safedock/learning/rl/process_group.h"
 
 namespace safedock::apps {
 
@@ -43,6 +46,13 @@ class MpiSession {
   void Barrier() const;
   /// Ends every rank of the job with `code` (MPI_Abort; one process: std::exit). Does not return.
   [[noreturn]] void Abort(int code) const;
+
+  /// Every rank as one rl::ProcessGroup (MPI_COMM_WORLD), e.g. for data-parallel
+  /// training; valid while the session lives.
+  std::unique_ptr<rl::ProcessGroup> WorldGroup() const;
+  /// The ranks that pass the same `color` (>= 0) as one rl::ProcessGroup, ranked in
+  /// world-rank order (MPI_Comm_split). Collective over all ranks.
+  std::unique_ptr<rl::ProcessGroup> SplitGroup(int color) const;
 
  private:
   int rank_ = 0;

@@ -16,6 +16,9 @@ safedock_object_library(safedock_learning
   rl/ppo_update.cc
   rl/actor_critic.cc
   rl/rollout_collector.cc
+  rl/rollout_bytes.cc
+  rl/process_group.cc
+  rl/sharded_rollout_collector.cc
   rl/ppo_trainer.cc
   environments/diagram_environment.cc
   environments/vector_environment.cc

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "safedock/common/atomic_file.h"
+#include "safedock/common/crc32.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
 #include "safedock/learning/environments/vector_environment.h"
@@ -16,6 +17,9 @@
 #include "safedock/learning/rl/checkpoint.h"
 #include "safedock/learning/rl/derive_seed.h"
 #include "safedock/learning/rl/ppo_trainer.h"
+#include "safedock/learning/rl/process_group.h"
+#include "safedock/learning/rl/rollout_bytes.h"
+#include "safedock/learning/rl/sharded_rollout_collector.h"
 #include "safedock/systems/control/funnel_function.h"
 
 namespace safedock::rl {
@@ -70,18 +74,28 @@ const char* DockingTrainingRun::EvaluationEpisodesHeader() {
   return "iteration,episode,end_time,violated,exit_component";
 }
 
-DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string out_dir, int threads)
-    : config_(std::move(config)), out_dir_(std::move(out_dir)), threads_(threads) {
+DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string out_dir, int threads,
+                                       const ProcessGroup* group)
+    : config_(std::move(config)), out_dir_(std::move(out_dir)), threads_(threads), group_(group) {
   ValidateDockingTrainingConfig(config_);
   if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
+  const int processes = group_ != nullptr ? group_->size() : 1;
+  if (processes > config_.num_environments) {
+    throw std::invalid_argument("data-parallel training on " + std::to_string(processes) + " processes needs at least " +
+                                "one environment each, but num_environments = " +
+                                std::to_string(config_.num_environments) +
+                                ": run on at most that many processes, or raise num_environments");
+  }
   DockingScenario scenario = config_.scenario;
   scenario.log_period = 0.0;
   task_ = DockingTask::Make(scenario, config_.observation, config_.exit_test);
   scenario.log_period = config_.scenario.log_period > 0.0 ? config_.scenario.log_period : 0.1;
   logging_task_ = DockingTask::Make(scenario, config_.observation, config_.exit_test);
-  envs_ = MakeEnvironments(task_, config_.num_environments, threads);
+  const IndexRange share = ContiguousShare(config_.num_environments, group_ != nullptr ? group_->rank() : 0, processes);
+  envs_ = MakeEnvironments(task_, share.size(), threads);
   collector_ = std::make_unique<VectorRolloutCollector>(*envs_, config_.steps_per_environment,
-                                                        DeriveSeed({config_.ppo.seed, 0xC011EC7ULL}));
+                                                        DeriveSeed({config_.ppo.seed, 0xC011EC7ULL}), true, share.begin);
+  if (processes > 1) sharded_collector_ = std::make_unique<ShardedRolloutCollector>(*collector_, *group_);
   trainer_ = std::make_unique<PpoTrainer>(config_.ppo, envs_->observation_size(), envs_->action_size());
   trainer_->updater().set_num_threads(threads);
   progress_csv_ = std::string(ProgressHeader()) + "\n";
@@ -139,38 +153,75 @@ void DockingTrainingRun::Resume(const std::string& checkpoint_path) {
   }
 }
 
+bool DockingTrainingRun::is_root() const { return group_ == nullptr || group_->is_root(); }
+
+// The evaluation's statistics pass: episode e on rank e mod N (RankShare order), all
+// records gathered on every rank in episode order.
+std::vector<EpisodeRecord> DockingTrainingRun::RunEvaluationEpisodes(int num_environments) {
+  const std::uint64_t seed = DockingEvaluationSeed(config_.ppo.seed);
+  const int processes = group_ != nullptr ? group_->size() : 1;
+  if (processes == 1) {
+    auto envs = MakeEnvironments(task_, num_environments, threads_);
+    return RunEpisodes(trainer_->model(), *envs, config_.evaluation_episodes, seed, true);
+  }
+  std::vector<int> mine;
+  for (int e = group_->rank(); e < config_.evaluation_episodes; e += processes) mine.push_back(e);
+  std::vector<EpisodeRecord> local;
+  if (!mine.empty()) {
+    auto envs = MakeEnvironments(task_, std::min(num_environments, static_cast<int>(mine.size())), threads_);
+    local = RunEpisodes(trainer_->model(), *envs, mine, seed, true);
+  }
+  const std::vector<std::string> bytes = group_->AllGather(EncodeEpisodeRecords(local));
+  std::vector<EpisodeRecord> records(static_cast<std::size_t>(config_.evaluation_episodes));
+  for (int r = 0; r < processes; ++r) {
+    const std::vector<EpisodeRecord> part = DecodeEpisodeRecords(bytes[static_cast<std::size_t>(r)]);
+    for (std::size_t k = 0; k < part.size(); ++k) {
+      records[static_cast<std::size_t>(r) + k * static_cast<std::size_t>(processes)] = part[k];
+    }
+  }
+  return records;
+}
+
+// The evaluation's trajectory pass (the same seeds with the log): t, psi1_ref, the
+// funnel radius and every episode's psi1.
+std::string DockingTrainingRun::Psi1Csv(int num_environments, int episodes) {
+  std::vector<std::vector<double>> psi1(static_cast<std::size_t>(episodes));
+  std::vector<double> times, psi1_ref;
+  const auto& columns = DockingDiagram::LogColumns();
+  const int psi1_col = static_cast<int>(std::find(columns.begin(), columns.end(), "psi1") - columns.begin());
+  const int ref_col = static_cast<int>(std::find(columns.begin(), columns.end(), "psi1_ref") - columns.begin());
+  auto on_end = [&](int e, const Environment& env) {
+    const VectorLog log = static_cast<const DockingEnvironment&>(env).GetLog();
+    auto& column = psi1[static_cast<std::size_t>(e)];
+    for (int i = 0; i < log.num_samples(); ++i) {
+      column.push_back(log.value(i)[psi1_col]);
+      if (i >= static_cast<int>(times.size())) {
+        times.push_back(log.time(i));
+        psi1_ref.push_back(log.value(i)[ref_col]);
+      }
+    }
+  };
+  auto logging = MakeEnvironments(logging_task_, num_environments, threads_);
+  RunEpisodes(trainer_->model(), *logging, episodes, DockingEvaluationSeed(config_.ppo.seed), true, on_end);
+  const FunnelFunction phi = MakeScenarioFunnel(config_.scenario);
+  std::string out = "t,psi1_ref,funnel_radius";
+  for (int e = 0; e < episodes; ++e) out += ",psi1_" + std::to_string(e);
+  out += "\n";
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    out += FormatDouble(times[i]) + "," + FormatDouble(psi1_ref[i]) + "," + FormatDouble(phi.radius(times[i]));
+    for (const auto& column : psi1) out += "," + (i < column.size() ? FormatDouble(column[i]) : std::string("nan"));
+    out += "\n";
+  }
+  return out;
+}
+
 DockingEvaluation DockingTrainingRun::Evaluate(bool with_trajectories, std::string* psi1_csv) {
   // The statistics always come from the task without the log: the log's samples stop
   // the integrator, which changes the numbers in the last digits, and an evaluation
   // must not depend on whether trajectories were asked for. The trajectories are a
   // second pass over the same seeds.
   const int n = std::min(config_.evaluation_episodes, std::max(10, 2 * threads_));
-  auto envs = MakeEnvironments(task_, n, threads_);
-  std::vector<std::vector<double>> psi1(static_cast<std::size_t>(config_.evaluation_episodes));
-  std::vector<double> times, psi1_ref;
-  const auto& columns = DockingDiagram::LogColumns();
-  const int psi1_col = static_cast<int>(std::find(columns.begin(), columns.end(), "psi1") - columns.begin());
-  const int ref_col = static_cast<int>(std::find(columns.begin(), columns.end(), "psi1_ref") - columns.begin());
-  std::function<void(int, const Environment&)> on_end;
-  if (with_trajectories) {
-    on_end = [&](int e, const Environment& env) {
-      const VectorLog log = static_cast<const DockingEnvironment&>(env).GetLog();
-      auto& column = psi1[static_cast<std::size_t>(e)];
-      for (int i = 0; i < log.num_samples(); ++i) {
-        column.push_back(log.value(i)[psi1_col]);
-        if (i >= static_cast<int>(times.size())) {
-          times.push_back(log.time(i));
-          psi1_ref.push_back(log.value(i)[ref_col]);
-        }
-      }
-    };
-  }
-  const std::uint64_t seed = DockingEvaluationSeed(config_.ppo.seed);
-  const auto records = RunEpisodes(trainer_->model(), *envs, config_.evaluation_episodes, seed, true);
-  if (with_trajectories) {
-    auto logging = MakeEnvironments(logging_task_, n, threads_);
-    RunEpisodes(trainer_->model(), *logging, config_.evaluation_episodes, seed, true, on_end);
-  }
+  const std::vector<EpisodeRecord> records = RunEvaluationEpisodes(n);
   DockingEvaluation ev;
   ev.iteration = trainer_->iteration();
   ev.episodes = static_cast<int>(records.size());
@@ -187,19 +238,37 @@ DockingEvaluation DockingTrainingRun::Evaluate(bool with_trajectories, std::stri
     ev.peak_funnel_input = std::max(ev.peak_funnel_input, MetricOf(r.metrics, "peak_funnel_input"));
     ev.max_e1 = std::max(ev.max_e1, MetricOf(r.metrics, "max_e1"));
   }
-  if (with_trajectories && psi1_csv != nullptr) {
-    const FunnelFunction phi = MakeScenarioFunnel(config_.scenario);
-    std::string out = "t,psi1_ref,funnel_radius";
-    for (int e = 0; e < ev.episodes; ++e) out += ",psi1_" + std::to_string(e);
-    out += "\n";
-    for (std::size_t i = 0; i < times.size(); ++i) {
-      out += FormatDouble(times[i]) + "," + FormatDouble(psi1_ref[i]) + "," + FormatDouble(phi.radius(times[i]));
-      for (const auto& column : psi1) out += "," + (i < column.size() ? FormatDouble(column[i]) : std::string("nan"));
-      out += "\n";
-    }
-    *psi1_csv = out;
-  }
+  if (with_trajectories && psi1_csv != nullptr && is_root()) *psi1_csv = Psi1Csv(n, ev.episodes);
   return ev;
+}
+
+// Throws unless every process of the group holds the same networks and normaliser
+// (a CRC-32 of their bits): the processes' updates must have been identical.
+void DockingTrainingRun::CheckProcessesAgree() const {
+  if (group_ == nullptr || group_->size() == 1) return;
+  const ActorCritic& model = trainer_->model();
+  PpoUpdater::Network::Vector params;
+  std::uint32_t crc = 0;
+  for (const auto* net : {&model.policy(), &model.value()}) {
+    net->GetParameters(&params);
+    crc = Crc32Update(crc, std::string_view(reinterpret_cast<const char*>(params.data()),
+                                            sizeof(float) * static_cast<std::size_t>(params.size())));
+  }
+  for (const Eigen::VectorXd* v : {&model.normalizer().mean(), &model.normalizer().variance()}) {
+    crc = Crc32Update(crc, std::string_view(reinterpret_cast<const char*>(v->data()),
+                                            sizeof(double) * static_cast<std::size_t>(v->size())));
+  }
+  const std::string mine = std::to_string(crc);
+  const std::vector<std::string> all = group_->AllGather(mine);
+  for (std::size_t r = 1; r < all.size(); ++r) {
+    if (all[r] != all[0]) {
+      throw std::runtime_error("after iteration " + std::to_string(trainer_->iteration()) + " the learner of rank " +
+                               std::to_string(r) + " differs from rank 0's (checksum " + all[r] + " vs " + all[0] +
+                               "): the processes' PPO updates were not identical (CPUs whose dense kernels round "
+                               "differently?): set SAFEDOCK_SIMD to a kernel set every node has, "
+                               "e.g. SAFEDOCK_SIMD=generic");
+    }
+  }
 }
 
 void DockingTrainingRun::WriteCheckpoint(const std::string& path) const {
@@ -219,10 +288,16 @@ void DockingTrainingRun::WriteTables() const {
   WriteFileAtomically(out_dir_ + "/evaluation_episodes.csv", episodes_csv_);
 }
 
-void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log) {
-  std::filesystem::create_directories(out_dir_ + "/checkpoints");
-  WriteFileAtomically(out_dir_ + "/config.yaml", DockingTrainingConfigToYaml(config_));
-  WriteFileAtomically(out_dir_ + "/scenario.yaml", DockingScenarioToYaml(config_.scenario));
+void DockingTrainingRun::Run(const std::function<void(const std::string&)>& print) {
+  const bool root = is_root();
+  auto log = [&](const std::string& line) {
+    if (root) print(line);
+  };
+  if (root) {
+    std::filesystem::create_directories(out_dir_ + "/checkpoints");
+    WriteFileAtomically(out_dir_ + "/config.yaml", DockingTrainingConfigToYaml(config_));
+    WriteFileAtomically(out_dir_ + "/scenario.yaml", DockingScenarioToYaml(config_.scenario));
+  }
   const bool funnel = config_.scenario.funnel_enabled;
   auto add_evaluation = [&](bool with_trajectories, const char* psi1_file) {
     std::string psi1;
@@ -235,7 +310,7 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log)
         << FormatDouble(ev.mean_end_time) << "\n";
     evaluation_csv_ += row.str();
     episodes_csv_ += ev.episode_rows;
-    if (with_trajectories) WriteFileAtomically(out_dir_ + "/" + psi1_file, psi1);
+    if (with_trajectories && root) WriteFileAtomically(out_dir_ + "/" + psi1_file, psi1);
     std::ostringstream line;
     line << "evaluation after " << ev.iteration << " iterations: " << ev.episodes << " episodes, mean return "
          << FormatFixed(ev.mean_return, 3) << ", " << ev.violations << " violations, " << FormatFixed(ev.interventions, 0)
@@ -244,12 +319,14 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log)
   };
   if (trainer_->iteration() == 0) {
     add_evaluation(true, "psi1_before.csv");
-    WriteTables();
+    if (root) WriteTables();
   }
   const auto start = std::chrono::steady_clock::now();
   const int first = trainer_->iteration();
   while (trainer_->iteration() < config_.iterations) {
-    const IterationStats s = trainer_->RunIteration(*collector_);
+    const IterationStats s = sharded_collector_ ? trainer_->RunIteration(*sharded_collector_)
+                                                : trainer_->RunIteration(*collector_);
+    CheckProcessesAgree();
     int violations = 0;
     double peak = 0.0, max_e1 = 0.0;
     for (const auto& e : s.episode_records) {
@@ -286,6 +363,7 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& log)
     } else if (config_.evaluate_every > 0 && s.iteration % config_.evaluate_every == 0) {
       add_evaluation(false, nullptr);
     }
+    if (!root) continue;
     WriteTables();
     if (last || s.iteration % config_.checkpoint_every == 0) {
       std::ostringstream name;

@@ -13,6 +13,8 @@
 namespace safedock::rl {
 
 class PpoTrainer;
+class ProcessGroup;
+class ShardedRolloutCollector;
 class VectorEnvironment;
 class VectorRolloutCollector;
 struct DockingTask;
@@ -49,10 +51,23 @@ struct DockingEvaluation {
 /// The seed of a run's evaluations (RunEpisodes' seed) for the run seed `run_seed`.
 std::uint64_t DockingEvaluationSeed(std::uint64_t run_seed);
 
+/// Data-parallel over several processes (`group`, e.g. the MPI ranks of `mpirun -np N
+/// safedock train`): each process steps a contiguous share of the
+/// config.num_environments environments and of the evaluation episodes, all exchange
+/// their samples every iteration (ShardedRolloutCollector) and every process takes the
+/// same PPO update, so the run equals one process's over the same environments bit for
+/// bit, for any number of processes up to num_environments. After each iteration the
+/// processes compare a checksum of their networks and normaliser and throw if one
+/// differs (e.g. ranks on CPUs whose dense kernels round differently). Rank 0 alone
+/// writes the files and calls `log`; a checkpoint resumes on any number of processes.
 class DockingTrainingRun {
  public:
-  /// A new run (nothing is written until Run). `threads` >= 1 steps the environments.
-  DockingTrainingRun(DockingTrainingConfig config, std::string out_dir, int threads);
+  /// A new run (nothing is written until Run). `threads` >= 1 steps the environments
+  /// (per process). `group`: the processes training together (not owned, must outlive
+  /// the run; null: this process alone). Throws std::invalid_argument if the group has
+  /// more processes than the config has environments.
+  DockingTrainingRun(DockingTrainingConfig config, std::string out_dir, int threads,
+                     const ProcessGroup* group = nullptr);
   ~DockingTrainingRun();
 
   /// Continues from `checkpoint_path`: refuses (std::runtime_error with the reason) a
@@ -64,7 +79,9 @@ class DockingTrainingRun {
   /// iteration (and a line per evaluation and checkpoint).
   void Run(const std::function<void(const std::string&)>& log);
 
-  /// Evaluates the current policy (config.evaluation_episodes episodes).
+  /// Evaluates the current policy (config.evaluation_episodes episodes, shared out
+  /// over the group's processes; collective). The trajectories (psi1_csv) are made on
+  /// rank 0 only.
   DockingEvaluation Evaluate(bool with_trajectories, std::string* psi1_csv = nullptr);
 
   const DockingTrainingConfig& config() const { return config_; }
@@ -80,6 +97,10 @@ class DockingTrainingRun {
  private:
   void WriteCheckpoint(const std::string& path) const;
   void WriteTables() const;
+  std::vector<EpisodeRecord> RunEvaluationEpisodes(int num_environments);
+  std::string Psi1Csv(int num_environments, int episodes);
+  void CheckProcessesAgree() const;
+  bool is_root() const;
 
   DockingTrainingConfig config_;
   std::string out_dir_;
@@ -87,7 +108,9 @@ class DockingTrainingRun {
   std::shared_ptr<const DockingTask> task_;
   std::shared_ptr<const DockingTask> logging_task_;
   std::unique_ptr<VectorEnvironment> envs_;
-  std::unique_ptr<VectorRolloutCollector> collector_;
+  const ProcessGroup* group_ = nullptr;
+  std::unique_ptr<VectorRolloutCollector> collector_;          // this process's environments
+  std::unique_ptr<ShardedRolloutCollector> sharded_collector_;  // over the group (null: alone)
   std::unique_ptr<PpoTrainer> trainer_;
   std::string progress_csv_;
   std::string evaluation_csv_;

@@ -17,8 +17,7 @@ namespace {
 
 // One thread's forward pass: the layer activations of a batch of one.
 struct Workspace {
-  Eigen::MatrixXd raw, input;
-  std::vector<ActorCritic::Network::Matrix> activations;
+  Eigen::MatrixXd raw, input, mean, log_std;
 };
 
 }  // namespace
@@ -45,25 +44,16 @@ void LearnedPolicy::Act(const Eigen::Ref<const Eigen::VectorXd>& observation, st
                         Eigen::Ref<Eigen::VectorXd> action) const {
   CheckSizes("LearnedPolicy::Act", observation.size(), action.size());
   thread_local Workspace w;
-  const ActorCritic::Network& net = model_->policy();
-  if (w.activations.size() != static_cast<std::size_t>(net.num_layers() + 1)) {
-    w.activations.resize(static_cast<std::size_t>(net.num_layers() + 1));
-  }
   w.raw = observation;  // a matrix of one column, as a batch of one environment
   model_->Preprocess(w.raw, &w.input);
-  w.activations[0] = w.input.cast<float>();
-  for (int l = 0; l < net.num_layers(); ++l) {
-    auto& out = w.activations[static_cast<std::size_t>(l + 1)];
-    out.resize(net.sizes()[static_cast<std::size_t>(l + 1)], 1);
-    net.layer(l).Forward(w.activations[static_cast<std::size_t>(l)], out,
-                         l + 1 < net.num_layers() ? net.hidden_activation() : nn::Activation::kIdentity);
-  }
-  const auto& out = w.activations.back();
+  // The same inference as the training's collection and evaluations (Mlp::Infer), so
+  // that this block acts exactly as RunEpisodes does.
+  model_->Distribution(w.input, &w.mean, &w.log_std);
   const int d = action_size();
   for (int i = 0; i < d; ++i) {
-    const double mean = static_cast<double>(out(i, 0));
+    const double mean = w.mean(i, 0);
     const double z = deterministic_ ? 0.0 : nn::StandardNormal(rng);
-    const double a = mean + std::exp(static_cast<double>(out(d + i, 0))) * z;
+    const double a = mean + std::exp(w.log_std(i, 0)) * z;
     if (!std::isfinite(a)) {
       throw std::runtime_error("LearnedPolicy::Act: the policy network produced a non-finite action (entry " +
                                std::to_string(i) + ")");

@@ -76,6 +76,30 @@ const typename Mlp<T>::Matrix& Mlp<T>::Forward(const Eigen::Ref<const Matrix>& x
 }
 
 template <typename T>
+void Mlp<T>::Infer(const Eigen::Ref<const Matrix>& x, InferenceWorkspace* w, Matrix* y) const {
+  if (x.rows() != in_dim()) {
+    throw std::invalid_argument("Mlp::Infer: input has " + std::to_string(x.rows()) + " rows, expected " +
+                                std::to_string(in_dim()));
+  }
+  constexpr Eigen::Index kBlock = kInferenceBlock;
+  w->blocks.resize(layers_.size() + 1);
+  for (std::size_t l = 0; l <= layers_.size(); ++l) w->blocks[l].resize(sizes_[l], kBlock);
+  const Eigen::Index n = x.cols();
+  y->resize(out_dim(), n);
+  for (Eigen::Index j = 0; j < n; j += kBlock) {
+    const Eigen::Index width = std::min(kBlock, n - j);
+    Matrix& in = w->blocks[0];
+    in.leftCols(width) = x.middleCols(j, width);
+    if (width < kBlock) in.rightCols(kBlock - width).setZero();
+    for (std::size_t l = 0; l < layers_.size(); ++l) {
+      layers_[l].Forward(w->blocks[l], w->blocks[l + 1],
+                         l + 1 < layers_.size() ? hidden_activation_ : Activation::kIdentity);
+    }
+    y->middleCols(j, width) = w->blocks.back().leftCols(width);
+  }
+}
+
+template <typename T>
 const typename Mlp<T>::Matrix& Mlp<T>::Backward(const Eigen::Ref<const Matrix>& dy) {
   BackwardLayers(dy, /*input_gradient=*/true);
   return grads_[0];

@@ -63,6 +63,23 @@ class Mlp {
   /// next Forward; the activations are kept for Backward.
   const Matrix& Forward(const Eigen::Ref<const Matrix>& x);
 
+  /// Columns per block of Infer.
+  static constexpr int kInferenceBlock = 8;
+  /// Infer's buffers, reused between calls (one per thread).
+  struct InferenceWorkspace {
+    std::vector<Matrix> blocks;  ///< the input block, then every layer's output
+  };
+
+  /// The output (out x n, into *y) for a batch x (in x n), computed block by block on
+  /// exactly kInferenceBlock columns at a time (the last block padded with zero
+  /// columns). Each GEMM then has one shape, so a column's output depends on that
+  /// column alone: not on n, its position or the other columns (one GEMM over the
+  /// whole batch rounds its remainder columns, beyond the last full panel, another
+  /// way). What acting uses, so that an episode's actions are the same in a batch of
+  /// any width, on any process, or one at a time. Const: thread-safe with one
+  /// workspace per thread; keeps nothing for Backward. Throws std::invalid_argument on shapes.
+  void Infer(const Eigen::Ref<const Matrix>& x, InferenceWorkspace* w, Matrix* y) const;
+
   /// Given dL/dY (out x n, n as in the last Forward), accumulates all parameter
   /// gradients and returns dL/dX (in x n), valid until the next Backward. Throws
   /// std::logic_error without a preceding Forward, std::invalid_argument on shapes.

@@ -50,16 +50,36 @@ void ActorCritic::Preprocess(const Eigen::Ref<const Eigen::MatrixXd>& raw, Eigen
   for (Eigen::Index j = 0; j < raw.cols(); ++j) normalizer_.Normalize(raw.col(j), input->col(j));
 }
 
-void ActorCritic::Distribution(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::MatrixXd* mean,
-                               Eigen::MatrixXd* log_std) {
-  const Network::Matrix& out = policy_.Forward(input.cast<float>());
-  const int d = action_size();
-  *mean = out.topRows(d).cast<double>();
-  *log_std = out.bottomRows(d).cast<double>();
+namespace {
+
+// Infer's buffers for the calling thread.
+struct Inference {
+  ActorCritic::Network::InferenceWorkspace workspace;
+  ActorCritic::Network::Matrix input, output;
+};
+
+Inference& ThreadInference() {
+  thread_local Inference inference;
+  return inference;
 }
 
-void ActorCritic::Values(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::VectorXd* values) {
-  *values = value_.Forward(input.cast<float>()).row(0).transpose().cast<double>();
+}  // namespace
+
+void ActorCritic::Distribution(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::MatrixXd* mean,
+                               Eigen::MatrixXd* log_std) const {
+  Inference& f = ThreadInference();
+  f.input = input.cast<float>();
+  policy_.Infer(f.input, &f.workspace, &f.output);
+  const int d = action_size();
+  *mean = f.output.topRows(d).cast<double>();
+  *log_std = f.output.bottomRows(d).cast<double>();
+}
+
+void ActorCritic::Values(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::VectorXd* values) const {
+  Inference& f = ThreadInference();
+  f.input = input.cast<float>();
+  value_.Infer(f.input, &f.workspace, &f.output);
+  *values = f.output.row(0).transpose().cast<double>();
 }
 
 void ActorCritic::Write(std::ostream& os) const {

@@ -48,10 +48,12 @@ class ActorCritic {
   /// The networks' input for raw observations (d_obs x n): normalised with the
   /// current statistics if enabled, else a copy.
   void Preprocess(const Eigen::Ref<const Eigen::MatrixXd>& raw, Eigen::MatrixXd* input) const;
-  /// Policy mean and log-std (d_act x n each) for network inputs `input`.
-  void Distribution(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::MatrixXd* mean, Eigen::MatrixXd* log_std);
-  /// V(s) (n) for network inputs `input`.
-  void Values(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::VectorXd* values);
+  /// Policy mean and log-std (d_act x n each) for network inputs `input` (Mlp::Infer:
+  /// each column's result is independent of the batch's width and of the other columns).
+  void Distribution(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::MatrixXd* mean,
+                    Eigen::MatrixXd* log_std) const;
+  /// V(s) (n) for network inputs `input` (Mlp::Infer, as Distribution).
+  void Values(const Eigen::Ref<const Eigen::MatrixXd>& input, Eigen::VectorXd* values) const;
 
   /// Writes config, both networks and the normaliser exactly (versioned text).
   void Write(std::ostream& os) const;

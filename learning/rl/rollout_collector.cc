@@ -1,5 +1,6 @@
 #include "safedock/learning/rl/rollout_collector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -64,7 +65,7 @@ void CheckModelFits(const ActorCritic& model, const VectorEnvironment& envs) {
 // One slot per environment with buffers for `steps` samples, its first episode's
 // seed in `seeds`, and one noise stream per environment in `noise`.
 std::vector<Slot> MakeSlots(const VectorEnvironment& envs, int steps, std::uint64_t seed, std::uint64_t iteration,
-                            std::vector<std::uint64_t>* seeds, std::vector<std::mt19937_64>* noise) {
+                            int first, std::vector<std::uint64_t>* seeds, std::vector<std::mt19937_64>* noise) {
   const int n = envs.num_environments();
   const int d_obs = envs.observation_size();
   const int d_act = envs.action_size();
@@ -72,7 +73,8 @@ std::vector<Slot> MakeSlots(const VectorEnvironment& envs, int steps, std::uint6
   seeds->assign(static_cast<std::size_t>(n), 0);
   noise->clear();
   for (int i = 0; i < n; ++i) {
-    noise->emplace_back(DeriveSeed({seed, iteration, static_cast<std::uint64_t>(i), kNoiseStream}));
+    const auto global = static_cast<std::uint64_t>(first + i);
+    noise->emplace_back(DeriveSeed({seed, iteration, global, kNoiseStream}));
     Slot& s = slots[static_cast<std::size_t>(i)];
     s.input.resize(d_obs, steps);
     s.raw.resize(d_obs, steps);
@@ -81,7 +83,7 @@ std::vector<Slot> MakeSlots(const VectorEnvironment& envs, int steps, std::uint6
     s.log_std.resize(d_act, steps);
     s.logp.resize(static_cast<std::size_t>(steps));
     s.transitions.resize(static_cast<std::size_t>(steps));
-    s.episode_seed = DeriveSeed({seed, iteration, static_cast<std::uint64_t>(i), 0});
+    s.episode_seed = DeriveSeed({seed, iteration, global, 0});
     (*seeds)[static_cast<std::size_t>(i)] = s.episode_seed;
     s.episode = 1;
   }
@@ -193,8 +195,12 @@ void Concatenate(const std::vector<Slot>& slots, int steps, Rollout* rollout) {
 }  // namespace
 
 VectorRolloutCollector::VectorRolloutCollector(VectorEnvironment& environments, int steps_per_environment,
-                                               std::uint64_t seed, bool explore)
-    : envs_(environments), steps_(steps_per_environment), seed_(seed), explore_(explore) {
+                                               std::uint64_t seed, bool explore, int first_environment)
+    : envs_(environments), steps_(steps_per_environment), seed_(seed), explore_(explore), first_(first_environment) {
+  if (first_environment < 0) {
+    throw std::invalid_argument("VectorRolloutCollector: first_environment must be >= 0, got " +
+                                std::to_string(first_environment));
+  }
   if (steps_per_environment < 1) {
     throw std::invalid_argument("VectorRolloutCollector: steps_per_environment must be >= 1, got " +
                                 std::to_string(steps_per_environment));
@@ -206,7 +212,7 @@ void VectorRolloutCollector::Collect(ActorCritic& model, std::uint64_t iteration
   const int n = envs_.num_environments();
   std::vector<std::uint64_t> seeds;
   std::vector<std::mt19937_64> noise;
-  std::vector<Slot> slots = MakeSlots(envs_, steps_, seed_, iteration, &seeds, &noise);
+  std::vector<Slot> slots = MakeSlots(envs_, steps_, seed_, iteration, first_, &seeds, &noise);
   rollout->episodes.clear();
   Eigen::MatrixXd observations, next_observations, final_inputs;
   Eigen::VectorXd final_values;
@@ -232,11 +238,13 @@ void VectorRolloutCollector::Collect(ActorCritic& model, std::uint64_t iteration
       reset[static_cast<std::size_t>(i)] = 0;
       if (!r.done()) continue;
       rollout->episodes.push_back(EndedEpisode(s, t, r, envs_.environment(i)));
+      rollout->episodes.back().environment = first_ + i;
+      rollout->episodes.back().end_step = t;
       if (r.truncated) truncated_slots.push_back(i);
       if (t + 1 < steps_) {  // the next episode of this slot
         reset[static_cast<std::size_t>(i)] = 1;
-        s.episode_seed =
-            DeriveSeed({seed_, iteration, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(s.episode)});
+        s.episode_seed = DeriveSeed(
+            {seed_, iteration, static_cast<std::uint64_t>(first_ + i), static_cast<std::uint64_t>(s.episode)});
         seeds[static_cast<std::size_t>(i)] = s.episode_seed;
         ++s.episode;
       }
@@ -253,6 +261,18 @@ std::vector<EpisodeRecord> RunEpisodes(ActorCritic& model, VectorEnvironment& en
                                        std::uint64_t seed, bool explore,
                                        const std::function<void(int, const Environment&)>& on_end) {
   if (num_episodes < 0) throw std::invalid_argument("RunEpisodes: num_episodes must be >= 0");
+  std::vector<int> episodes(static_cast<std::size_t>(num_episodes));
+  for (int e = 0; e < num_episodes; ++e) episodes[static_cast<std::size_t>(e)] = e;
+  return RunEpisodes(model, environments, episodes, seed, explore, on_end);
+}
+
+std::vector<EpisodeRecord> RunEpisodes(ActorCritic& model, VectorEnvironment& environments,
+                                       const std::vector<int>& episodes, std::uint64_t seed, bool explore,
+                                       const std::function<void(int, const Environment&)>& on_end) {
+  for (const int e : episodes) {
+    if (e < 0) throw std::invalid_argument("RunEpisodes: episode numbers must be >= 0, got " + std::to_string(e));
+  }
+  const int num_episodes = static_cast<int>(episodes.size());
   const int n = environments.num_environments();
   std::vector<EpisodeRecord> records(static_cast<std::size_t>(num_episodes));
   Decision decision;
@@ -264,11 +284,11 @@ std::vector<EpisodeRecord> RunEpisodes(ActorCritic& model, VectorEnvironment& en
     std::vector<char> active(static_cast<std::size_t>(n), 0);
     std::vector<std::mt19937_64> noise(static_cast<std::size_t>(n));
     for (int i = 0; i < wave; ++i) {
-      const auto e = static_cast<std::uint64_t>(first + i);
+      const auto e = static_cast<std::uint64_t>(episodes[static_cast<std::size_t>(first + i)]);
       seeds[static_cast<std::size_t>(i)] = DeriveSeed({seed, e});
       noise[static_cast<std::size_t>(i)].seed(DeriveSeed({seed, e, kNoiseStream}));
       active[static_cast<std::size_t>(i)] = 1;
-      records[first + i].seed = seeds[static_cast<std::size_t>(i)];
+      records[static_cast<std::size_t>(first + i)].seed = seeds[static_cast<std::size_t>(i)];
     }
     environments.ResetSome(active, seeds, &observations);
     int running = wave;
@@ -284,7 +304,7 @@ std::vector<EpisodeRecord> RunEpisodes(ActorCritic& model, VectorEnvironment& en
         if (r.done()) {
           rec.terminated = r.terminated;
           rec.metrics = environments.environment(i).GetEpisodeMetrics();
-          if (on_end) on_end(first + i, environments.environment(i));
+          if (on_end) on_end(episodes[static_cast<std::size_t>(first + i)], environments.environment(i));
           active[static_cast<std::size_t>(i)] = 0;
           --running;
         }

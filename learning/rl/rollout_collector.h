@@ -25,6 +25,11 @@ struct EpisodeRecord {
   int length = 0;                ///< steps
   bool terminated = false;       ///< ended in a terminal state (else truncated by the time limit)
   EpisodeMetrics metrics;        ///< what the environment reported
+  /// In a VectorRolloutCollector's rollout: the environment it ran in (its index among
+  /// all environments of the run, `first_environment` included) and the collection
+  /// step (0-based) at which it ended; -1 from RunEpisodes.
+  int environment = -1;
+  int end_step = -1;
 };
 
 /// One iteration's samples. `batch` holds the network inputs, actions and behaviour
@@ -59,15 +64,24 @@ class RolloutCollector {
 /// are drawn from the Gaussian (explore) or are its mean. Seeds: episode j of
 /// environment i in iteration k resets with DeriveSeed({seed, k, i, j}); its action
 /// noise comes from the stream DeriveSeed({seed, k, i, 2^63}). Results do not depend
-/// on the thread count.
+/// on the thread count. The episodes are listed in the order they ended (by step, then
+/// by environment).
+///
+/// A collector can hold a contiguous share of a larger run's environments (one process
+/// of several, see ShardedRolloutCollector): its environment e is then environment
+/// i = first_environment + e of the run, and uses that i in its seeds, so the shares'
+/// samples are exactly those of one collector over all environments.
 class VectorRolloutCollector final : public RolloutCollector {
  public:
-  /// Over `environments` (must outlive the collector).
+  /// Over `environments` (must outlive the collector), which are the run's environments
+  /// first_environment, first_environment + 1, ... (>= 0).
   VectorRolloutCollector(VectorEnvironment& environments, int steps_per_environment, std::uint64_t seed,
-                         bool explore = true);
+                         bool explore = true, int first_environment = 0);
   void Collect(ActorCritic& model, std::uint64_t iteration, Rollout* rollout) override;
 
   int steps_per_environment() const { return steps_; }
+  /// The run's index of this collector's first environment.
+  int first_environment() const { return first_; }
   VectorEnvironment& environments() { return envs_; }
 
  private:
@@ -75,6 +89,7 @@ class VectorRolloutCollector final : public RolloutCollector {
   int steps_;
   std::uint64_t seed_;
   bool explore_;
+  int first_;
 };
 
 /// The seed of episode `episode`'s action noise in RunEpisodes(..., seed, explore):
@@ -93,6 +108,14 @@ inline std::uint64_t EpisodeNoiseSeed(std::uint64_t seed, std::uint64_t episode)
 /// ended, before its environment is reset again (e.g. to take its trajectory log).
 std::vector<EpisodeRecord> RunEpisodes(ActorCritic& model, VectorEnvironment& environments, int num_episodes,
                                        std::uint64_t seed, bool explore,
+                                       const std::function<void(int, const Environment&)>& on_end = {});
+
+/// As above for the episodes numbered `episodes` only (each >= 0; e.g. one process's
+/// share of an evaluation): episode e resets and draws its noise as episode e of the
+/// overload above, so its record is the same. Returns them in the order of `episodes`;
+/// `on_end(e, env)` receives the episode's number e.
+std::vector<EpisodeRecord> RunEpisodes(ActorCritic& model, VectorEnvironment& environments,
+                                       const std::vector<int>& episodes, std::uint64_t seed, bool explore,
                                        const std::function<void(int, const Environment&)>& on_end = {});
 
 }  // namespace safedock::rl

@@ -14,6 +14,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "safedock/learning/rl/checkpoint.h"
 #include "tests/support/run_cli.h"
 #include "tests/support/temp_folder.h"
 
@@ -110,15 +111,18 @@ TEST_CASE("mpirun -np 2 and -np 5 safedock experiment --seeds 2 give one process
   INFO(one.output);
   REQUIRE(one.exit_code == 0);
   const std::vector<std::string> timing = {"collect_s", "update_s"};  // progress.csv's timing columns
-  for (const int ranks : {2, 5}) {  // 5 ranks for 4 runs: rank 4 idles
+  for (const int ranks : {2, 5}) {
     const fs::path out = tmp.path / ("ranks_" + std::to_string(ranks));
     const CliRun run = RunOnRanks(ranks, args + out.string());
     INFO(run.output);
     REQUIRE(run.exit_code == 0);
-    // Runs: seed 7 on, seed 8 on, seed 7 off, seed 8 off, dealt round robin.
+    // Runs: seed 7 on, seed 8 on, seed 7 off, seed 8 off. On 2 ranks they are dealt
+    // round robin; 5 ranks for 4 runs: run j on the ranks r = j mod 4, so the first
+    // run trains data-parallel on ranks 0 and 4 (rank 0 prints for both).
     CHECK(run.output.find("rank 1 [funnel on seed 8]") != std::string::npos);
     CHECK(run.output.find(ranks == 2 ? "rank 1 [funnel off seed 8]" : "rank 3 [funnel off seed 8]") !=
           std::string::npos);
+    if (ranks == 5) CHECK(run.output.find("ranks 0,4 [funnel on seed 7]") != std::string::npos);
     CHECK(run.output.find("rank 4 [") == std::string::npos);
     CHECK(Count(run.output, "report: ") == 1);
     for (const char* seed : {"seed_7", "seed_8"}) {
@@ -139,9 +143,112 @@ TEST_CASE("mpirun -np 2 and -np 5 safedock experiment --seeds 2 give one process
   }
 }
 
+// Three environments, so that two ranks take unequal shares (2 + 1), and five
+// evaluation episodes (3 + 2).
+const char* kTrainConfig =
+    "iterations: 3\nnum_environments: 3\nsteps_per_environment: 60\nhidden: [16, 16]\nnum_epochs: 2\n"
+    "minibatch_size: 60\nevaluate_every: 1\nevaluation_episodes: 5\ncheckpoint_every: 1\nseed: 11\n";
+
+// Whether run folders `a` and `b` hold the same training: every result file (progress
+// without its timing columns) and the learner's sections of the last checkpoint, byte
+// for byte.
+void RequireSameTraining(const fs::path& a, const fs::path& b) {
+  const std::vector<std::string> timing = {"collect_s", "update_s"};
+  for (const char* file : {"progress.csv", "evaluation.csv", "evaluation_episodes.csv", "psi1_before.csv",
+                           "psi1_after.csv"}) {
+    INFO(file);
+    REQUIRE(fs::exists(b / file));
+    CHECK(WithoutColumns(ReadAll(b / file), timing) == WithoutColumns(ReadAll(a / file), timing));
+  }
+  const auto ca = safedock::rl::Checkpoint::Load((a / "checkpoints" / "latest.ckpt").string());
+  const auto cb = safedock::rl::Checkpoint::Load((b / "checkpoints" / "latest.ckpt").string());
+  for (const char* section : {"learner", "model", "policy_adam", "value_adam", "config", "scenario"}) {
+    INFO(section);
+    CHECK(cb.Get(section) == ca.Get(section));
+  }
+}
+
+TEST_CASE("mpirun -np 2 and -np 3 safedock train equal one process over the same environments, bit for bit") {
+  TempFolder tmp("mpi_train");
+  std::ofstream(tmp.path / "train.yaml") << kTrainConfig;
+  const std::string args = "train --threads 1 --config " + (tmp.path / "train.yaml").string() + " --out ";
+  const CliRun one = RunCli(args + (tmp.path / "one").string());
+  INFO(one.output);
+  REQUIRE(one.exit_code == 0);
+  for (const int ranks : {2, 3}) {
+    const fs::path out = tmp.path / ("ranks_" + std::to_string(ranks));
+    const CliRun run = RunOnRanks(ranks, args + out.string());
+    INFO(run.output);
+    REQUIRE(run.exit_code == 0);
+    CHECK(run.output.find(std::to_string(ranks) + " processes x 1 thread(s)") != std::string::npos);
+    CHECK(Count(run.output, "iteration 3/3") == 1);  // rank 0 alone prints
+    RequireSameTraining(tmp.path / "one", out);
+  }
+}
+
+TEST_CASE("a data-parallel run resumes on another number of ranks and continues as one process would") {
+  TempFolder tmp("mpi_resume");
+  std::ofstream(tmp.path / "train.yaml") << kTrainConfig;
+  const std::string config = " --threads 1 --config " + (tmp.path / "train.yaml").string();
+  REQUIRE(RunCli("train" + config + " --out " + (tmp.path / "straight").string()).exit_code == 0);
+  // 2 ranks for one iteration, then one process to the end.
+  const fs::path a = tmp.path / "two_then_one";
+  REQUIRE(RunOnRanks(2, "train --iterations 1" + config + " --out " + a.string()).exit_code == 0);
+  const CliRun a2 = RunCli("train" + config + " --out " + a.string() + " --resume " +
+                           (a / "checkpoints" / "latest.ckpt").string());
+  INFO(a2.output);
+  REQUIRE(a2.exit_code == 0);
+  RequireSameTraining(tmp.path / "straight", a);
+  // One process for one iteration, then 3 ranks to the end.
+  const fs::path b = tmp.path / "one_then_three";
+  REQUIRE(RunCli("train --iterations 1" + config + " --out " + b.string()).exit_code == 0);
+  const CliRun b2 = RunOnRanks(3, "train" + config + " --out " + b.string() + " --resume " +
+                                      (b / "checkpoints" / "latest.ckpt").string());
+  INFO(b2.output);
+  REQUIRE(b2.exit_code == 0);
+  CHECK(b2.output.find("resuming") != std::string::npos);
+  RequireSameTraining(tmp.path / "straight", b);
+}
+
+TEST_CASE("data-parallel training refuses more ranks than environments, with the reason") {
+  TempFolder tmp("mpi_too_many");
+  std::ofstream(tmp.path / "train.yaml") << kTrainConfig;
+  const CliRun run = RunOnRanks(4, "train --threads 1 --config " + (tmp.path / "train.yaml").string() + " --out " +
+                                       (tmp.path / "out").string());
+  INFO(run.output);
+  CHECK(run.exit_code != 0);
+  CHECK(run.exit_code != 124);
+  CHECK(run.output.find("needs at least one environment each, but num_environments = 3") != std::string::npos);
+  CHECK_FALSE(fs::exists(tmp.path / "out"));
+}
+
+TEST_CASE("a failing rank of a resumed data-parallel run leaves its last checkpoint valid") {
+  TempFolder tmp("mpi_fail_resume");
+  std::ofstream(tmp.path / "train.yaml") << kTrainConfig;
+  const std::string config = " --threads 1 --config " + (tmp.path / "train.yaml").string();
+  const fs::path out = tmp.path / "run";
+  REQUIRE(RunOnRanks(2, "train --iterations 1" + config + " --out " + out.string()).exit_code == 0);
+  const fs::path latest = out / "checkpoints" / "latest.ckpt";
+  const std::string before = ReadAll(latest);
+  for (const char* rank : {"0", "1"}) {
+    const CliRun run = RunOnRanks(2, "train" + config + " --out " + out.string() + " --resume " + latest.string(),
+                                  std::string("SAFEDOCK_TEST_FAIL_RANK=") + rank);
+    INFO(run.output);
+    CHECK(run.exit_code != 0);
+    CHECK(run.exit_code != 124);
+    CHECK(run.output.find(std::string("injected failure on rank ") + rank) != std::string::npos);
+    CHECK(ReadAll(latest) == before);
+  }
+  // And the checkpoint still resumes.
+  const CliRun resumed = RunOnRanks(2, "train" + config + " --out " + out.string() + " --resume " + latest.string());
+  INFO(resumed.output);
+  CHECK(resumed.exit_code == 0);
+}
+
 TEST_CASE("a failing rank ends the whole job with its error, not a hang") {
   TempFolder tmp("mpi_fail");
-  for (const char* command : {"verify --episodes 4 --classes random", "experiment --iterations 1"}) {
+  for (const char* command : {"verify --episodes 4 --classes random", "experiment --iterations 1",
+                              "train --iterations 1"}) {
     const CliRun run = RunOnRanks(2, std::string(command) + " --out " + (tmp.path / "out").string(),
                                      "SAFEDOCK_TEST_FAIL_RANK=1");
     INFO(run.output);

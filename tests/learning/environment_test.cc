@@ -170,10 +170,9 @@ TEST_CASE("RunEpisodes: identical for any thread count, the same episodes for an
   REQUIRE(a.size() == 6);
   for (std::size_t e = 0; e < 6; ++e) {
     CHECK(b[e].episode_return == c[e].episode_return);  // bit for bit
-    // Another batch width may round the float network's products differently (the
-    // GEMM's column panels): actions agree to ~1e-7 relative, and the 200-step
-    // returns to 1e-5.
-    CHECK(a[e].episode_return == Approx(b[e].episode_return).epsilon(1e-5));
+    // And for another batch width: the policy acts through Mlp::Infer, whose
+    // columns do not depend on the batch.
+    CHECK(a[e].episode_return == b[e].episode_return);
     CHECK(a[e].seed == b[e].seed);
   }
   CHECK(a[0].episode_return != a[1].episode_return);
