@@ -4,6 +4,9 @@
 // - BM_PpoUpdate: one PPO update (4020 samples, 30 epochs of 128-sample minibatches,
 //   [256, 256] tanh policy and value networks, float), 1 and 2 threads;
 // - BM_Iteration: one whole training iteration (collect, GAE, update), 2 threads;
+// - BM_PolicyInference: one step's policy forward pass over the 67 environments,
+//   through Mlp::Forward (one GEMM per layer over the batch) and Mlp::Infer (what
+//   acting uses: 16-column blocks, so that a column's action never depends on the batch);
 // - BM_Gemm: the update's dominant product (256x256 by 256x128, float) in each
 //   kernel set this CPU runs.
 // Run: build/bench/learning_bench  (items_per_second = environment steps or samples
@@ -126,6 +129,28 @@ void BM_Iteration(benchmark::State& state) {
   state.SetLabel(scenario.funnel_enabled ? "funnel on" : "funnel off");
 }
 BENCHMARK(BM_Iteration)->Arg(1)->Arg(0)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+
+// The policy network [37 -> 256 -> 256 -> 18] over 67 observations: range(0) = 0
+// Forward, 1 Infer; items = columns.
+void BM_PolicyInference(benchmark::State& state) {
+  std::mt19937_64 rng(2);
+  ActorCritic model(37, 9, ActorCriticConfig{}, rng);
+  ActorCritic::Network& net = model.policy();
+  ActorCritic::Network::Matrix x = ActorCritic::Network::Matrix::Constant(37, kEnvironments, 0.3f), y;
+  ActorCritic::Network::InferenceWorkspace w;
+  const bool infer = state.range(0) != 0;
+  for (auto _ : state) {
+    if (infer) {
+      net.Infer(x, &w, &y);
+      benchmark::DoNotOptimize(y.data());
+    } else {
+      benchmark::DoNotOptimize(net.Forward(x).data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * kEnvironments);
+  state.SetLabel(infer ? "Infer (16-column blocks)" : "Forward (one GEMM per layer)");
+}
+BENCHMARK(BM_PolicyInference)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // C = W X for W 256x256, X 256x128 (float) in kernel set `range(0)` of those this
 // CPU runs; items = floating-point operations (2 m n k per product).

@@ -64,7 +64,7 @@ class Mlp {
   const Matrix& Forward(const Eigen::Ref<const Matrix>& x);
 
   /// Columns per block of Infer.
-  static constexpr int kInferenceBlock = 8;
+  static constexpr int kInferenceBlock = 16;
   /// Infer's buffers, reused between calls (one per thread).
   struct InferenceWorkspace {
     std::vector<Matrix> blocks;  ///< the input block, then every layer's output
