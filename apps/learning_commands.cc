@@ -144,7 +144,7 @@ int RunTrain(const TrainOptions& options, const MpiSession& session) {
   CheckThreads(options.threads);
   const rl::DockingTrainingConfig config = ConfigFrom(options);
   ThrowIfTestFailureRank(session, "train");
-  const std::unique_ptr<rl::ProcessGroup> group = session.WorldGroup();
+  const std::unique_ptr<rl::ProcessGroup> group = WithTestFailure(session, session.WorldGroup());
   return TrainOne(config, options.out_dir, options.resume, options.threads, "", group.get());
 }
 

@@ -222,27 +222,34 @@ TEST_CASE("data-parallel training refuses more ranks than environments, with the
   CHECK_FALSE(fs::exists(tmp.path / "out"));
 }
 
-TEST_CASE("a failing rank of a resumed data-parallel run leaves its last checkpoint valid") {
-  TempFolder tmp("mpi_fail_resume");
+TEST_CASE("a rank failing in the middle of a data-parallel run ends the job, and its last checkpoint resumes") {
+  TempFolder tmp("mpi_fail_midway");
   std::ofstream(tmp.path / "train.yaml") << kTrainConfig;
   const std::string config = " --threads 1 --config " + (tmp.path / "train.yaml").string();
+  REQUIRE(RunCli("train" + config + " --out " + (tmp.path / "straight").string()).exit_code == 0);
   const fs::path out = tmp.path / "run";
-  REQUIRE(RunOnRanks(2, "train --iterations 1" + config + " --out " + out.string()).exit_code == 0);
   const fs::path latest = out / "checkpoints" / "latest.ckpt";
-  const std::string before = ReadAll(latest);
-  for (const char* rank : {"0", "1"}) {
-    const CliRun run = RunOnRanks(2, "train" + config + " --out " + out.string() + " --resume " + latest.string(),
-                                  std::string("SAFEDOCK_TEST_FAIL_RANK=") + rank);
-    INFO(run.output);
-    CHECK(run.exit_code != 0);
-    CHECK(run.exit_code != 124);
-    CHECK(run.output.find(std::string("injected failure on rank ") + rank) != std::string::npos);
-    CHECK(ReadAll(latest) == before);
-  }
-  // And the checkpoint still resumes.
+  // The exchanges: the first evaluation (1); per iteration the samples, the learners'
+  // checksum and the evaluation (2-4 for iteration 1, 5-7 for iteration 2; rank 0
+  // writes each iteration's checkpoint before the next). Rank 1 fails at the 8th,
+  // iteration 3's samples, while rank 0 waits in it or still writes checkpoint 2.
+  const CliRun run = RunOnRanks(2, "train" + config + " --out " + out.string(),
+                                "SAFEDOCK_TEST_FAIL_RANK=1 SAFEDOCK_TEST_FAIL_EXCHANGE=8");
+  INFO(run.output);
+  CHECK(run.exit_code != 0);
+  CHECK(run.exit_code != 124);  // timeout: the job hung
+  CHECK(run.output.find("safedock: error (rank 1 of 2): injected failure on rank 1 at exchange 8") !=
+        std::string::npos);
+  REQUIRE(fs::exists(latest));
+  // Whole (Load checks the checksum), at iteration 1 or 2: never a torn file.
+  const std::string learner = safedock::rl::Checkpoint::Load(latest.string()).Get("learner");
+  CHECK((learner.find("iteration 1\n") != std::string::npos || learner.find("iteration 2\n") != std::string::npos));
+  CHECK(learner.find("iteration 3\n") == std::string::npos);
+  // The last checkpoint is whole and continues the run as if nothing had happened.
   const CliRun resumed = RunOnRanks(2, "train" + config + " --out " + out.string() + " --resume " + latest.string());
   INFO(resumed.output);
-  CHECK(resumed.exit_code == 0);
+  REQUIRE(resumed.exit_code == 0);
+  RequireSameTraining(tmp.path / "straight", out);
 }
 
 TEST_CASE("a failing rank ends the whole job with its error, not a hang") {
