@@ -7,6 +7,9 @@ option(SAFEDOCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SAFEDOCK_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SAFEDOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SAFEDOCK_BUILD_APPS "Build the safedock command" ON)
+# The Python module `safedock` (python/, pybind11): built when Debian's python3-dev,
+# pybind11-dev and python3-numpy are found; OFF skips it (docs/python.md).
+option(SAFEDOCK_PYTHON "Build the Python module when pybind11 and NumPy are found" ON)
 # The readers' fuzz targets as libFuzzer programs (clang only; scripts/fuzz.sh).
 # Without it, tests/fuzz/ builds them with a deterministic mutation driver for ctest.
 option(SAFEDOCK_FUZZ "Build the fuzz targets with libFuzzer, ASan and UBSan (clang)" OFF)
@@ -110,6 +113,9 @@ endif()
 
 if(SAFEDOCK_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+if(SAFEDOCK_PYTHON)
+  add_subdirectory(python)
 endif()
 if(SAFEDOCK_BUILD_TESTS)
   enable_testing()

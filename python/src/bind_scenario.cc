@@ -1,0 +1,177 @@
+// DockingScenario and DockingTrainingConfig in Python: the library's YAML readers and
+// writers, and the fields a user edits most as properties (everything else through
+// the YAML text, which round-trips exactly).
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "bindings.h"
+#include "numpy_conversions.h"
+#include "safedock/common/atomic_file.h"
+#include "safedock/diagrams/docking/docking_scenario.h"
+#include "safedock/learning/docking/docking_training_config.h"
+
+namespace py = pybind11;
+
+namespace safedock::python {
+namespace {
+
+using rl::DockingTrainingConfig;
+
+SafetyFilterKind ParseFilterKind(const std::string& name) {
+  if (name == "dwell_time_funnel") return SafetyFilterKind::kDwellTimeFunnel;
+  if (name == "funnel") return SafetyFilterKind::kFunnel;
+  if (name == "cbf") return SafetyFilterKind::kControlBarrier;
+  throw std::invalid_argument("safety_filter = '" + name + "' is not a filter; expected dwell_time_funnel, funnel or cbf");
+}
+
+// A property of a fixed-size vector field, set from any array-like of that size.
+template <int N>
+void DefVectorField(py::class_<DockingScenario>& c, const char* name, Eigen::Matrix<double, N, 1> DockingScenario::*field,
+                    const char* doc) {
+  c.def_property(
+      name, [field](const DockingScenario& s) { return ToArray(s.*field); },
+      [field, name](DockingScenario& s, py::handle value) {
+        s.*field = ToFiniteVector(value, N, std::string("DockingScenario.") + name);
+      },
+      doc);
+}
+
+void BindScenarioFields(py::class_<DockingScenario>& c) {
+  c.def_readwrite("funnel_enabled", &DockingScenario::funnel_enabled,
+                  "Whether the safety filter guards the learner's input (False: pure RL, u = u_RL).");
+  c.def_property(
+      "safety_filter", [](const DockingScenario& s) { return std::string(SafetyFilterKindName(s.safety_filter)); },
+      [](DockingScenario& s, const std::string& name) { s.safety_filter = ParseFilterKind(name); },
+      "The filter when guarded: 'dwell_time_funnel' (the seed's), 'funnel' (always on) or 'cbf'.");
+  c.def_readwrite("lambda_", &DockingScenario::lambda, "Activation threshold on |e2|, in (0, 1) (YAML key 'lambda').");
+  c.def_readwrite("dwell_time", &DockingScenario::dwell_time, "Dwell time t_d [s], > 0.");
+  c.def_readwrite("policy_period", &DockingScenario::policy_period, "Policy period Delta h [s], > 0.");
+  c.def_readwrite("horizon", &DockingScenario::horizon, "Episode length T [s], > 0.");
+  c.def_readwrite("reference", &DockingScenario::reference, "'paper' or the path of a planned reference file.");
+  c.def_readwrite("input_limit", &DockingScenario::input_limit,
+                  "Actuator saturation k (0: none; else |u_i| <= k b_i, b_i the RL bound).");
+  c.def_readwrite("log_period", &DockingScenario::log_period, "Trajectory log period [s]; 0: no log.");
+  c.def_property(
+      "funnel_phi", [](const DockingScenario& s) { return s.funnel.phi; },
+      [](DockingScenario& s, double phi) {
+        s.funnel.kind = FunnelSpec::Kind::kConstant;
+        s.funnel.phi = phi;
+      },
+      "phi of a constant funnel [1/rad] (radius 1/phi); setting it makes the funnel constant.");
+  c.def_property(
+      "integrator", [](const DockingScenario& s) { return to_string(s.integrator.integrator); },
+      [](DockingScenario& s, const std::string& name) { s.integrator.integrator = ParseIntegratorScheme(name); },
+      "Integration method: cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5.");
+  DefVectorField<9>(c, "action_lower", &DockingScenario::action_lower, "Lower bounds of u_RL (9, plant-input units).");
+  DefVectorField<9>(c, "action_upper", &DockingScenario::action_upper, "Upper bounds of u_RL (9, plant-input units).");
+  DefVectorField<18>(c, "initial_state", &DockingScenario::initial_state,
+                     "Initial plant state (q, q_dot), 18 [m, rad, m/s, rad/s].");
+}
+
+void BindDockingScenario(py::module_& m) {
+  py::class_<DockingScenario> c(m, "DockingScenario",
+                                "One run of the guarded docking loop (diagrams/docking/docking_scenario.h). The default "
+                                "is the seed paper's scenario. Fields are checked when the scenario is used "
+                                "(validate() checks them at once).");
+  c.def(py::init<>(), "The seed's scenario.");
+  BindScenarioFields(c);
+  c.def("to_yaml", &DockingScenarioToYaml, "The scenario as commented YAML (from_yaml reads it back identically).");
+  c.def_static("from_yaml", &ParseDockingScenario, py::arg("text"), py::arg("source") = "<scenario>",
+               "Reads a scenario from YAML text; missing keys keep the defaults. Raises ValueError "
+               "'<source>:<line>: ...' for bad keys or values.");
+  c.def_static("load", &LoadDockingScenario, py::arg("path"), "Reads a scenario file (as from_yaml).");
+  c.def(
+      "save", [](const DockingScenario& s, const std::string& path) { WriteFileAtomically(path, DockingScenarioToYaml(s)); },
+      py::arg("path"), "Writes the scenario's YAML to `path` (atomically).");
+  c.def("validate", &ValidateDockingScenario, "Raises ValueError naming the field for an out-of-range value.");
+  c.def("copy", [](const DockingScenario& s) { return DockingScenario(s); }, "An independent copy.");
+  c.def("__copy__", [](const DockingScenario& s) { return DockingScenario(s); });
+  c.def("__deepcopy__", [](const DockingScenario& s, py::handle) { return DockingScenario(s); });
+  c.def("__eq__", [](const DockingScenario& a, const DockingScenario& b) {
+    return DockingScenarioToYaml(a) == DockingScenarioToYaml(b);
+  });
+  c.def("__repr__", [](const DockingScenario& s) {
+    return std::string("<safedock.DockingScenario funnel_enabled=") + (s.funnel_enabled ? "True" : "False") +
+           " filter=" + SafetyFilterKindName(s.safety_filter) + " horizon=" + std::to_string(s.horizon) + ">";
+  });
+}
+
+DockingObservation ParseObservation(const std::string& name) {
+  if (name == "full") return DockingObservation::kFull;
+  if (name == "seed") return DockingObservation::kSeed;
+  throw std::invalid_argument("observation = '" + name + "'; expected full (state, e, e_dot, t/T: 37) or seed (state: 18)");
+}
+
+FunnelExitTest ParseExitTest(const std::string& name) {
+  if (name == "sampled") return FunnelExitTest::kSampledComponents;
+  if (name == "continuous") return FunnelExitTest::kContinuousNorm;
+  throw std::invalid_argument("exit_test = '" + name + "'; expected sampled or continuous");
+}
+
+void BindTrainingConfigFields(py::class_<DockingTrainingConfig>& c) {
+  c.def_readwrite("scenario", &DockingTrainingConfig::scenario, "The task's scenario (a copy: assign to change it).");
+  c.def_property(
+      "observation", [](const DockingTrainingConfig& t) { return t.observation == DockingObservation::kFull ? "full" : "seed"; },
+      [](DockingTrainingConfig& t, const std::string& name) { t.observation = ParseObservation(name); },
+      "'full' (37: state, e, e_dot, t/T) or 'seed' (18: the plant state).");
+  c.def_property(
+      "exit_test", [](const DockingTrainingConfig& t) { return std::string(FunnelExitTestName(t.exit_test)); },
+      [](DockingTrainingConfig& t, const std::string& name) { t.exit_test = ParseExitTest(name); },
+      "How a funnel-off episode detects an exit: 'sampled' (the seed's) or 'continuous'.");
+  c.def_readwrite("iterations", &DockingTrainingConfig::iterations, "PPO iterations of a run.");
+  c.def_readwrite("num_environments", &DockingTrainingConfig::num_environments, "Environments stepped together.");
+  c.def_readwrite("steps_per_environment", &DockingTrainingConfig::steps_per_environment, "Steps of each per iteration.");
+  c.def_readwrite("evaluate_every", &DockingTrainingConfig::evaluate_every, "Iterations between evaluations.");
+  c.def_readwrite("evaluation_episodes", &DockingTrainingConfig::evaluation_episodes, "Episodes per evaluation.");
+  c.def_readwrite("checkpoint_every", &DockingTrainingConfig::checkpoint_every, "Iterations between checkpoints.");
+  c.def_property(
+      "gamma", [](const DockingTrainingConfig& t) { return t.ppo.gamma; },
+      [](DockingTrainingConfig& t, double v) { t.ppo.gamma = v; }, "Discount, in [0, 1].");
+  c.def_property(
+      "gae_lambda", [](const DockingTrainingConfig& t) { return t.ppo.lambda; },
+      [](DockingTrainingConfig& t, double v) { t.ppo.lambda = v; }, "GAE lambda, in [0, 1].");
+  c.def_property(
+      "seed", [](const DockingTrainingConfig& t) { return t.ppo.seed; },
+      [](DockingTrainingConfig& t, std::uint64_t v) { t.ppo.seed = v; }, "The run's seed.");
+  c.def_property(
+      "learning_rate", [](const DockingTrainingConfig& t) { return t.ppo.update.learning_rate; },
+      [](DockingTrainingConfig& t, double v) { t.ppo.update.learning_rate = v; }, "Adam's learning rate.");
+  c.def_property(
+      "hidden", [](const DockingTrainingConfig& t) { return t.ppo.model.hidden; },
+      [](DockingTrainingConfig& t, const std::vector<int>& v) { t.ppo.model.hidden = v; }, "Hidden layer widths.");
+}
+
+void BindTrainingConfig(py::module_& m) {
+  py::class_<DockingTrainingConfig> c(m, "TrainingConfig",
+                                      "A PPO training run on the docking task (learning/docking/docking_training_config.h): "
+                                      "the scenario, the observation, the exit test, PPO's settings. Every key of the "
+                                      "YAML format is reachable through to_yaml()/from_yaml(); the common ones are "
+                                      "properties.");
+  c.def(py::init<>(), "The seed's configuration.");
+  BindTrainingConfigFields(c);
+  c.def("to_yaml", &rl::DockingTrainingConfigToYaml, "The config as YAML that from_yaml reads back identically.");
+  c.def_static("from_yaml", &rl::ParseDockingTrainingConfig, py::arg("text"), py::arg("source") = "<config>",
+               py::arg("base_dir") = ".",
+               "Reads a config from YAML text (a relative scenario path is taken relative to base_dir). Raises "
+               "ValueError '<source>:<line>: ...'.");
+  c.def_static("load", &rl::LoadDockingTrainingConfig, py::arg("path"), "Reads a config file (as from_yaml).");
+  c.def(
+      "save",
+      [](const DockingTrainingConfig& t, const std::string& path) { WriteFileAtomically(path, rl::DockingTrainingConfigToYaml(t)); },
+      py::arg("path"), "Writes the config's YAML to `path` (atomically).");
+  c.def("validate", &rl::ValidateDockingTrainingConfig, "Raises ValueError naming the key for an out-of-range value.");
+  c.def("copy", [](const DockingTrainingConfig& t) { return DockingTrainingConfig(t); }, "An independent copy.");
+}
+
+}  // namespace
+
+void BindScenario(py::module_& m) {
+  BindDockingScenario(m);
+  BindTrainingConfig(m);
+}
+
+}  // namespace safedock::python
