@@ -29,5 +29,8 @@ add_subdirectory(learning)
 if(SAFEDOCK_BUILD_PLANNING)
   add_subdirectory(planning)
 endif()
+if(SAFEDOCK_PYTHON_BUILT AND SAFEDOCK_BUILD_APPS)
+  add_subdirectory(python)
+endif()
 # The readers' fuzz targets (with the mutation driver unless SAFEDOCK_FUZZ).
 add_subdirectory(fuzz)

@@ -1,0 +1,89 @@
+"""DockingScenario and TrainingConfig from Python: YAML round trips, edited fields,
+files, dicts and the readers' messages."""
+
+import os
+import unittest
+
+import numpy as np
+
+import safedock
+from support import TempFolder
+
+
+class ScenarioTest(unittest.TestCase):
+    def test_default_is_the_seeds_and_round_trips_through_yaml(self):
+        s = safedock.DockingScenario()
+        self.assertTrue(s.funnel_enabled)
+        self.assertEqual(s.safety_filter, "dwell_time_funnel")
+        text = s.to_yaml()
+        self.assertEqual(safedock.DockingScenario.from_yaml(text).to_yaml(), text)
+        self.assertEqual(safedock.DockingScenario.from_yaml(text), s)
+
+    def test_edited_fields_reach_the_yaml_and_back(self):
+        s = safedock.DockingScenario()
+        s.horizon = 30.0
+        s.safety_filter = "cbf"
+        s.action_upper = np.full(9, 0.5)
+        state = np.zeros(18)
+        state[6] = 0.01
+        s.initial_state = state
+        back = safedock.DockingScenario.from_yaml(s.to_yaml())
+        self.assertEqual(back.horizon, 30.0)
+        self.assertEqual(back.safety_filter, "cbf")
+        np.testing.assert_array_equal(back.action_upper, np.full(9, 0.5))
+        np.testing.assert_array_equal(back.initial_state, state)
+        self.assertNotEqual(back, safedock.DockingScenario())
+        s.funnel_enabled = False  # the format writes the filter as "none" then
+        self.assertFalse(safedock.DockingScenario.from_yaml(s.to_yaml()).funnel_enabled)
+
+    def test_save_and_load_a_file(self):
+        s = safedock.DockingScenario()
+        s.dwell_time = 2.5
+        with TempFolder() as folder:
+            path = os.path.join(folder, "scenario.yaml")
+            s.save(path)
+            self.assertEqual(safedock.DockingScenario.load(path), s)
+
+    def test_dict_round_trip(self):
+        d = safedock.DockingScenario().to_dict()
+        d["horizon"] = 12.0
+        self.assertEqual(safedock.DockingScenario.from_dict(d).horizon, 12.0)
+
+    def test_bad_yaml_names_the_file_line_and_key(self):
+        with TempFolder() as folder:
+            path = os.path.join(folder, "bad.yaml")
+            with open(path, "w") as f:
+                f.write("horizon: 60\nnot_a_key: 1\n")
+            with self.assertRaisesRegex(ValueError, r"bad\.yaml:2: unknown key 'not_a_key'"):
+                safedock.DockingScenario.load(path)
+        with self.assertRaisesRegex(ValueError, r"s\.yaml:1: horizon = 'abc' is not a number"):
+            safedock.DockingScenario.from_yaml("horizon: abc\n", "s.yaml")
+
+    def test_bad_field_values_are_refused(self):
+        s = safedock.DockingScenario()
+        with self.assertRaisesRegex(ValueError, r"action_lower has shape \(3,\); expected \(9,\)"):
+            s.action_lower = [0.0, 0.0, 0.0]
+        with self.assertRaisesRegex(ValueError, "nan"):
+            s.initial_state = np.full(18, np.nan)
+        with self.assertRaisesRegex(ValueError, "expected dwell_time_funnel, funnel or cbf"):
+            s.safety_filter = "magic"
+        s.horizon = -1.0
+        with self.assertRaisesRegex(ValueError, "horizon"):
+            s.validate()
+
+    def test_training_config_round_trip_and_fields(self):
+        c = safedock.TrainingConfig()
+        c.observation = "seed"
+        c.exit_test = "continuous"
+        c.num_environments = 5
+        c.hidden = [32, 16]
+        back = safedock.TrainingConfig.from_yaml(c.to_yaml())
+        self.assertEqual(back.to_yaml(), c.to_yaml())
+        self.assertEqual((back.observation, back.exit_test, back.num_environments, back.hidden),
+                         ("seed", "continuous", 5, [32, 16]))
+        with self.assertRaisesRegex(ValueError, r"c\.yaml:1: .*num_environments"):
+            safedock.TrainingConfig.from_yaml("num_environments: 0\n", "c.yaml")
+
+
+if __name__ == "__main__":
+    unittest.main()
