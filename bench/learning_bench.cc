@@ -1,6 +1,8 @@
 // The learning side of training throughput, for the default docking configuration:
 // - BM_DockingCollect: one iteration's collection (67 environments x one 60 s
 //   episode = 4020 steps; funnel on/off, 1 and 2 threads), and Pendulum-v1's;
+// - BM_DockingVectorStep: 67 docking environments stepped with random actions (the
+//   C++ number bench/python_env_bench.py compares DockingVectorEnv with);
 // - BM_PpoUpdate: one PPO update (4020 samples, 30 epochs of 128-sample minibatches,
 //   [256, 256] tanh policy and value networks, float), 1 and 2 threads;
 // - BM_Iteration: one whole training iteration (collect, GAE, update), 2 threads;
@@ -56,6 +58,38 @@ BENCHMARK(BM_DockingCollect)
     ->Args({0, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// The C++ side of bench/python_env_bench.py: the vector environment alone (no
+// network), 67 docking environments stepped with uniformly random actions in [-1, 1]
+// (drawn before timing), an environment reset in the step its episode ends, as
+// DockingVectorEnv does. items_per_second = environment steps per second.
+void BM_DockingVectorStep(benchmark::State& state) {
+  DockingScenario scenario;
+  scenario.log_period = 0.0;
+  auto task = DockingTask::Make(scenario, DockingObservation::kFull);
+  VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, kEnvironments,
+                         static_cast<int>(state.range(0)));
+  std::mt19937_64 rng(3);
+  std::vector<Eigen::MatrixXd> actions(kSteps, Eigen::MatrixXd(9, kEnvironments));
+  for (auto& a : actions) {
+    for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
+  }
+  const std::vector<char> active(kEnvironments, 1);
+  std::vector<char> done(kEnvironments, 0);
+  std::vector<std::uint64_t> seeds(kEnvironments, 0);
+  Eigen::MatrixXd observations;
+  std::vector<StepResult> results;
+  envs.ResetAll(seeds, &observations);
+  std::size_t step = 0;
+  for (auto _ : state) {
+    envs.Step(actions[step++ % actions.size()], active, &observations, &results);
+    for (int i = 0; i < kEnvironments; ++i) done[static_cast<std::size_t>(i)] = results[static_cast<std::size_t>(i)].done() ? 1 : 0;
+    envs.ResetSome(done, seeds, &observations);
+  }
+  state.SetItemsProcessed(state.iterations() * kEnvironments);
+  state.SetLabel(std::to_string(state.range(0)) + " thread(s)");
+}
+BENCHMARK(BM_DockingVectorStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_PendulumCollect(benchmark::State& state) {
   auto diagram = PendulumEnvironment::MakeDiagram();

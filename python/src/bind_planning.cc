@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -42,7 +43,7 @@ py::dict CertificateDict(const CertificateResult& c) {
 
 // {"t", "y_ref" (n, 3), "y_ref_dot", "y_ref_ddot"} every `dt` over the spline's span.
 py::dict SampleSpline(const Trajectory& spline, double dt) {
-  const int n = static_cast<int>((spline.end_time() - spline.start_time()) / dt) + 1;
+  const int n = static_cast<int>(std::floor((spline.end_time() - spline.start_time()) / dt + 1e-9)) + 1;
   py::array_t<double> t(n), y({n, spline.size()}), yd({n, spline.size()}), ydd({n, spline.size()});
   Eigen::VectorXd v(spline.size()), vd(spline.size()), vdd(spline.size());
   for (int i = 0; i < n; ++i) {
