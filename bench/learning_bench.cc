@@ -12,6 +12,7 @@
 // per second; SAFEDOCK_SIMD=generic|x86-64-v3|x86-64-v4 forces a kernel set)
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -60,8 +61,9 @@ BENCHMARK(BM_DockingCollect)
     ->Unit(benchmark::kMillisecond);
 
 // The C++ side of bench/python_env_bench.py: the vector environment alone (no
-// network), 67 docking environments stepped with uniformly random actions in [-1, 1]
-// (drawn before timing), an environment reset in the step its episode ends, as
+// network), 67 docking environments stepped with the actions
+// a_j(step k, environment i) = sin(0.9 k + 1.7 i + 0.3 j) in [-1, 1] (the same in the
+// Python bench, so both do the same work), an environment reset in the step its episode ends, as
 // DockingVectorEnv does. items_per_second = environment steps per second.
 void BM_DockingVectorStep(benchmark::State& state) {
   DockingScenario scenario;
@@ -69,10 +71,11 @@ void BM_DockingVectorStep(benchmark::State& state) {
   auto task = DockingTask::Make(scenario, DockingObservation::kFull);
   VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, kEnvironments,
                          static_cast<int>(state.range(0)));
-  std::mt19937_64 rng(3);
   std::vector<Eigen::MatrixXd> actions(kSteps, Eigen::MatrixXd(9, kEnvironments));
-  for (auto& a : actions) {
-    for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
+  for (int k = 0; k < kSteps; ++k) {  // the same formula as bench/python_env_bench.py's
+    for (int i = 0; i < kEnvironments; ++i) {
+      for (int j = 0; j < 9; ++j) actions[static_cast<std::size_t>(k)](j, i) = std::sin(0.9 * k + 1.7 * i + 0.3 * j);
+    }
   }
   const std::vector<char> active(kEnvironments, 1);
   std::vector<char> done(kEnvironments, 0);

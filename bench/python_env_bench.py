@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """DockingVectorEnv's throughput against the C++ VectorEnvironment's (docs/performance.md).
 
-Steps 67 docking environments (the default training batch) with uniformly random
-actions in [-1, 1], drawn before timing, resetting each in the step its episode ends,
+Steps 67 docking environments (the default training batch) with the actions
+a_j(step k, environment i) = sin(0.9 k + 1.7 i + 0.3 j), computed before timing (the
+same as the C++ benchmark's, so both do the same work), resetting each in the step its episode ends,
 and reports environment steps per second; then runs learning_bench's
 BM_DockingVectorStep (the same workload in C++) and prints the ratio.
 
@@ -24,8 +25,8 @@ ENVIRONMENTS, STEPS = 67, 60
 
 def python_steps_per_second(threads, episodes, repeats):
     envs = safedock.DockingVectorEnv(ENVIRONMENTS, num_threads=threads, funnel=True)
-    rng = np.random.default_rng(3)
-    actions = rng.uniform(-1.0, 1.0, size=(STEPS, ENVIRONMENTS, 9))
+    k, i, j = np.meshgrid(np.arange(STEPS), np.arange(ENVIRONMENTS), np.arange(9), indexing="ij")
+    actions = np.sin(0.9 * k + 1.7 * i + 0.3 * j)
     best = 0.0
     for _ in range(repeats):
         envs.reset(seed=0)

@@ -4,9 +4,11 @@
 # planning/ and learning/, every "safedock/..." include must start with one of the
 # prefixes its folder may use (the table below, the same as the architecture doc's),
 # and no public header may include a heavy library (SUNDIALS, Boost, yaml-cpp,
-# CLI11, OMPL, Ipopt, FCL, nlohmann-json, MPI). Headers under an `internal/` folder are
+# CLI11, OMPL, Ipopt, FCL, nlohmann-json, MPI, pybind11/Python). Headers under an `internal/` folder are
 # private (not installed): their includes are layer-checked, the heavy ones allowed. apps/, bench/ and tests/ may use
-# everything. Prints each offending include as file:line and exits 1 if any.
+# everything. python/ (the Python module) sits on top: it may include every public header but no
+# private (internal/) one, since it builds against the installed interface, and only
+# python/ may include pybind11 or Python.h: nothing depends on the Python layer. Prints each offending include as file:line and exits 1 if any.
 # Usage: check-layers.sh [SOURCE_DIR]
 set -euo pipefail
 root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
@@ -34,7 +36,7 @@ declare -A allowed=(
   [learning/pendulum]="common/ systems/framework/ systems/primitives/ systems/pendulum/ diagrams/diagram learning/nn/ learning/rl/ learning/environments/ learning/pendulum/"
   [learning/docking]="common/ systems/ diagrams/ learning/nn/ learning/rl/ learning/environments/ learning/docking/"
 )
-heavy='^#include <(sundials|cvode|arkode|nvector|sunmatrix|sunlinsol|boost/|yaml-cpp/|CLI/|ompl/|coin/|Ip[A-Z]|fcl/|nlohmann/|mpi\.h>)'
+heavy='^#include <(sundials|cvode|arkode|nvector|sunmatrix|sunlinsol|boost/|yaml-cpp/|CLI/|ompl/|coin/|Ip[A-Z]|fcl/|nlohmann/|mpi\.h>|pybind11/|Python\.h>)'
 
 folder_of() {  # the longest key of `allowed` that is a folder prefix of $1
   local dir best=""
@@ -78,6 +80,18 @@ while IFS= read -r hit; do
   echo "check-layers: $hit includes MPI; only apps/mpi_session.cc may (the rest sees apps/mpi_session.h)" >&2
   status=1
 done < <(grep -rn -E '^#include <mpi\.h>' --include='*.h' --include='*.cc' $(ls -d common systems diagrams planning learning apps bench 2>/dev/null) | grep -v '^apps/mpi_session.cc:' || true)
+
+# The Python layer (python/): public headers only; pybind11 and Python.h nowhere else.
+if [ -d python ]; then
+  while IFS= read -r hit; do
+    echo "check-layers: $hit includes a private header; python/ may include only installed (public) headers" >&2
+    status=1
+  done < <(grep -rn -E '^#include "safedock/([^"]+/)?internal/' --include='*.h' --include='*.cc' python || true)
+fi
+while IFS= read -r hit; do
+  echo "check-layers: $hit includes pybind11 or Python; only python/ may (nothing depends on the Python layer)" >&2
+  status=1
+done < <(grep -rn -E '^#include <(pybind11/|Python\.h>)' --include='*.h' --include='*.cc' $(ls -d common systems diagrams planning learning apps bench tests 2>/dev/null) || true)
 
 if [ $checked -eq 0 ]; then
   echo "check-layers: no sources found under $root" >&2

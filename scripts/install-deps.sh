@@ -21,6 +21,10 @@ packages=(
   # scripts/fuzz.sh (run by CI): clang, libFuzzer's runtime (a recommends of
   # clang-14, which we do not install by default) and llvm-symbolizer for its reports
   clang libclang-rt-14-dev llvm-14
+  # the Python module (python/, docs/python.md): Debian's python3, pybind11 and NumPy;
+  # PyYAML for DockingScenario.to_dict/from_dict (python3-torch, optional, runs
+  # examples/python/reinforce_torch.py)
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-yaml
   # MPI for `mpirun -np N safedock verify|experiment` (docs/cluster.md) and its tests
   libopenmpi-dev openmpi-bin
 )

@@ -24,6 +24,7 @@ add_subdirectory(apps)
 # A user project built against `cmake --install` of this tree.
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DSANITIZE=${SAFEDOCK_SANITIZE}
+          "-DPYTHON=$<$<BOOL:${SAFEDOCK_PYTHON_BUILT}>:${SAFEDOCK_PYTHON_EXECUTABLE}>"
           -DWORK_DIR=${CMAKE_BINARY_DIR}/install_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 add_subdirectory(learning)
 if(SAFEDOCK_BUILD_PLANNING)

@@ -1,6 +1,8 @@
 # Installs the built tree into a fresh prefix, then configures, builds and runs the
 # consumer project against it, as a user would. Called by ctest with
-# -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... [-DSANITIZE=ON]
+# -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... [-DSANITIZE=ON] [-DPYTHON=/usr/bin/python3]
+# With PYTHON (the module was built), the installed Python package is imported from the
+# prefix and steps an environment.
 # A sanitized library needs a sanitized executable (the runtime must load first).
 file(REMOVE_RECURSE "${WORK_DIR}")
 set(consumer_flags "")
@@ -42,5 +44,22 @@ foreach(args "--version" "config" "simulate;--episodes;1;--out;${WORK_DIR}/simul
 endforeach()
 if(NOT EXISTS "${WORK_DIR}/simulate/summary.json")
   message(FATAL_ERROR "the installed safedock simulate wrote no summary.json")
+endif()
+if(PYTHON)
+  set(site "${WORK_DIR}/prefix/lib/python3/dist-packages")
+  string(CONCAT script "import safedock, numpy as np\n"
+                       "assert safedock.__file__.startswith('${site}/'), safedock.__file__\n"
+                       "env = safedock.DockingEnv()\n"
+                       "obs, info = env.reset(seed=0)\n"
+                       "obs, reward, terminated, truncated, info = env.step(np.zeros(9))\n"
+                       "assert obs.shape == (37,) and np.isfinite(reward) and not terminated\n"
+                       "print('installed safedock', safedock.__version__, 'stepped: reward', reward)\n")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "PYTHONPATH=${site}" PYTHONDONTWRITEBYTECODE=1
+                          "${PYTHON}" -c "${script}"
+                  WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE py_out ERROR_VARIABLE py_err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the installed Python module failed (${rc}):\n${py_out}\n${py_err}")
+  endif()
+  message(STATUS "${py_out}")
 endif()
 message(STATUS "consumer built and ran against the install tree: ${out}")

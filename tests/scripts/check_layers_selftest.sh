@@ -33,3 +33,20 @@ if out=$(bash "$script" "$tree" 2>&1); then
   echo "check-layers accepted an upward include from internal/:"; echo "$out"; exit 1
 fi
 grep -q 'common/internal/up.h:2 includes safedock/systems/control/policy.h' <<<"$out" || { echo "$out"; exit 1; }
+# The Python layer: python/ may include public headers, not private ones; no other
+# folder may include pybind11.
+rm "$tree/common/internal/up.h"
+mkdir -p "$tree/python/src"
+printf '#include <pybind11/pybind11.h>\n#include "safedock/systems/control/policy.h"\n' > "$tree/python/src/ok.cc"
+bash "$script" "$tree"
+printf '#include "safedock/common/internal/reader.h"\n' > "$tree/python/src/private.cc"
+if out=$(bash "$script" "$tree" 2>&1); then
+  echo "check-layers accepted a private header in python/:"; echo "$out"; exit 1
+fi
+grep -q 'python/src/private.cc:1:.*includes a private header' <<<"$out" || { echo "$out"; exit 1; }
+rm "$tree/python/src/private.cc"
+printf '#pragma once\n#include <pybind11/pybind11.h>\n' > "$tree/systems/control/py.h"
+if out=$(bash "$script" "$tree" 2>&1); then
+  echo "check-layers accepted pybind11 in the library:"; echo "$out"; exit 1
+fi
+grep -q 'systems/control/py.h:2:.*includes pybind11' <<<"$out" || { echo "$out"; exit 1; }
