@@ -58,7 +58,7 @@ FunnelFunction FunnelFrom(py::handle phi) {
   return FunnelFunction::Constant(phi.cast<double>());
 }
 
-void BindPrimitives(py::module_& m) {
+void BindSources(py::module_& m) {
   DefBlock<Gain>(m, "Gain", "y = k u (a scalar k for `size` inputs).",
                  [](DiagramBuilderHandle& b, double k, int size, const std::string& name) {
                    return b.get().AddSystem<Gain>(k, size, name);
@@ -84,6 +84,9 @@ void BindPrimitives(py::module_& m) {
                                    return b.get().AddSystem<ConstantVectorSource>(ToFiniteVector(value, "value"), name);
                                  },
                                  py::arg("value"), py::arg("name") = "");
+}
+
+void BindRoutingAndSinks(py::module_& m) {
   DefBlock<Multiplexer>(m, "Multiplexer", "Stacks inputs of the given sizes into one output.",
                         [](DiagramBuilderHandle& b, const std::vector<int>& sizes, const std::string& name) {
                           return b.get().AddSystem<Multiplexer>(sizes, name);
@@ -116,6 +119,10 @@ void BindPrimitives(py::module_& m) {
                             return b.get().AddSystem<VectorLogSink>(size, publish_period, name);
                           },
                           py::arg("size"), py::arg("publish_period") = 0.0, py::arg("name") = "");
+}
+
+// VectorLogSink.GetLog(context): the log as arrays.
+void BindLogAccess() {
   py::type::of<VectorLogSink>().attr("GetLog") = py::cpp_function(
       [](const VectorLogSink& sink, const Context& context) {
         const VectorLog& log = sink.GetLog(context);
@@ -162,6 +169,9 @@ void BindDockingBlocks(py::module_& m) {
                             return b.get().AddSystem<FunnelMonitor>(size, FunnelFrom(phi), name, stop);
                           },
                           py::arg("size"), py::arg("phi"), py::arg("name") = "funnel_monitor", py::arg("stop_at_exit") = true);
+}
+
+void BindFunnelBlocks(py::module_& m) {
   DefBlock<DwellTimeActivation>(m, "DwellTimeActivation", "The seed's dwell-time activation: e2_norm -> alpha.",
                                 [](DiagramBuilderHandle& b, double lambda, double dwell_time, const std::string& name) {
                                   return b.get().AddSystem<DwellTimeActivation>(lambda, dwell_time, 4096, name);
@@ -189,8 +199,11 @@ void BindDockingBlocks(py::module_& m) {
 }  // namespace
 
 void BindBlocks(py::module_& m) {
-  BindPrimitives(m);
+  BindSources(m);
+  BindRoutingAndSinks(m);
+  BindLogAccess();
   BindDockingBlocks(m);
+  BindFunnelBlocks(m);
 }
 
 }  // namespace safedock::python

@@ -21,9 +21,9 @@ constexpr auto kInternal = py::return_value_policy::reference_internal;
 
 void BindPorts(py::module_& m) {
   py::class_<InputPort, std::unique_ptr<InputPort, py::nodelete>>(m, "InputPort", "A vector input of a System.")
-      .def_property_readonly("name", &InputPort::get_name)
-      .def_property_readonly("index", &InputPort::get_index)
-      .def_property_readonly("size", &InputPort::size)
+      .def_property_readonly("name", &InputPort::get_name, "The port's name.")
+      .def_property_readonly("index", &InputPort::get_index, "Its index among the system's inputs.")
+      .def_property_readonly("size", &InputPort::size, "Number of elements.")
       .def(
           "Eval", [](const InputPort& p, const Context& c) { return ToArray(p.Eval(c)); }, py::arg("context"),
           "The input's value in `context` (the system's own context).")
@@ -35,9 +35,9 @@ void BindPorts(py::module_& m) {
           py::arg("context"), py::arg("value"), "Fixes the input's value in `context` (e.g. a diagram's exported input).")
       .def("__repr__", &InputPort::GetDescription);
   py::class_<OutputPort, std::unique_ptr<OutputPort, py::nodelete>>(m, "OutputPort", "A vector output of a System.")
-      .def_property_readonly("name", &OutputPort::get_name)
-      .def_property_readonly("index", &OutputPort::get_index)
-      .def_property_readonly("size", &OutputPort::size)
+      .def_property_readonly("name", &OutputPort::get_name, "The port's name.")
+      .def_property_readonly("index", &OutputPort::get_index, "Its index among the system's outputs.")
+      .def_property_readonly("size", &OutputPort::size, "Number of elements.")
       .def(
           "Eval", [](const OutputPort& p, const Context& c) { return ToArray(p.Eval(c)); }, py::arg("context"),
           "The output's value in `context` (the system's own context), a new array.")
@@ -47,15 +47,15 @@ void BindPorts(py::module_& m) {
 void BindContext(py::module_& m) {
   py::class_<Context>(m, "Context", "Time, state and parameters of a System (systems/framework/context.h).")
       .def_property_readonly("time", &Context::get_time, "Time [s].")
-      .def("SetTime", &Context::SetTime, py::arg("t"))
-      .def_property_readonly("num_continuous_states", &Context::num_continuous_states)
+      .def("SetTime", &Context::SetTime, py::arg("t"), "Sets the time [s].")
+      .def_property_readonly("num_continuous_states", &Context::num_continuous_states, "Size of the continuous state.")
       .def(
           "get_continuous_state_vector", [](const Context& c) { return ToArray(c.get_continuous_state_vector()); },
           "A copy of the continuous state (all leaves, in order).")
       .def(
           "SetContinuousState",
           [](Context& c, py::handle x) { c.SetContinuousState(ToFiniteVector(x, c.num_continuous_states(), "x")); },
-          py::arg("x"))
+          py::arg("x"), "Sets the continuous state (all leaves, in order; finite).")
       .def(
           "get_discrete_state_vector", [](const Context& c) { return ToArray(c.get_discrete_state_vector()); },
           "A copy of the discrete state.");
@@ -63,33 +63,35 @@ void BindContext(py::module_& m) {
 
 void BindSystem(py::module_& m) {
   py::class_<System, std::shared_ptr<System>>(m, "System", "A block or a diagram (systems/framework/system.h).")
-      .def_property_readonly("name", &System::get_name)
-      .def("GetSystemPathname", &System::GetSystemPathname)
-      .def_property_readonly("num_input_ports", &System::num_input_ports)
-      .def_property_readonly("num_output_ports", &System::num_output_ports)
-      .def("get_input_port", &System::get_input_port, py::arg("index"), kInternal)
-      .def("get_output_port", &System::get_output_port, py::arg("index"), kInternal)
+      .def_property_readonly("name", &System::get_name, "The system's name.")
+      .def("GetSystemPathname", &System::GetSystemPathname, "The path of names from the root diagram, e.g. 'loop/kp'.")
+      .def_property_readonly("num_input_ports", &System::num_input_ports, "Number of inputs.")
+      .def_property_readonly("num_output_ports", &System::num_output_ports, "Number of outputs.")
+      .def("get_input_port", &System::get_input_port, py::arg("index"), kInternal, "Input `index`.")
+      .def("get_output_port", &System::get_output_port, py::arg("index"), kInternal, "Output `index`.")
       .def(
           "GetInputPort", [](const System& s, const std::string& name) -> const InputPort& { return s.GetInputPort(name); },
-          py::arg("name"), kInternal)
+          py::arg("name"), kInternal, "The input called `name` (ValueError listing the names otherwise).")
       .def(
           "GetOutputPort",
           [](const System& s, const std::string& name) -> const OutputPort& { return s.GetOutputPort(name); },
-          py::arg("name"), kInternal)
-      .def_property_readonly("num_continuous_states", &System::num_continuous_states)
-      .def_property_readonly("num_discrete_states", &System::num_discrete_states)
-      .def("CreateDefaultContext", &System::CreateDefaultContext, "A new context with the defaults.")
+          py::arg("name"), kInternal, "The output called `name` (ValueError listing the names otherwise).")
+      .def_property_readonly("num_continuous_states", &System::num_continuous_states, "Size of the continuous state.")
+      .def_property_readonly("num_discrete_states", &System::num_discrete_states, "Size of the discrete state.")
+      .def("CreateDefaultContext", &System::CreateDefaultContext, py::keep_alive<0, 1>(),
+           "A new context with the defaults (it keeps the system alive).")
       .def("GetGraphvizString", &System::GetGraphvizString, "The system as GraphViz text.")
       .def("__repr__", [](const System& s) { return "<safedock.System '" + s.GetSystemPathname() + "'>"; });
   py::class_<Diagram, System, std::shared_ptr<Diagram>>(m, "Diagram", "Systems wired together; itself a System.")
-      .def_property_readonly("num_subsystems", &Diagram::num_subsystems)
-      .def("GetSubsystemByName", &Diagram::GetSubsystemByName, py::arg("name"), kInternal)
+      .def_property_readonly("num_subsystems", &Diagram::num_subsystems, "Number of direct subsystems.")
+      .def("GetSubsystemByName", &Diagram::GetSubsystemByName, py::arg("name"), kInternal, "The subsystem called `name`.")
       .def("GetSubsystemContext", &Diagram::GetSubsystemContext, py::arg("subsystem"), py::arg("context"),
            py::return_value_policy::reference, py::keep_alive<0, 3>(), "The subsystem's part of the diagram's context.")
       .def(
           "GetMutableSubsystemContext",
           [](const Diagram& d, const System& s, Context& c) -> Context& { return d.GetMutableSubsystemContext(s, &c); },
-          py::arg("subsystem"), py::arg("context"), py::return_value_policy::reference, py::keep_alive<0, 3>());
+          py::arg("subsystem"), py::arg("context"), py::return_value_policy::reference, py::keep_alive<0, 3>(),
+          "The subsystem's part of the diagram's context, writable (e.g. to set a plant's initial state).");
 }
 
 void BindBuilder(py::module_& m) {
@@ -119,7 +121,7 @@ void BindBuilder(py::module_& m) {
           "ConnectInput", [](DiagramBuilderHandle& b, int diagram_input, const InputPort& input) {
             b.get().ConnectInput(diagram_input, input);
           },
-          py::arg("diagram_input"), py::arg("input"))
+          py::arg("diagram_input"), py::arg("input"), "Feeds the exported diagram input `diagram_input` to `input` too.")
       .def(
           "ExportOutput", [](DiagramBuilderHandle& b, const OutputPort& output, const std::string& name) {
             return b.get().ExportOutput(output, name);
@@ -168,7 +170,8 @@ void BindSimulator(py::module_& m) {
            py::arg("max_step") = 0.0, py::arg("fixed_step") = 1e-3, py::keep_alive<1, 2>(),
            "integrator: cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5; tolerances of the adaptive methods; "
            "max_step [s] (0: none); fixed_step [s] of rk4.")
-      .def("Initialize", &Simulator::Initialize, py::call_guard<py::gil_scoped_release>())
+      .def("Initialize", &Simulator::Initialize, py::call_guard<py::gil_scoped_release>(),
+           "Prepares the integrator at the context's time (call again after changing the state).")
       .def(
           "AdvanceTo",
           [](Simulator& s, double t) {
@@ -182,9 +185,9 @@ void BindSimulator(py::module_& m) {
           py::arg("t_final"),
           "Advances to t_final [s] (GIL released); returns {'terminated', 'time', 'system_path', 'event_name', "
           "'message', 'text'}.")
-      .def("get_context", &Simulator::get_context, kInternal)
-      .def("get_mutable_context", &Simulator::get_mutable_context, kInternal)
-      .def_property_readonly("integrator_name", &Simulator::get_integrator_name);
+      .def("get_context", &Simulator::get_context, kInternal, "The context being simulated.")
+      .def("get_mutable_context", &Simulator::get_mutable_context, kInternal, "The context, writable.")
+      .def_property_readonly("integrator_name", &Simulator::get_integrator_name, "The method's name, e.g. 'CVODE BDF'.");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,16 @@ std::shared_ptr<const rl::DockingTask> MakeTask(DockingTrainingConfig config, st
   return rl::DockingTask::Make(config.scenario, config.observation, config.exit_test);
 }
 
+// Holds `busy` for one reset or step: the GIL is released inside, so two Python threads
+// could otherwise step one environment at once. A second caller is refused, not queued.
+std::unique_lock<std::mutex> ClaimForOneCall(std::mutex& busy, const char* who) {
+  std::unique_lock<std::mutex> lock(busy, std::try_to_lock);
+  if (!lock) {
+    throw std::runtime_error(std::string(who) + " is being reset or stepped by another thread; use one environment per thread");
+  }
+  return lock;
+}
+
 py::dict MetricsDict(const rl::EpisodeMetrics& metrics) {
   py::dict d;
   for (const auto& [name, value] : metrics) d[py::str(name)] = value;
@@ -48,6 +59,7 @@ class DockingEnvCore {
   const rl::DockingEnvironment& env() const { return env_; }
 
   py::array_t<double> Reset(std::uint64_t seed) {
+    const auto claim = ClaimForOneCall(busy_, "this DockingEnv");
     {
       py::gil_scoped_release release;
       env_.Reset(seed, observation_);
@@ -57,6 +69,7 @@ class DockingEnvCore {
 
   py::tuple Step(py::handle action) {
     const Eigen::VectorXd a = ToFiniteVector(action, env_.action_size(), "action");
+    const auto claim = ClaimForOneCall(busy_, "this DockingEnv");
     rl::StepResult result;
     {
       py::gil_scoped_release release;
@@ -69,6 +82,7 @@ class DockingEnvCore {
   std::shared_ptr<const rl::DockingTask> task_;
   rl::DockingEnvironment env_;
   Eigen::VectorXd observation_;
+  std::mutex busy_;
 };
 
 /// N docking environments on the C++ thread pool (VectorEnvironment) for Python, with
@@ -89,6 +103,7 @@ class DockingVectorEnvCore {
 
   py::array_t<double> Reset(const std::vector<std::uint64_t>& seeds) {
     CheckSeeds(seeds);
+    const auto claim = ClaimForOneCall(busy_, "this DockingVectorEnv");
     {
       py::gil_scoped_release release;
       envs_.ResetAll(seeds, &observations_);
@@ -100,6 +115,7 @@ class DockingVectorEnvCore {
   // finished episodes by index); `next_seeds[i]` resets environment i if it finished.
   py::tuple Step(py::handle actions, const std::vector<std::uint64_t>& next_seeds) {
     CheckSeeds(next_seeds);
+    const auto claim = ClaimForOneCall(busy_, "this DockingVectorEnv");
     if (observations_.cols() != num_environments()) throw std::logic_error("DockingVectorEnv.step called before reset()");
     ToFiniteColumns(actions, num_environments(), action_size(), "actions", &actions_);
     std::vector<char> done(active_.size(), 0);
@@ -144,6 +160,7 @@ class DockingVectorEnvCore {
   std::vector<char> active_;
   Eigen::MatrixXd actions_, observations_, final_observations_;
   std::vector<rl::StepResult> results_;
+  std::mutex busy_;
 };
 
 void BindEnvCore(py::module_& m) {

@@ -77,15 +77,19 @@ void BindTrainedPolicy(py::module_& m) {
           "policy", [](const rl::TrainedDockingPolicy& t) { return std::const_pointer_cast<Policy>(std::shared_ptr<const Policy>(t.policy)); },
           "The policy as a safedock.Policy (actions in plant-input units), for run_episode or SampledPolicy.")
       .def_readonly("scenario", &rl::TrainedDockingPolicy::scenario, "The training scenario.")
-      .def_property_readonly("observation",
-                             [](const rl::TrainedDockingPolicy& t) {
-                               return t.observation == DockingObservation::kFull ? "full" : "seed";
-                             })
-      .def_property_readonly("exit_test",
-                             [](const rl::TrainedDockingPolicy& t) { return std::string(FunnelExitTestName(t.exit_test)); })
+      .def_property_readonly(
+          "observation",
+          [](const rl::TrainedDockingPolicy& t) { return t.observation == DockingObservation::kFull ? "full" : "seed"; },
+          "What it observes: 'full' (37) or 'seed' (18).")
+      .def_property_readonly(
+          "exit_test", [](const rl::TrainedDockingPolicy& t) { return std::string(FunnelExitTestName(t.exit_test)); },
+          "The training's funnel exit test.")
       .def_readonly("iteration", &rl::TrainedDockingPolicy::iteration, "Training iterations done.")
-      .def_property_readonly("observation_size", [](const rl::TrainedDockingPolicy& t) { return t.policy->observation_size(); })
-      .def_property_readonly("action_size", [](const rl::TrainedDockingPolicy& t) { return t.policy->action_size(); })
+      .def_property_readonly(
+          "observation_size", [](const rl::TrainedDockingPolicy& t) { return t.policy->observation_size(); },
+          "Number of observation elements.")
+      .def_property_readonly(
+          "action_size", [](const rl::TrainedDockingPolicy& t) { return t.policy->action_size(); }, "Number of actions.")
       .def(
           "act",
           [](const rl::TrainedDockingPolicy& t, py::handle observation, bool normalized, std::uint64_t seed) {
@@ -105,8 +109,8 @@ void BindTrainedPolicy(py::module_& m) {
 
 void BindPolicies(py::module_& m) {
   py::class_<Policy, std::shared_ptr<Policy>>(m, "Policy", "An observation -> action map (systems/control/policy.h).")
-      .def_property_readonly("observation_size", &Policy::observation_size)
-      .def_property_readonly("action_size", &Policy::action_size)
+      .def_property_readonly("observation_size", &Policy::observation_size, "Number of observation elements.")
+      .def_property_readonly("action_size", &Policy::action_size, "Number of action elements.")
       .def(
           "act",
           [](const Policy& p, py::handle observation, std::uint64_t seed) {
@@ -119,17 +123,19 @@ void BindPolicies(py::module_& m) {
           py::arg("observation"), py::arg("seed") = 0,
           "The action for `observation` (units of the loop's action bounds), randomness from a generator seeded with `seed`.");
   py::class_<ZeroPolicy, Policy, std::shared_ptr<ZeroPolicy>>(m, "ZeroPolicy", "Always the zero action.")
-      .def(py::init<int, int>(), py::arg("observation_size"), py::arg("action_size"));
+      .def(py::init<int, int>(), py::arg("observation_size"), py::arg("action_size"), "A zero policy of these sizes.");
   py::class_<UniformRandomPolicy, Policy, std::shared_ptr<UniformRandomPolicy>>(
       m, "UniformRandomPolicy", "Actions drawn uniformly from the box [lower, upper].")
       .def(py::init([](int observation_size, py::handle lower, py::handle upper) {
              const Eigen::VectorXd lo = ToFiniteVector(lower, "lower");
              return std::make_shared<UniformRandomPolicy>(observation_size, lo, ToFiniteVector(upper, lo.size(), "upper"));
            }),
-           py::arg("observation_size"), py::arg("lower"), py::arg("upper"));
+           py::arg("observation_size"), py::arg("lower"), py::arg("upper"),
+           "Ignores observations of `observation_size`; draws each element uniformly from [lower_i, upper_i].");
   py::class_<PythonCallablePolicy, Policy, std::shared_ptr<PythonCallablePolicy>>(
       m, "CallablePolicy", "A Python callable obs -> action as a Policy (called with the GIL held).")
-      .def(py::init<py::object, int, int>(), py::arg("function"), py::arg("observation_size"), py::arg("action_size"));
+      .def(py::init<py::object, int, int>(), py::arg("function"), py::arg("observation_size"), py::arg("action_size"),
+           "Calls `function(observation)` for each action.");
   BindTrainedPolicy(m);
 }
 

@@ -7,7 +7,7 @@ target_link_libraries(docking_env_reference PRIVATE safedock::safedock)
 set(python_test_environment
   "PYTHONPATH=${SAFEDOCK_PYTHON_PATH}"
   "SAFEDOCK_ENV_REFERENCE=$<TARGET_FILE:docking_env_reference>"
-  "SAFEDOCK_CLI=$<TARGET_FILE:safedock>"
+  "SAFEDOCK_CLI=$<TARGET_FILE:safedock_cli>"
   "PYTHONDONTWRITEBYTECODE=1")
 foreach(name scenario environments gil episodes policies diagrams planning)
   if(name STREQUAL "planning" AND NOT SAFEDOCK_BUILD_PLANNING)

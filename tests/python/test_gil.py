@@ -72,6 +72,33 @@ class GilTest(unittest.TestCase):
     def test_vector_env_steps_release_the_gil(self):
         self.check_concurrent(lambda: safedock.DockingVectorEnv(2, num_threads=1))
 
+    def test_one_environment_is_refused_to_a_second_thread(self):
+        env = safedock.DockingEnv()
+        env.reset(seed=0)
+        errors, stop = [], threading.Event()
+
+        def intrude():
+            while not stop.is_set():
+                try:
+                    env.step(np.zeros(9))
+                except RuntimeError as e:
+                    errors.append(str(e))
+                    return
+
+        other = threading.Thread(target=intrude)
+        other.start()
+        for _ in range(40):
+            if errors or env._core.done:
+                break
+            try:
+                env.step(np.zeros(9))
+            except RuntimeError as e:  # the intruder held it: the refusal works both ways
+                errors.append(str(e))
+        stop.set()
+        other.join()
+        self.assertTrue(errors, "two threads stepped one environment at once without an error")
+        self.assertIn("is being reset or stepped by another thread", errors[0])
+
 
 if __name__ == "__main__":
     unittest.main()
