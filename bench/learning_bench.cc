@@ -92,7 +92,10 @@ void BM_DockingVectorStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kEnvironments);
   state.SetLabel(std::to_string(state.range(0)) + " thread(s)");
 }
+// Wall time, and the CPU time of the whole process (all threads): the second is the
+// steadier one on a shared machine.
 BENCHMARK(BM_DockingVectorStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DockingVectorStep)->Arg(1)->Arg(2)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 void BM_PendulumCollect(benchmark::State& state) {
   auto diagram = PendulumEnvironment::MakeDiagram();
