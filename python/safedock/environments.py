@@ -159,9 +159,10 @@ class DockingVectorEnv:
         """Threads of the C++ pool."""
         return self._core.num_threads
 
-    def _seeds(self):
-        i = np.arange(self.num_envs, dtype=object)
-        return [int(s) % _SEED_MODULUS for s in self._base_seed + i + self._episodes.astype(object) * self.num_envs]
+    def _seeds(self, episodes):
+        """The reset seed of each environment's episode number `episodes[i]`:
+        base + i + episodes[i] * num_envs (mod 2^64), in Python integers (no overflow)."""
+        return [(self._base_seed + i + int(e) * self.num_envs) % _SEED_MODULUS for i, e in enumerate(episodes)]
 
     def reset(self, *, seed=None, options=None):
         """Resets every environment; returns (observations (num_envs, obs), info)."""
@@ -171,16 +172,15 @@ class DockingVectorEnv:
         else:
             self._base_seed = 0 if self._base_seed is None else (self._base_seed + self.num_envs) % _SEED_MODULUS
         self._episodes[:] = 0
-        seeds = self._seeds()
+        seeds = self._seeds(self._episodes)
         return self._core.reset(seeds), {"episode_seed": np.array(seeds, dtype=np.uint64)}
 
     def step(self, actions):
         """Steps every environment with its row of `actions` (num_envs, 9); returns
         (observations, rewards, terminated, truncated, info) as arrays over environments."""
-        next_episodes = self._episodes + 1
-        i = np.arange(self.num_envs, dtype=object)
-        next_seeds = [int(s) % _SEED_MODULUS for s in self._base_seed + i + next_episodes.astype(object) * self.num_envs] \
-            if self._base_seed is not None else [0] * self.num_envs
+        # Seeds for the environments whose episode ends in this step (before reset():
+        # any, the core refuses the step).
+        next_seeds = self._seeds(self._episodes + 1) if self._base_seed is not None else [0] * self.num_envs
         observations, rewards, terminated, truncated, final, metrics = self._core.step(actions, next_seeds)
         done = terminated | truncated
         self._episodes[done] += 1

@@ -3,6 +3,7 @@ C++ VectorEnvironment (docking_env_reference, the library stepped directly), aut
 and the errors for bad input."""
 
 import os
+import sys
 import unittest
 
 import numpy as np
@@ -163,6 +164,46 @@ class AutoresetTest(unittest.TestCase):
             np.testing.assert_array_equal(obs[i], first)
             self.assertIn("violated", info["episode"][i])
         self.assertFalse(np.array_equal(info["final_observation"][0], obs[0]))
+
+
+GYMNASIUM_STUB = """
+import numpy as np
+class Env:
+    def reset(self, *, seed=None, options=None):
+        self.reset_seed = seed
+class _Spaces:
+    class Box:
+        def __init__(self, low, high, dtype):
+            self.low, self.high, self.dtype, self.shape = low, high, dtype, low.shape
+spaces = _Spaces()
+"""
+
+CHECK_WITH_STUB = """
+import numpy as np, gymnasium, safedock
+assert safedock.HAVE_GYMNASIUM
+env = safedock.DockingEnv()
+assert isinstance(env, gymnasium.Env)
+assert isinstance(env.action_space, gymnasium.spaces.Box) and env.action_space.shape == (9,)
+obs, info = env.reset(seed=7)
+assert env.reset_seed == 7 and obs.shape == (37,)
+obs, reward, terminated, truncated, info = env.step(np.zeros(9))
+venv = safedock.DockingVectorEnv(2, num_threads=1)
+assert isinstance(venv.single_observation_space, gymnasium.spaces.Box)
+print("ok")
+"""
+
+
+class GymnasiumPathTest(unittest.TestCase):
+    def test_with_an_importable_gymnasium(self):
+        # Gymnasium is not installed here: a stub of the few names the module uses
+        # checks that the Gymnasium branch is taken and its calls are well-formed (not
+        # that it works with the real package).
+        with TempFolder() as folder:
+            os.mkdir(os.path.join(folder, "gymnasium"))
+            with open(os.path.join(folder, "gymnasium", "__init__.py"), "w") as f:
+                f.write(GYMNASIUM_STUB)
+            env = dict(os.environ, PYTHONPATH=folder + os.pathsep + os.environ.get("PYTHONPATH", ""))
+            self.assertEqual(run([sys.executable, "-c", CHECK_WITH_STUB], env=env).strip(), "ok")
 
 
 class BadInputTest(unittest.TestCase):
