@@ -25,6 +25,7 @@ ENVIRONMENTS, STEPS = 67, 60
 
 
 def make_actions():
+    """The benchmark's actions, (STEPS, ENVIRONMENTS, 9): sin(0.9 k + 1.7 i + 0.3 j)."""
     k, i, j = np.meshgrid(np.arange(STEPS), np.arange(ENVIRONMENTS), np.arange(9), indexing="ij")
     return np.sin(0.9 * k + 1.7 * i + 0.3 * j)
 
@@ -49,6 +50,7 @@ def cpp_steps_per_second(bench, threads):
 
 
 def main():
+    """Interleaves --rounds Python and C++ runs and prints the best of each and their ratio."""
     here = os.path.dirname(os.path.abspath(__file__))
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--threads", type=int, default=2)

@@ -13,6 +13,7 @@ import safedock
 
 
 def main():
+    """Steps --envs environments --steps times with random actions and prints the finished episodes."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--envs", type=int, default=8, help="environments stepped together")
     parser.add_argument("--steps", type=int, default=120, help="steps of each environment")

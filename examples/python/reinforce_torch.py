@@ -23,10 +23,12 @@ except ImportError:
 
 
 def mlp(inputs, outputs):
+    """A [64, 64] tanh network."""
     return nn.Sequential(nn.Linear(inputs, 64), nn.Tanh(), nn.Linear(64, 64), nn.Tanh(), nn.Linear(64, outputs))
 
 
 def main():
+    """Trains for --iterations iterations of --envs whole episodes each, printing the mean return."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--iterations", type=int, default=50)
     parser.add_argument("--envs", type=int, default=16)

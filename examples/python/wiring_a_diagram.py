@@ -93,6 +93,7 @@ def simulate_docking_loop(scenario, policy=None):
 
 
 def main():
+    """Runs both diagrams and prints what they did."""
     diagram = build_mass_spring_damper()
     simulator = safedock.Simulator(diagram, integrator="arkode-erk", rtol=1e-9, atol=1e-12)
     simulator.AdvanceTo(10.0)
