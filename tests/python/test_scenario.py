@@ -47,7 +47,11 @@ class ScenarioTest(unittest.TestCase):
     def test_dict_round_trip(self):
         d = safedock.DockingScenario().to_dict()
         d["horizon"] = 12.0
-        self.assertEqual(safedock.DockingScenario.from_dict(d).horizon, 12.0)
+        d["plant"]["body_mass"] = 250.0  # nested as in the YAML
+        back = safedock.DockingScenario.from_dict(d)
+        self.assertEqual(back.horizon, 12.0)
+        self.assertEqual(back.to_dict()["plant"]["body_mass"], 250.0)
+        self.assertEqual(safedock.DockingScenario.from_dict(back.to_dict()), back)
 
     def test_bad_yaml_names_the_file_line_and_key(self):
         with TempFolder() as folder:
