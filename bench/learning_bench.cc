@@ -1,6 +1,8 @@
 // The learning side of training throughput, for the default docking configuration:
 // - BM_DockingCollect: one iteration's collection (67 environments x one 60 s
 //   episode = 4020 steps; funnel on/off, 1 and 2 threads), and Pendulum-v1's;
+// - BM_DockingVectorStep: 67 docking environments stepped with random actions (the
+//   C++ number bench/python_env_bench.py compares DockingVectorEnv with);
 // - BM_PpoUpdate: one PPO update (4020 samples, 30 epochs of 128-sample minibatches,
 //   [256, 256] tanh policy and value networks, float), 1 and 2 threads;
 // - BM_Iteration: one whole training iteration (collect, GAE, update), 2 threads;
@@ -13,6 +15,7 @@
 // per second; SAFEDOCK_SIMD=generic|x86-64-v3|x86-64-v4 forces a kernel set)
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -59,6 +62,43 @@ BENCHMARK(BM_DockingCollect)
     ->Args({0, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// The C++ side of bench/python_env_bench.py: the vector environment alone (no
+// network), 67 docking environments stepped with the actions
+// a_j(step k, environment i) = sin(0.9 k + 1.7 i + 0.3 j) in [-1, 1] (the same in the
+// Python bench, so both do the same work), an environment reset in the step its episode ends, as
+// DockingVectorEnv does. items_per_second = environment steps per second.
+void BM_DockingVectorStep(benchmark::State& state) {
+  DockingScenario scenario;
+  scenario.log_period = 0.0;
+  auto task = DockingTask::Make(scenario, DockingObservation::kFull);
+  VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, kEnvironments,
+                         static_cast<int>(state.range(0)));
+  std::vector<Eigen::MatrixXd> actions(kSteps, Eigen::MatrixXd(9, kEnvironments));
+  for (int k = 0; k < kSteps; ++k) {  // the same formula as bench/python_env_bench.py's
+    for (int i = 0; i < kEnvironments; ++i) {
+      for (int j = 0; j < 9; ++j) actions[static_cast<std::size_t>(k)](j, i) = std::sin(0.9 * k + 1.7 * i + 0.3 * j);
+    }
+  }
+  const std::vector<char> active(kEnvironments, 1);
+  std::vector<char> done(kEnvironments, 0);
+  std::vector<std::uint64_t> seeds(kEnvironments, 0);
+  Eigen::MatrixXd observations;
+  std::vector<StepResult> results;
+  envs.ResetAll(seeds, &observations);
+  std::size_t step = 0;
+  for (auto _ : state) {
+    envs.Step(actions[step++ % actions.size()], active, &observations, &results);
+    for (int i = 0; i < kEnvironments; ++i) done[static_cast<std::size_t>(i)] = results[static_cast<std::size_t>(i)].done() ? 1 : 0;
+    envs.ResetSome(done, seeds, &observations);
+  }
+  state.SetItemsProcessed(state.iterations() * kEnvironments);
+  state.SetLabel(std::to_string(state.range(0)) + " thread(s)");
+}
+// Wall time, and the CPU time of the whole process (all threads): the second is the
+// steadier one on a shared machine.
+BENCHMARK(BM_DockingVectorStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DockingVectorStep)->Arg(1)->Arg(2)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 void BM_PendulumCollect(benchmark::State& state) {
   auto diagram = PendulumEnvironment::MakeDiagram();
