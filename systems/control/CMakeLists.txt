@@ -2,6 +2,7 @@
 target_sources(safedock_systems PRIVATE
   trajectory_source.cc
   funnel_function.cc
+  funnel_profile.cc
   funnel_violation.cc
   funnel_exit.cc
   funnel_controller.cc

@@ -51,11 +51,19 @@ FunnelFunction FunnelFunction::Custom(std::function<double(double)> phi, std::fu
   return f;
 }
 
+FunnelFunction FunnelFunction::Profile(FunnelProfile profile) {
+  FunnelFunction f;
+  f.kind_ = Kind::kProfile;
+  f.profile_ = std::make_shared<const FunnelProfile>(std::move(profile));
+  return f;
+}
+
 double FunnelFunction::phi(double t) const {
   switch (kind_) {
     case Kind::kConstant: return phi0_;
     case Kind::kExponential: return 1.0 / ((r0_ - r_inf_) * std::exp(-c_ * t) + r_inf_);
     case Kind::kCustom: return phi_fn_(t);
+    case Kind::kProfile: return profile_->phi(t);
   }
   return phi0_;
 }
@@ -70,6 +78,7 @@ double FunnelFunction::phi_dot(double t) const {
       return c_ * decay / (r * r);
     }
     case Kind::kCustom: return phi_dot_fn_(t);
+    case Kind::kProfile: return profile_->phi_dot(t);
   }
   return 0.0;
 }
@@ -87,6 +96,7 @@ double FunnelFunction::phi_ddot(double t) const {
     case Kind::kCustom:
       if (!phi_ddot_fn_) throw std::logic_error("FunnelFunction: this custom funnel has no second derivative phi_ddot");
       return phi_ddot_fn_(t);
+    case Kind::kProfile: return profile_->phi_ddot(t);
   }
   return 0.0;
 }

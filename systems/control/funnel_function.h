@@ -3,6 +3,9 @@
 /// FunnelFunction: the funnel's inverse radius phi(t) > 0 and its derivative.
 
 #include <functional>
+#include <memory>
+
+#include "safedock/systems/control/funnel_profile.h"
 
 namespace safedock {
 
@@ -23,6 +26,9 @@ class FunnelFunction {
   /// phi and phi_dot given by callables of t (seconds). Both must be set; phi must
   /// be positive wherever it is used (FunnelController checks) and phi_dot its
   /// derivative (not checked). They must be thread-safe to call concurrently.
+  /// A C2 funnel through knots, blended by the smootherstep (FunnelProfile), with
+  /// analytic phi_dot and phi_ddot. The profile is shared (copies are cheap).
+  static FunnelFunction Profile(FunnelProfile profile);
   static FunnelFunction Custom(std::function<double(double)> phi, std::function<double(double)> phi_dot,
                                std::function<double(double)> phi_ddot = {});
 
@@ -36,14 +42,18 @@ class FunnelFunction {
   /// The funnel radius 1/phi(t), units of the error.
   double radius(double t) const { return 1.0 / phi(t); }
 
+  /// The profile of a Profile funnel; nullptr for the other kinds.
+  const FunnelProfile* profile() const { return profile_.get(); }
+
  private:
-  enum class Kind { kConstant, kExponential, kCustom };
+  enum class Kind { kConstant, kExponential, kCustom, kProfile };
   FunnelFunction() = default;
 
   Kind kind_ = Kind::kConstant;
   double phi0_ = 1.0;                           // kConstant
   double r0_ = 1.0, r_inf_ = 1.0, c_ = 0.0;     // kExponential
   std::function<double(double)> phi_fn_, phi_dot_fn_, phi_ddot_fn_;  // kCustom
+  std::shared_ptr<const FunnelProfile> profile_;                      // kProfile
 };
 
 }  // namespace safedock

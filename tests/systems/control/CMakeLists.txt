@@ -1,6 +1,7 @@
 # Tests of the generic control blocks.
 safedock_add_test(trajectory_source_test trajectory_source_test.cc)
 safedock_add_test(funnel_function_test funnel_function_test.cc)
+safedock_add_test(funnel_profile_test funnel_profile_test.cc)
 safedock_add_test(funnel_violation_test funnel_violation_test.cc)
 safedock_add_test(funnel_controller_test funnel_controller_test.cc)
 safedock_add_test(funnel_blend_test funnel_blend_test.cc)
