@@ -138,6 +138,13 @@ int main(int argc, char** argv) {
                        "time limit does not end the search first (0: plan until the time limit)")
       ->capture_default_str();
   plan_cmd->add_option("--phi", plan.phi, "Constant funnel phi the reference is certified for")->capture_default_str();
+  plan_cmd->add_flag("--shape-funnel", plan.shape_funnel,
+                     "Shape a time-varying funnel from the clearance (tight near obstacles, up to --phi; wide where clear)");
+  plan_cmd->add_option("--min-phi", plan.min_phi, "Widest shaped funnel: smallest phi [1/(m, rad)]")->capture_default_str();
+  plan_cmd->add_option("--max-log-rate", plan.max_log_rate, "Shaped funnel: bound on |phi'|/phi [1/s]")->capture_default_str();
+  plan_cmd->add_option("--knot-spacing", plan.knot_spacing, "Shaped funnel: knot spacing [s]")->capture_default_str();
+  plan_cmd->add_option("--bound", plan.bound, "Certificate's displacement bound: local (Jacobian over the tube) or global")
+      ->capture_default_str();
   plan_cmd->add_option("--scenario", plan.scenario, "Docking scenario YAML whose funnel and horizon to certify for");
   plan_cmd->add_option("--out", plan.out, "Reference YAML to write (REF.csv and PNG figures beside it)")->required()->check(kOutPath);
   TrainOptions train;

@@ -3,8 +3,10 @@
 #include <stdexcept>
 
 #ifdef SAFEDOCK_WITH_PLANNING
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "gnuplot.h"
@@ -51,6 +53,56 @@ std::string Stem(std::string path) {
   return path;
 }
 
+// The docking scenario beside the reference: the seed's keys, with the planned reference
+// (as `reference_path` names it), the certified funnel, the certified horizon and the
+// reference's start as the initial state.
+std::string PlannedScenarioYaml(const ReferencePlan& plan, const std::string& reference_path) {
+  DockingScenario s;
+  s.reference = reference_path;
+  s.horizon = plan.certificate.t_end;
+  if (const FunnelProfile* profile = plan.funnel.profile()) {
+    s.funnel.kind = FunnelSpec::Kind::kProfile;
+    s.funnel.profile = std::make_shared<const FunnelProfile>(*profile);
+  } else {
+    s.funnel.kind = FunnelSpec::Kind::kConstant;
+    s.funnel.phi = plan.funnel.phi(0.0);
+  }
+  Eigen::VectorXd y(9), yd(9), ydd(9);
+  plan.smoothing.spline->Evaluate(plan.smoothing.spline->start_time(), y, yd, ydd);
+  s.initial_state.head<9>() = y;
+  s.initial_state.tail<9>() = yd;
+  return "# Written by `safedock plan` beside its reference: " + plan.certificate.Summary() + "\n" +
+         DockingScenarioToYaml(s);
+}
+
+// The funnel and the certificate's options from the command line.
+void SetFunnel(const PlanOptions& o, ReferencePlanOptions* options) {
+  double largest_phi = o.phi;
+  if (!o.scenario.empty()) {
+    const DockingScenario s = LoadDockingScenario(o.scenario);
+    options->funnel = MakeScenarioFunnel(s);
+    options->horizon = s.horizon;
+    largest_phi = 1.0 / TubeCertificate::MaxRadius(options->funnel, 0.0, s.horizon, 0.01);
+  } else {
+    if (!(o.phi > 0.0) || !std::isfinite(o.phi)) throw std::invalid_argument("--phi " + FormatForMessage(o.phi) + " must be > 0 and finite");
+    options->funnel = FunnelFunction::Constant(o.phi);
+  }
+  if (o.bound != "local" && o.bound != "global") {
+    throw std::invalid_argument("--bound is '" + o.bound + "', expected local or global");
+  }
+  options->bound = o.bound == "local" ? TubeBound::kLocal : TubeBound::kGlobal;
+  if (o.shape_funnel) {
+    FunnelShapingOptions shaping;
+    shaping.min_phi = o.min_phi;
+    shaping.max_phi = std::max(largest_phi, o.min_phi);
+    shaping.max_log_rate = o.max_log_rate;
+    shaping.knot_spacing = o.knot_spacing;
+    shaping.extra_margin = o.extra_margin;
+    shaping.bound = options->bound;
+    options->shaping = shaping;
+  }
+}
+
 }  // namespace
 
 int RunPlan(const PlanOptions& o) {
@@ -78,14 +130,7 @@ int RunPlan(const PlanOptions& o) {
   options.smoother.max_velocity = o.max_velocity;
   options.smoother.max_acceleration = o.max_acceleration;
   options.extra_margin = o.extra_margin;
-  if (!o.scenario.empty()) {
-    const DockingScenario s = LoadDockingScenario(o.scenario);
-    options.funnel = MakeScenarioFunnel(s);
-    options.horizon = s.horizon;
-  } else {
-    if (!(o.phi > 0.0)) throw std::invalid_argument("--phi must be > 0");
-    options.funnel = FunnelFunction::Constant(o.phi);
-  }
+  SetFunnel(o, &options);
   std::printf("planning: %s scene, %s, seed %llu, duration %g s\n",
               o.scene.empty() ? "built-in" : o.scene.c_str(), o.planner.c_str(),
               static_cast<unsigned long long>(o.seed), o.duration);
@@ -100,8 +145,13 @@ int RunPlan(const PlanOptions& o) {
   std::printf("  spline: %zu pieces, Ipopt %s in %d iterations, smooth %.1f ms; max |v| %.4f rad/s, max |a| %.4f rad/s^2\n",
               plan.smoothing.spline->knots().size() - 1, plan.smoothing.status.c_str(), plan.smoothing.iterations,
               1e3 * plan.smooth_time, plan.smoothing.dense_max_velocity, plan.smoothing.dense_max_acceleration);
-  std::printf("  certificate (funnel radius up to %.4f): %s, %.1f ms\n", plan.max_radius,
-              plan.certificate.Summary().c_str(), 1e3 * plan.certify_time);
+  if (const FunnelProfile* p = plan.funnel.profile()) {
+    std::printf("  shaped funnel: %zu knots, phi in [%.4g, %.4g] (radius %.4g to %.4g), |phi'|/phi <= %.4g 1/s\n",
+                p->times().size(), p->min_phi(), p->max_phi(), 1.0 / p->max_phi(), 1.0 / p->min_phi(),
+                p->max_log_rate_bound());
+  }
+  std::printf("  certificate (%s bound; path and spline kept clear of radius %.4f): %s, %.1f ms\n",
+              o.bound.c_str(), plan.max_radius, plan.certificate.Summary().c_str(), 1e3 * plan.certify_time);
 
   const std::string name = std::filesystem::path(out.final_path()).filename().string();
   const std::string stem = out.File(Stem(name)), final_stem = Stem(out.final_path());
@@ -128,9 +178,12 @@ int RunPlan(const PlanOptions& o) {
         "lw 2 dt 2 title 'needed by the tube', '' using 1:13 with lines lw 1 title 'slack of the tightest pair'\n";
     Plot(clearance, stem + "_clearance.png", "the clearance figure");
   }
+  const std::string scenario_name = Stem(name) + ".scenario.yaml";
+  WriteFileAtomically(out.File(scenario_name), PlannedScenarioYaml(plan, out.final_path()));
   WriteFileAtomically(out.File(name), ReferencePlanYaml(plan, world, options));
   out.Commit();  // the reference file last: it appears only when everything else is in place
-  std::printf("wrote %s, %s%s\n", out.final_path().c_str(), (final_stem + ".csv").c_str(),
+  std::printf("wrote %s, %s, %s%s\n", out.final_path().c_str(), (final_stem + ".scenario.yaml").c_str(),
+              (final_stem + ".csv").c_str(),
               o.plots ? (", " + final_stem + "_joints.png, " + final_stem + "_clearance.png").c_str() : "");
   if (!plan.certificate.certified) {
     std::printf("warning: the reference is NOT certified for this funnel (exit status 2)\n");

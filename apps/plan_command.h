@@ -29,6 +29,13 @@ struct PlanOptions {
   double extra_margin = 0.02;        ///< clearance beyond the tube's margin [m]
   std::string out;                   ///< REF.yaml; REF.csv, REF_joints.png, REF_clearance.png beside it
   bool plots = true;                 ///< draw the PNG figures with gnuplot
+  /// Shape a time-varying funnel from the clearance (ShapeFunnel): phi in [min_phi,
+  /// the funnel's largest phi], |phi'|/phi <= max_log_rate, knots every knot_spacing.
+  bool shape_funnel = false;
+  double min_phi = 8.0 / 3.14159265358979323846;  ///< widest shaped funnel [1/(m, rad)] (the seed's 8/pi)
+  double max_log_rate = 0.5;         ///< bound on |phi'|/phi of the shaped funnel [1/s]
+  double knot_spacing = 1.0;         ///< knot spacing of the shaped funnel [s]
+  std::string bound = "local";       ///< the certificate's displacement bound: local | global
 };
 
 /// Plans and writes the files (atomically). Returns 0 if the certificate holds, 2 if

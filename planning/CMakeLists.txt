@@ -19,5 +19,6 @@ safedock_object_library(safedock_planning
   arm_path_planner.cc
   spline_smoother.cc
   tube_certificate.cc
+  funnel_shaping.cc
   reference_planner.cc)
 target_link_libraries(safedock_planning PRIVATE safedock_planning_deps)

@@ -64,7 +64,12 @@ ReferencePlan PlanReference(const CollisionWorld& world, const ReferencePlanOpti
   plan.smooth_time = Since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  plan.certificate = certificate.Certify(world, *plan.smoothing.spline, options.funnel, horizon, options.certificate_dt);
+  plan.funnel = options.funnel;
+  if (options.shaping) {
+    plan.funnel = FunnelFunction::Profile(ShapeFunnel(world, *plan.smoothing.spline, certificate, horizon, *options.shaping));
+  }
+  plan.certificate = certificate.Certify(world, *plan.smoothing.spline, plan.funnel, horizon, options.certificate_dt,
+                                         options.bound);
   plan.certify_time = Since(t0);
   return plan;
 }
@@ -77,13 +82,15 @@ std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& w
   out << "# Planned by `safedock plan`: an OMPL path, smoothed by Ipopt into a C2 piecewise quintic,\n"
          "# with the tube certificate of its funnel (docs/planning.md).\n";
   out << ReferenceFileYaml(*plan.smoothing.spline);
+  out << "funnel: " << FunnelPhiYaml(plan.funnel) << "  # the certified funnel (a scenario's funnel.phi)\n";
   const CertificateResult& c = plan.certificate;
   out << "certificate:\n"
       << "  certified: " << (c.certified ? "true" : "false") << "\n"
       << "  summary: \"" << c.Summary() << "\"\n"
       << "  interval: [" << f(c.t_begin) << ", " << f(c.t_end) << "]  # s\n"
       << "  dt: " << f(c.dt) << "  # s\n"
-      << "  max_funnel_radius: " << f(plan.max_radius) << "\n"
+      << "  max_funnel_radius: " << f(plan.max_radius) << "  # of the funnel the path and spline keep clear of\n"
+      << "  bound: " << (c.bound == TubeBound::kLocal ? "local" : "global") << "\n"
       << "  lipschitz: {body: " << f(c.lipschitz.body) << ", link1: " << f(c.lipschitz.link1)
       << ", link2: " << f(c.lipschitz.link2) << ", link2_in_body: " << f(c.lipschitz.link2_in_body)
       << "}  # m per unit |e|\n"
@@ -115,6 +122,21 @@ std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& w
   out << "  times: {plan: " << f(plan.plan_time) << ", smooth: " << f(plan.smooth_time)
       << ", certify: " << f(plan.certify_time) << "}  # s\n";
   return out.str();
+}
+
+std::string FunnelPhiYaml(const FunnelFunction& funnel) {
+  const auto list = [](const std::vector<double>& v) {
+    std::string out = "[";
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + FormatDouble(v[i]);
+    return out + "]";
+  };
+  if (const FunnelProfile* p = funnel.profile()) {
+    return "{type: profile, times: " + list(p->times()) + ", values: " + list(p->phis()) + "}";
+  }
+  if (funnel.phi_dot(0.0) == 0.0 && funnel.phi(0.0) == funnel.phi(1e9)) {
+    return "{type: constant, value: " + FormatDouble(funnel.phi(0.0)) + "}";
+  }
+  throw std::invalid_argument("FunnelPhiYaml: only constant and profile funnels are written");
 }
 
 std::string ReferencePlanCsv(const ReferencePlan& plan, const CollisionWorld& world, double dt) {

@@ -9,6 +9,7 @@
 
 #include "safedock/planning/arm_path_planner.h"
 #include "safedock/planning/collision_world.h"
+#include "safedock/planning/funnel_shaping.h"
 #include "safedock/planning/spline_smoother.h"
 #include "safedock/planning/tube_certificate.h"
 #include "safedock/systems/control/funnel_function.h"
@@ -31,6 +32,12 @@ struct ReferencePlanOptions {
   double extra_margin = 0.02;
   /// Step of the certificate's check [s].
   double certificate_dt = 0.01;
+  /// The certificate's displacement bound (kLocal: the Jacobian over the tube).
+  TubeBound bound = TubeBound::kLocal;
+  /// If set: after smoothing, shape a time-varying funnel from the clearance along
+  /// the spline (ShapeFunnel) and certify that one instead of `funnel`. The path and
+  /// the spline keep the margins of `funnel` (its largest radius: the tightest tube).
+  std::optional<FunnelShapingOptions> shaping;
 };
 
 /// Everything PlanReference produced, with each stage's time.
@@ -47,13 +54,15 @@ struct ReferencePlan {
   PlannedPath path;
   /// The Ipopt spline.
   SmoothingResult smoothing;
+  /// The funnel certified: `options.funnel`, or the shaped profile.
+  FunnelFunction funnel = FunnelFunction::Constant(30.0);
   /// The certificate of the spline.
   CertificateResult certificate;
   /// Wall time of the goal (IK) and the path planning [s].
   double plan_time = 0.0;
   /// Wall time of the smoothing [s].
   double smooth_time = 0.0;
-  /// Wall time of the certification [s].
+  /// Wall time of the funnel shaping and the certification [s].
   double certify_time = 0.0;
 };
 
@@ -66,10 +75,16 @@ struct ReferencePlan {
 /// is false): the caller decides.
 ReferencePlan PlanReference(const CollisionWorld& world, const ReferencePlanOptions& options);
 
-/// The reference file for `plan` (ReferenceFileYaml plus `certificate:` and `plan:`
+/// The reference file for `plan` (ReferenceFileYaml plus `funnel:` (the certified
+/// funnel, in the form of a scenario's funnel.phi), `certificate:` and `plan:`
 /// blocks that LoadReferenceFile accepts and ignores).
 std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& world,
                               const ReferencePlanOptions& options);
+
+/// The funnel as the YAML flow map a scenario's `funnel.phi` reads:
+/// {type: constant, value: ...} or {type: profile, times: [...], values: [...]}.
+/// Only constant and profile funnels are written; others throw std::invalid_argument.
+std::string FunnelPhiYaml(const FunnelFunction& funnel);
 
 /// CSV of the reference every `dt` [s]: t, theta1_ref, psi1_ref, theta2_ref, their
 /// first and second derivatives, clearance (smallest distance over pairs) [m],

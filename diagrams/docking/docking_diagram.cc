@@ -55,8 +55,7 @@ std::shared_ptr<const Trajectory> MakeScenarioReference(const DockingScenario& s
 }
 
 FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario) {
-  if (scenario.funnel.kind == FunnelSpec::Kind::kConstant) return FunnelFunction::Constant(scenario.funnel.phi);
-  return FunnelFunction::ExponentiallyShrinking(scenario.funnel.r0, scenario.funnel.r_inf, scenario.funnel.c);
+  return FunnelFromSpec(scenario.funnel);
 }
 
 std::vector<std::string> DockingDiagram::ObservationNames(DockingObservation observation) {

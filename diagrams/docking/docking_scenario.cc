@@ -70,9 +70,7 @@ void RequireFinite(const Eigen::Matrix<double, N, 1>& v, const std::string& path
 std::optional<std::string> FunnelPreconditionFailure(const DockingScenario& s, const Trajectory& reference,
                                                      const std::string& name) {
   const FunnelSpec& f = s.funnel;
-  const double phi0 = f.kind == FunnelSpec::Kind::kConstant
-                          ? FunnelFunction::Constant(f.phi).phi(0.0)
-                          : FunnelFunction::ExponentiallyShrinking(f.r0, f.r_inf, f.c).phi(0.0);
+  const double phi0 = FunnelFromSpec(f).phi(0.0);
   Eigen::VectorXd y_ref(9), y_ref_dot(9), y_ref_ddot(9), u(9);
   reference.Evaluate(0.0, y_ref, y_ref_dot, y_ref_ddot);
   const Eigen::VectorXd e = s.initial_state.head<9>() - y_ref;
@@ -117,8 +115,10 @@ void Check(const DockingScenario& s, const Reporter& fail) {
                                                       ") <= r0 < inf");
     }
     RequireNonNegative(f.c, "funnel.phi.c", fail);
+  } else if (f.kind == FunnelSpec::Kind::kProfile) {
+    if (!f.profile) fail({"funnel.phi.type"}, "funnel.phi.type = profile needs funnel.phi.times and funnel.phi.values");
   } else {
-    fail({"funnel.phi.type"}, "funnel.phi.type is not a valid type, expected constant or exponential");
+    fail({"funnel.phi.type"}, "funnel.phi.type is not a valid type, expected constant, exponential or profile");
   }
 
   RequirePositive(s.cbf.k0, "safety_filter.cbf.k0", fail);
@@ -227,16 +227,41 @@ constexpr const char* kSchemes = "one of cvode-bdf, cvode-adams, arkode-erk, rk4
 
 // Each Read* reads one map of the scenario into `s`: the keys it names, in the
 // order messages list them. Keys left out keep their values.
+// A list of finite numbers (any length), failing at the element's line.
+std::vector<double> ReadFiniteList(const YamlValue& v, const std::string& expected) {
+  std::vector<double> out;
+  for (const YamlValue& e : v.Elements(expected)) out.push_back(e.Number(internal::Finiteness::kFinite));
+  return out;
+}
+
+// funnel.phi.times and .values: the profile's knots, checked by FunnelProfile (its
+// message, at the line of the times).
+void ReadProfile(YamlMapReader& r, FunnelSpec* f) {
+  const auto times = r.Find("times");
+  const auto values = r.Find("values");
+  if (!times && !values) return;
+  if (!times || !values) r.Fail("funnel.phi needs both times and values for a profile");
+  try {
+    f->profile = std::make_shared<const FunnelProfile>(ReadFiniteList(*times, "a list of knot times [s]"),
+                                                       ReadFiniteList(*values, "a list of knot values phi"));
+  } catch (const std::invalid_argument& e) {
+    if (std::string(e.what()).rfind("FunnelProfile", 0) != 0) throw;
+    times->Fail(std::string("funnel.phi.times/values: ") + e.what());
+  }
+}
+
 void ReadPhi(YamlMapReader r, FunnelSpec* f) {
   if (const auto type = r.Find("type")) {
-    f->kind = type->Choice<FunnelSpec::Kind>(
-        {{"constant", FunnelSpec::Kind::kConstant}, {"exponential", FunnelSpec::Kind::kExponential}}, "type",
-        "constant or exponential");
+    f->kind = type->Choice<FunnelSpec::Kind>({{"constant", FunnelSpec::Kind::kConstant},
+                                              {"exponential", FunnelSpec::Kind::kExponential},
+                                              {"profile", FunnelSpec::Kind::kProfile}},
+                                             "type", "constant, exponential or profile");
   }
   f->phi = r.Optional("value", f->phi);
   f->r0 = r.Optional("r0", f->r0);
   f->r_inf = r.Optional("r_inf", f->r_inf);
   f->c = r.Optional("c", f->c);
+  ReadProfile(r, f);
   r.RefuseUnknownKeys();
 }
 
@@ -403,6 +428,29 @@ void PerturbationsToYaml(const DockingScenario& s, std::ostringstream& out) {
       << "  period: " << FormatYamlDouble(n.period) << "  # sensor period [s], > 0\n";
 }
 
+const char* FunnelKindName(FunnelSpec::Kind kind) {
+  switch (kind) {
+    case FunnelSpec::Kind::kConstant: return "constant";
+    case FunnelSpec::Kind::kExponential: return "exponential";
+    case FunnelSpec::Kind::kProfile: return "profile";
+  }
+  return "constant";
+}
+
+// A number list in shortest round-trip form.
+std::string YamlList(const std::vector<double>& v) {
+  std::string out = "[";
+  for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + FormatYamlDouble(v[i]);
+  return out + "]";
+}
+
+// The profile's knots (only when there is one: the seed's scenario prints as before).
+std::string ProfileYaml(const FunnelSpec& f) {
+  if (!f.profile) return "";
+  return "    times: " + YamlList(f.profile->times()) + "  # profile: knot times [s], increasing\n" +
+         "    values: " + YamlList(f.profile->phis()) + "  # profile: phi at the knots [1/(m, rad)], > 0\n";
+}
+
 }  // namespace
 
 std::string DockingScenarioToYaml(const DockingScenario& s) {
@@ -414,12 +462,13 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "  enabled: " << (s.funnel_enabled ? "true" : "false")
       << "  # true: funnel-guarded loop; false: pure RL, u = u_RL\n"
       << "  phi:  # funnel function: |e(t)| < 1/phi(t), e = y - y_ref (m, rad)\n"
-      << "    type: " << (f.kind == FunnelSpec::Kind::kExponential ? "exponential" : "constant")
-      << "  # constant: phi = value; exponential: 1/phi = (r0 - r_inf) exp(-c t) + r_inf\n"
+      << "    type: " << FunnelKindName(f.kind)
+      << "  # constant: phi = value; exponential: 1/phi = (r0 - r_inf) exp(-c t) + r_inf; profile: C2 through knots\n"
       << "    value: " << FormatYamlDouble(f.phi) << "  # constant: phi [1/(m, rad)], > 0 (the seed: 8/pi)\n"
       << "    r0: " << FormatYamlDouble(f.r0) << "  # exponential: funnel radius at t = 0 [m, rad], >= r_inf\n"
       << "    r_inf: " << FormatYamlDouble(f.r_inf) << "  # exponential: funnel radius as t -> inf [m, rad], > 0\n"
       << "    c: " << FormatYamlDouble(f.c) << "  # exponential: decay rate of the radius [1/s], >= 0\n"
+      << ProfileYaml(f)
       << "safety_filter:  # what guards u_RL when funnel.enabled (docs/control.md)\n"
       << "  kind: " << (s.funnel_enabled ? SafetyFilterKindName(s.safety_filter) : "none")
       << "  # dwell_time_funnel (the seed's) | funnel (always on) | cbf (control barrier function) | none\n"
@@ -466,6 +515,17 @@ void ValidateDockingScenario(const DockingScenario& scenario) {
   Check(scenario, [](std::initializer_list<std::string>, const std::string& message) {
     throw std::invalid_argument("DockingScenario: " + message);
   });
+}
+
+FunnelFunction FunnelFromSpec(const FunnelSpec& f) {
+  switch (f.kind) {
+    case FunnelSpec::Kind::kConstant: return FunnelFunction::Constant(f.phi);
+    case FunnelSpec::Kind::kExponential: return FunnelFunction::ExponentiallyShrinking(f.r0, f.r_inf, f.c);
+    case FunnelSpec::Kind::kProfile:
+      if (!f.profile) throw std::invalid_argument("funnel.phi.type = profile without times and values");
+      return FunnelFunction::Profile(f.profile);
+  }
+  throw std::invalid_argument("funnel.phi.type is not a valid type");
 }
 
 void CheckFunnelPrecondition(const DockingScenario& scenario, const Trajectory& reference) {

@@ -3,6 +3,7 @@
 /// DockingScenario: everything one run of the guarded docking loop depends on.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -10,19 +11,29 @@
 #include "safedock/common/trajectories/trajectory.h"
 #include "safedock/diagrams/simulator_config.h"
 #include "safedock/systems/control/control_barrier_filter.h"
+#include "safedock/systems/control/funnel_function.h"
+#include "safedock/systems/control/funnel_profile.h"
 #include "safedock/systems/satellite/satellite_parameters.h"
 
 namespace safedock {
 
 /// The funnel's shape: 1/phi(t) is the funnel radius (the bound on |e(t)|).
 struct FunnelSpec {
-  enum class Kind { kConstant, kExponential };
+  /// kConstant (the seed's), kExponential, or kProfile (a C2 profile through knots,
+  /// e.g. shaped by `safedock plan` from the clearance along a planned reference).
+  enum class Kind { kConstant, kExponential, kProfile };
   Kind kind = Kind::kConstant;
   double phi = 8.0 / 3.14159265358979323846;  ///< kConstant: phi [1/rad] (the seed: 8/pi)
   double r0 = 0.5;                            ///< kExponential: radius at t = 0
   double r_inf = 0.1;                         ///< kExponential: radius as t -> inf (> 0)
   double c = 0.1;                             ///< kExponential: decay rate [1/s]
+  /// kProfile: the knots (times [s], phi [1/(m, rad)]); shared, immutable.
+  std::shared_ptr<const FunnelProfile> profile;
 };
+
+/// The funnel function `spec` describes (throws std::invalid_argument for bad
+/// parameters, or a kProfile spec without a profile).
+FunnelFunction FunnelFromSpec(const FunnelSpec& spec);
 
 /// Which safety filter guards the learner's input when the loop is guarded (docs/control.md).
 enum class SafetyFilterKind {

@@ -58,6 +58,14 @@ FunnelFunction FunnelFunction::Profile(FunnelProfile profile) {
   return f;
 }
 
+FunnelFunction FunnelFunction::Profile(std::shared_ptr<const FunnelProfile> profile) {
+  if (!profile) throw std::invalid_argument("FunnelFunction::Profile: parameter profile is null");
+  FunnelFunction f;
+  f.kind_ = Kind::kProfile;
+  f.profile_ = std::move(profile);
+  return f;
+}
+
 double FunnelFunction::phi(double t) const {
   switch (kind_) {
     case Kind::kConstant: return phi0_;

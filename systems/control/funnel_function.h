@@ -29,6 +29,8 @@ class FunnelFunction {
   /// A C2 funnel through knots, blended by the smootherstep (FunnelProfile), with
   /// analytic phi_dot and phi_ddot. The profile is shared (copies are cheap).
   static FunnelFunction Profile(FunnelProfile profile);
+  /// As Profile(FunnelProfile), sharing `profile` (throws std::invalid_argument if null).
+  static FunnelFunction Profile(std::shared_ptr<const FunnelProfile> profile);
   static FunnelFunction Custom(std::function<double(double)> phi, std::function<double(double)> phi_dot,
                                std::function<double(double)> phi_ddot = {});
 
