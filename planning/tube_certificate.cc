@@ -114,20 +114,22 @@ double TubeCertificate::PairJacobianNorm(const CollisionWorld& world, int p, con
   const SatelliteKinematics k = dynamics_.ForwardKinematics(q);
   // J is affine in the point's position along the link (or in the box), so its norm
   // is convex there and largest at an extreme point.
+  // The body-link 2 pair (obstacle < 0) moves link 2 relative to the body.
+  const ChaserPart part = pair.obstacle < 0 ? ChaserPart::kLink2 : pair.part;
   std::vector<Eigen::Vector3d> points;
-  if (pair.part == ChaserPart::kBody) {
+  if (part == ChaserPart::kBody) {
     const SatelliteParameters& c = dynamics_.parameters();
     for (int i = 0; i < 8; ++i) {
       const Eigen::Vector3d w(((i & 1) ? 0.5 : -0.5) * c.body_length, ((i & 2) ? 0.5 : -0.5) * c.body_width,
                               ((i & 4) ? 0.5 : -0.5) * c.body_height);
       points.push_back(k.body_position + k.body_rotation * w);
     }
-  } else if (pair.part == ChaserPart::kLink1) {
+  } else if (part == ChaserPart::kLink1) {
     points = {k.shoulder, k.elbow};
   } else {
     points = {k.elbow, k.tip};
   }
-  const bool arm = pair.part != ChaserPart::kBody, on_link2 = pair.part == ChaserPart::kLink2;
+  const bool arm = part != ChaserPart::kBody, on_link2 = part == ChaserPart::kLink2;
   double norm = 0.0;
   for (const Eigen::Vector3d& x : points) {
     const Jacobian j = PointJacobian(q, k, x, arm, on_link2);
