@@ -30,6 +30,11 @@ void CheckEqual(const DockingScenario& a, const DockingScenario& b) {
   CHECK(a.funnel.r0 == b.funnel.r0);
   CHECK(a.funnel.r_inf == b.funnel.r_inf);
   CHECK(a.funnel.c == b.funnel.c);
+  REQUIRE((a.funnel.profile == nullptr) == (b.funnel.profile == nullptr));
+  if (a.funnel.profile) {
+    CHECK(a.funnel.profile->times() == b.funnel.profile->times());
+    CHECK(a.funnel.profile->phis() == b.funnel.profile->phis());
+  }
   CHECK(a.lambda == b.lambda);
   CHECK(a.dwell_time == b.dwell_time);
   CHECK(a.policy_period == b.policy_period);
@@ -213,6 +218,33 @@ TEST_CASE("DockingScenarioToYaml reads back identically") {
   }
 }
 
+TEST_CASE("A profile funnel reads, evaluates and round-trips; bad knots are refused with the line") {
+  const std::string yaml = "funnel:\n  phi:\n    type: profile\n    times: [0, 2.5, 10]\n    values: [3, 30, 0.1]\n";
+  const DockingScenario s = ParseDockingScenario(yaml, "scenario.yaml");
+  REQUIRE(s.funnel.kind == FunnelSpec::Kind::kProfile);
+  REQUIRE(s.funnel.profile);
+  const FunnelFunction f = FunnelFromSpec(s.funnel);
+  CHECK(f.phi(0.0) == 3.0);
+  CHECK(f.phi(2.5) == 30.0);
+  CHECK(f.phi(20.0) == 0.1);
+  CHECK(f.phi(1.25) == Approx(16.5));  // the smootherstep's midpoint
+  DockingScenario odd = s;
+  odd.funnel.profile = std::make_shared<const FunnelProfile>(std::vector<double>{0.1, 1.0 / 3.0, 7.0},
+                                                             std::vector<double>{std::numbers::pi, 2.0 / 7.0, 1e-3});
+  CheckEqual(ParseDockingScenario(DockingScenarioToYaml(odd)), odd);
+  CheckError("funnel:\n  phi:\n    type: profile\n", 3, "funnel.phi.type = profile needs funnel.phi.times");
+  CheckError("funnel:\n  phi:\n    type: profile\n    times: [0, 1]\n", 2, "needs both times and values");
+  CheckError("funnel:\n  phi:\n    type: profile\n    times: [0, 1, 1]\n    values: [1, 2, 3]\n", 4,
+             "time[2] = 1 does not exceed time[1] = 1");
+  CheckError("funnel:\n  phi:\n    type: profile\n    times: [0, 1]\n    values: [1, -2]\n", 4,
+             "phi[1] = -2 is invalid");
+  CheckError("funnel:\n  phi:\n    type: profile\n    times: [0, 1]\n    values: [1]\n", 4,
+             "2 knot times but 1 values");
+  CheckError("funnel:\n  phi:\n    type: profile\n    times: [0, .nan]\n    values: [1, 2]\n", 4,
+             "funnel.phi.times[1]");
+  CheckError("funnel:\n  phi:\n    type: spline\n", 3, "funnel.phi.type", "constant, exponential or profile");
+}
+
 TEST_CASE("A partial YAML overrides only the keys it names") {
   const DockingScenario s = ParseDockingScenario(
       "activation:\n"
@@ -273,7 +305,7 @@ TEST_CASE("Wrong types are reported with their path, value and line") {
   CheckError("initial_state: 0\n", 1, "initial_state is a scalar ('0'), expected a sequence of 18 numbers");
   CheckError("reference: [a, b]\n", 1, "reference is a sequence, expected a string");
   CheckError("funnel:\n  phi: {type: linear}\n", 2, "funnel.phi.type = 'linear' is not a valid type",
-             "expected constant or exponential");
+             "expected constant, exponential or profile");
   CheckError("- 1\n- 2\n", 1, "the scenario is a sequence, expected a map");
   std::string block = "initial_state:\n  - 0\n  - 0\n  - x\n";
   for (int i = 3; i < 18; ++i) block += "  - 0\n";
