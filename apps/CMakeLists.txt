@@ -11,6 +11,7 @@ add_executable(safedock_cli
   demo_command.cc
   high_gain_command.cc
   docking_runs.cc
+  episode_clearance.cc
   simulate_command.cc
   plan_command.cc
   learning_commands.cc

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -35,11 +36,13 @@ void ApplyGuardOptions(const std::string& funnel, const std::string& filter, Doc
 
 std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& docking, int episodes,
                                                       const std::function<std::uint64_t(int)>& seed_of, int threads,
-                                                      const std::string& dir) {
+                                                      const std::string& dir, const EpisodeClearanceCheck& check,
+                                                      std::vector<EpisodeClearance>* clearances) {
   if (episodes < 1) throw std::invalid_argument("--episodes must be >= 1, got " + std::to_string(episodes));
   if (episodes > 1000000) throw std::invalid_argument("--episodes must be <= 1000000, got " + std::to_string(episodes));
   if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
   std::vector<DockingEpisodeResult> results(static_cast<std::size_t>(episodes));
+  if (clearances) clearances->assign(static_cast<std::size_t>(episodes), EpisodeClearance{});
   std::mutex print;
   int done = 0;
   ThreadPool pool(std::min(threads, episodes));
@@ -48,6 +51,7 @@ std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& dock
     char name[64];
     std::snprintf(name, sizeof name, "/episode_%03d.csv", k);
     WriteFileAtomically(dir + name, DockingEpisodeCsv(r, docking.scenario));
+    if (check && clearances) (*clearances)[static_cast<std::size_t>(k)] = check(r.log);
     r.log = VectorLog();  // the CSV holds it; keep memory flat
     const std::lock_guard<std::mutex> lock(print);
     ++done;
@@ -110,7 +114,14 @@ std::string EpisodeJson(const DockingEpisodeResult& r) {
 
 }  // namespace
 
-std::string DockingSummaryJson(const std::string& header, const std::vector<DockingEpisodeResult>& results) {
+std::string DockingSummaryJson(const std::string& header, const std::vector<DockingEpisodeResult>& results,
+                               const std::vector<EpisodeClearance>* clearances) {
+  if (clearances && clearances->size() != results.size()) {
+    throw std::invalid_argument("DockingSummaryJson: " + std::to_string(clearances->size()) + " clearances for " +
+                                std::to_string(results.size()) + " episodes");
+  }
+  int collisions = 0;
+  double min_distance = std::numeric_limits<double>::infinity();
   int violations = 0;
   std::size_t interventions = 0;
   double max_e1 = 0, max_e2 = 0, active = 0, wall = 0, ret = 0, peak = 0;
@@ -127,7 +138,17 @@ std::string DockingSummaryJson(const std::string& header, const std::vector<Dock
     wall += r.wall_time_s;
     ret += r.episode_return;
     derivs += r.derivative_evaluations;
-    episodes += "    " + EpisodeJson(r) + (k + 1 < results.size() ? ",\n" : "\n");
+    std::string episode = EpisodeJson(r);
+    if (clearances) {
+      const EpisodeClearance& c = (*clearances)[k];
+      collisions += c.collided;
+      min_distance = std::min(min_distance, c.min_target_distance);
+      episode.pop_back();  // the closing brace
+      episode += ", \"min_target_distance\": " + Number(c.min_target_distance) +
+                 ", \"collided\": " + (c.collided ? "true" : "false") +
+                 (c.collided ? ", \"collision_time\": " + Number(c.collision_time) : std::string()) + "}";
+    }
+    episodes += "    " + episode + (k + 1 < results.size() ? ",\n" : "\n");
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, results.size()));
   std::ostringstream json;
@@ -137,7 +158,9 @@ std::string DockingSummaryJson(const std::string& header, const std::vector<Dock
        << ", \"max_e1_norm\": " << Number(max_e1) << ", \"max_e2_norm\": " << Number(max_e2)
        << ", \"interventions\": " << interventions << ", \"mean_interventions\": " << Number(interventions / n)
        << ", \"mean_active_time_fraction\": " << Number(active / n) << ", \"peak_correction\": " << Number(peak)
-       << ", \"derivative_evaluations\": " << derivs << ", \"wall_time_s\": " << Number(wall) << "}\n}\n";
+       << ", \"derivative_evaluations\": " << derivs << ", \"wall_time_s\": " << Number(wall);
+  if (clearances) json << ", \"min_target_distance\": " << Number(min_distance) << ", \"collisions\": " << collisions;
+  json << "}\n}\n";
   return json.str();
 }
 

@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
 #include "docking_runs.h"
+#include "episode_clearance.h"
 #include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
@@ -199,9 +201,12 @@ int RunSimulate(const SimulateOptions& options) {
   const std::string& dir = out.path();
   std::printf("simulating %d episode(s) of %.0f s, safety filter %s, %s\n", options.episodes, scenario.horizon,
               docking.filter_name().c_str(), PolicyLabel(options).c_str());
-  const auto results = RunAndWriteEpisodes(docking, options.episodes, episodes.seed_of, options.threads, dir);
-  WriteFileAtomically(dir + "/summary.json",
-                      DockingSummaryJson(SummaryHeader(options, scenario, docking.filter_name()), results));
+  const EpisodeClearanceCheck check = MakeClearanceCheck(scenario);
+  std::vector<EpisodeClearance> clearances;
+  const auto results =
+      RunAndWriteEpisodes(docking, options.episodes, episodes.seed_of, options.threads, dir, check, &clearances);
+  WriteFileAtomically(dir + "/summary.json", DockingSummaryJson(SummaryHeader(options, scenario, docking.filter_name()),
+                                                                results, check ? &clearances : nullptr));
   if (options.figures) {
     PlotArmTracking(dir);
     PlotE2(dir, options.episodes, scenario.lambda);
@@ -219,6 +224,16 @@ int RunSimulate(const SimulateOptions& options) {
   const double n = static_cast<double>(results.size());
   std::printf("mean return %.3f, %d violation(s), %zu intervention(s) in %d episode(s); %.1f ms per episode\n",
               ret / n, violations, interventions, options.episodes, 1e3 * wall / n);
+  if (check) {
+    int collisions = 0;
+    double closest = std::numeric_limits<double>::infinity();
+    for (const EpisodeClearance& c : clearances) {
+      collisions += c.collided;
+      closest = std::min(closest, c.min_target_distance);
+    }
+    std::printf("planned scene: %d collision(s) in %d episode(s), smallest distance to the target %.4f m (every %g s)\n",
+                collisions, options.episodes, closest, scenario.log_period);
+  }
   std::printf("results in %s: episode_NNN.csv summary.json%s\n", out.final_path().c_str(),
               options.figures ? " arm_tracking.png e2_norm.png" : "");
   return 0;

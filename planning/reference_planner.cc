@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
 #include "safedock/common/trajectories/reference_file.h"
@@ -83,6 +85,9 @@ std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& w
          "# with the tube certificate of its funnel (docs/planning.md).\n";
   out << ReferenceFileYaml(*plan.smoothing.spline);
   out << "funnel: " << FunnelPhiYaml(plan.funnel) << "  # the certified funnel (a scenario's funnel.phi)\n";
+  out << "scene:  # planned in (the scene format of docs/planning.md)\n";
+  std::istringstream scene(SceneToYaml(world.scene()));
+  for (std::string line; std::getline(scene, line);) out << "  " << line << "\n";
   const CertificateResult& c = plan.certificate;
   out << "certificate:\n"
       << "  certified: " << (c.certified ? "true" : "false") << "\n"
@@ -122,6 +127,19 @@ std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& w
   out << "  times: {plan: " << f(plan.plan_time) << ", smooth: " << f(plan.smooth_time)
       << ", certify: " << f(plan.certify_time) << "}  # s\n";
   return out.str();
+}
+
+std::optional<Scene> LoadReferenceScene(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ": cannot read the reference file: " + e.what());
+  }
+  if (!root.IsMap() || !root["scene"]) return std::nullopt;
+  YAML::Emitter text;
+  text << root["scene"];
+  return ParseScene(text.c_str(), path + " (its scene: block)");
 }
 
 std::string FunnelPhiYaml(const FunnelFunction& funnel) {

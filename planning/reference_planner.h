@@ -76,10 +76,16 @@ struct ReferencePlan {
 ReferencePlan PlanReference(const CollisionWorld& world, const ReferencePlanOptions& options);
 
 /// The reference file for `plan` (ReferenceFileYaml plus `funnel:` (the certified
-/// funnel, in the form of a scenario's funnel.phi), `certificate:` and `plan:`
+/// funnel, in the form of a scenario's funnel.phi), `scene:` (the world's scene, as
+/// SceneToYaml writes it), `certificate:` and `plan:`
 /// blocks that LoadReferenceFile accepts and ignores).
 std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& world,
                               const ReferencePlanOptions& options);
+
+/// The scene stored in a reference file's `scene:` block (ReferencePlanYaml writes
+/// it), or nothing if the file has none. Throws std::invalid_argument naming the
+/// file for an unreadable file or a malformed scene.
+std::optional<Scene> LoadReferenceScene(const std::string& path);
 
 /// The funnel as the YAML flow map a scenario's `funnel.phi` reads:
 /// {type: constant, value: ...} or {type: profile, times: [...], values: [...]}.

@@ -70,7 +70,7 @@ std::shared_ptr<const QuinticSpline> ParseReferenceFile(const std::string& yaml,
   YamlMapReader root = document.Root(yaml);
   RequireText(root, "format", kReferenceFileFormat);
   YamlMapReader spline = root.Get("spline", "a map").Map();
-  for (const char* informational : {"funnel", "certificate", "plan"}) {
+  for (const char* informational : {"funnel", "scene", "certificate", "plan"}) {
     if (const auto block = root.Find(informational)) block->RefuseDuplicateKeys();
   }
   root.RefuseUnknownKeys();

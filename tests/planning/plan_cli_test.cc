@@ -13,6 +13,8 @@
 #include "safedock/common/output_lock.h"
 #include "safedock/common/trajectories/reference_file.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
+#include "safedock/planning/reference_planner.h"
+#include "tests/planning/independent_geometry.h"
 #include "tests/support/run_cli.h"
 #include "tests/support/temp_folder.h"
 
@@ -56,6 +58,65 @@ TEST_CASE("safedock plan: writes a reference the docking scenario reads, a CSV a
   std::ifstream in(out);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Catch::Contains("certified: true") && Catch::Contains("planner: rrtconnect"));
+  fs::remove_all(dir);
+}
+
+// A number after `"key": ` in `json` (the first occurrence after `from`).
+double JsonNumber(const std::string& json, const std::string& key, std::size_t from = 0) {
+  const std::size_t at = json.find("\"" + key + "\": ", from);
+  REQUIRE(at != std::string::npos);
+  return std::stod(json.substr(at + key.size() + 4));
+}
+
+TEST_CASE("safedock plan --shape-funnel writes REF.scenario.yaml, and simulate on it reports clearance and collisions") {
+  const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_shaped_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = (dir / "ref.yaml").string();
+  const Run r = RunCli("plan --shape-funnel --out " + out);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Catch::Contains("shaped funnel: 31 knots") && Catch::Contains("ref.scenario.yaml"));
+  const DockingScenario scenario = LoadDockingScenario((dir / "ref.scenario.yaml").string());
+  CHECK(scenario.reference == out);
+  CHECK(scenario.horizon == 30.0);
+  REQUIRE(scenario.funnel.kind == FunnelSpec::Kind::kProfile);
+  CHECK(scenario.funnel.profile->max_phi() > 2.0 * scenario.funnel.profile->min_phi());
+  const std::optional<Scene> scene = LoadReferenceScene(out);
+  REQUIRE(scene);
+  CHECK(scene->obstacles.size() == DefaultDockingScene().obstacles.size());
+
+  const Run sim = RunCli("simulate --config " + (dir / "ref.scenario.yaml").string() + " --policy random --episodes 2 " +
+                         "--out " + (dir / "run").string());
+  INFO(sim.output);
+  REQUIRE(sim.exit_code == 0);
+  CHECK_THAT(sim.output, Catch::Contains("planned scene: 0 collision(s) in 2 episode(s)"));
+  std::ifstream in(dir / "run" / "summary.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(json, Catch::Contains("\"collided\": false") && Catch::Contains("\"collisions\": 0"));
+  // Episode 0's smallest distance to the target, independently from its CSV: between
+  // the sampled lower bound of every target pair and the sampled distance of the links.
+  const double reported = JsonNumber(json, "min_target_distance");
+  const NumericCsv csv = ReadNumericCsv((dir / "run" / "episode_000.csv").string());
+  const SatelliteDynamics dyn(scene->chaser);
+  double lower = 1e9, upper = 1e9;
+  for (const auto& row : csv.rows) {
+    Vector9d q;
+    for (int j = 0; j < 9; ++j) q[j] = row[1 + j];  // columns t, x, ..., theta2
+    const SatelliteKinematics k = dyn.ForwardKinematics(q);
+    for (int i = 0; i < static_cast<int>(scene->obstacles.size()); ++i) {
+      const auto f = [&](const Eigen::Vector3d& x) { return test::PointObstacleDistance(*scene, i, x); };
+      for (const Capsule& c : {k.link1_capsule, k.link2_capsule}) {
+        double up = 0.0;
+        lower = std::min(lower, test::CapsuleDistanceLowerBound(c.a, c.b, scene->chaser.link_radius, f, 200, &up));
+        upper = std::min(upper, up);
+      }
+      lower = std::min(lower, f(k.body_position) - 0.5 * Eigen::Vector3d(1.0, 0.5, 0.5).norm());
+    }
+  }
+  CHECK(reported >= lower - 1e-6);
+  CHECK(reported <= upper + 1e-6);
+  CHECK(upper - lower < 0.01);
   fs::remove_all(dir);
 }
 

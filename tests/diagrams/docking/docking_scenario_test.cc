@@ -218,7 +218,7 @@ TEST_CASE("DockingScenarioToYaml reads back identically") {
   }
 }
 
-TEST_CASE("A profile funnel reads, evaluates and round-trips; bad knots are refused with the line") {
+TEST_CASE("A profile funnel reads, evaluates and round-trips, and bad knots are refused with the line") {
   const std::string yaml = "funnel:\n  phi:\n    type: profile\n    times: [0, 2.5, 10]\n    values: [3, 30, 0.1]\n";
   const DockingScenario s = ParseDockingScenario(yaml, "scenario.yaml");
   REQUIRE(s.funnel.kind == FunnelSpec::Kind::kProfile);

@@ -45,7 +45,7 @@ TEST_CASE("FunnelProfile interpolates its knots, holds outside and is monotone b
   }
 }
 
-TEST_CASE("FunnelProfile: analytic derivatives match central differences; C2 across knots") {
+TEST_CASE("FunnelProfile: analytic derivatives match central differences, C2 across knots") {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 20; ++trial) {
     const FunnelProfile p = RandomProfile(rng, 6);
@@ -131,7 +131,7 @@ TEST_CASE("LimitFunnelLogRate only tightens and meets the rate bound") {
   CHECK_THROWS_WITH(LimitFunnelLogRate({0.0, 1.0}, {1.0, 2.0}, 0.0), Catch::Contains("max_log_rate = 0"));
 }
 
-TEST_CASE("FunnelProfile refuses bad knots, naming index and value; FunnelFunction::Profile evaluates it") {
+TEST_CASE("FunnelProfile refuses bad knots, naming index and value, and FunnelFunction::Profile evaluates it") {
   using Catch::Contains;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_WITH(FunnelProfile({}, {}), Contains("at least one knot"));
