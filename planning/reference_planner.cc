@@ -21,6 +21,15 @@ double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The smallest funnel radius over [0, t_end], sampled every dt and at t_end (exact for
+// a profile: its knots and ends).
+double MinRadius(const FunnelFunction& funnel, double t_end, double dt) {
+  if (const FunnelProfile* p = funnel.profile()) return 1.0 / p->max_phi();
+  double r = funnel.radius(t_end);
+  for (double t = 0.0; t < t_end; t += dt) r = std::min(r, funnel.radius(t));
+  return r;
+}
+
 // Checked before the certificate samples [0, horizon]: an infinite one never ends.
 void CheckPlanOptions(const ReferencePlanOptions& options) {
   const auto positive = [](double value, const char* name) {
@@ -45,9 +54,13 @@ ReferencePlan PlanReference(const CollisionWorld& world, const ReferencePlanOpti
   const Scene& scene = world.scene();
   const TubeCertificate certificate(scene.chaser);
   const double horizon = options.horizon > 0.0 ? options.horizon : options.smoother.duration;
-  plan.max_radius = TubeCertificate::MaxRadius(options.funnel, 0.0, std::max(horizon, options.smoother.duration),
-                                               options.certificate_dt);
-  plan.margins = certificate.PairMargins(world, plan.max_radius).array() + options.extra_margin;
+  const double t_end = std::max(horizon, options.smoother.duration);
+  plan.max_radius = TubeCertificate::MaxRadius(options.funnel, 0.0, t_end, options.certificate_dt);
+  // A time-varying funnel: the path (no time in OMPL) keeps the tightest tube's
+  // margins, the spline each time's own (SmootherOptions::tube_radius).
+  const double min_radius = MinRadius(options.funnel, t_end, options.certificate_dt);
+  const bool varying = min_radius < plan.max_radius * (1.0 - 1e-12);
+  plan.margins = certificate.PairMargins(world, varying ? min_radius : plan.max_radius).array() + options.extra_margin;
 
   auto t0 = std::chrono::steady_clock::now();
   PlannerOptions planner_options = options.planner;
@@ -61,6 +74,15 @@ ReferencePlan PlanReference(const CollisionWorld& world, const ReferencePlanOpti
   t0 = std::chrono::steady_clock::now();
   SmootherOptions smoother_options = options.smoother;
   smoother_options.margins = plan.margins;
+  if (varying) {
+    smoother_options.margins = Eigen::VectorXd::Constant(plan.margins.size(), options.extra_margin);
+    smoother_options.tube_gains = certificate.PairMargins(world, 1.0);
+    const FunnelFunction funnel = options.funnel;
+    const double dt = options.certificate_dt;  // the largest radius within a certificate step of t
+    smoother_options.tube_radius = [funnel, dt](double t) {
+      return TubeCertificate::MaxRadius(funnel, std::max(0.0, t - dt), t + dt, dt);
+    };
+  }
   const SplineSmoother smoother(world, smoother_options);
   plan.smoothing = smoother.Smooth(plan.path);
   plan.smooth_time = Since(t0);

@@ -46,7 +46,9 @@ struct ReferencePlan {
   Eigen::Vector3d start;
   /// Goal joint angles [rad].
   Eigen::Vector3d goal;
-  /// Margin per pair [m]: TubeCertificate::PairMargins(largest funnel radius) + extra_margin.
+  /// Margin per pair of the path [m]: TubeCertificate::PairMargins(largest funnel
+  /// radius) + extra_margin; for a time-varying funnel the smallest radius (the spline
+  /// then keeps PairMargins(radius(t)) + extra_margin at each time t).
   Eigen::VectorXd margins;
   /// The largest funnel radius over [0, horizon].
   double max_radius = 0.0;
@@ -68,8 +70,9 @@ struct ReferencePlan {
 
 /// Plans a reference for `world`: margins from the tube (the funnel's largest
 /// radius over the horizon times each pair's Lipschitz constant, plus
-/// extra_margin), the goal (given or by IK), an OMPL path with those margins,
-/// an Ipopt spline with those margins and the certificate. Throws PlanningError
+/// extra_margin; for a time-varying funnel, the path keeps the smallest radius's and
+/// the spline each time's), the goal (given or by IK), an OMPL path with those margins,
+/// an Ipopt spline with those margins, optionally a shaped funnel, and the certificate. Throws PlanningError
 /// (start/goal in collision, unreachable grasp, no path, smoothing failed). A
 /// reference that is smooth but not certified is returned (certificate.certified
 /// is false): the caller decides.

@@ -78,9 +78,9 @@ struct Sample {
 
 class SmootherNlp final : public Ipopt::TNLP {
  public:
-  SmootherNlp(const CollisionWorld& world, const Eigen::VectorXd& margins, const SmootherOptions& o, Layout layout,
+  SmootherNlp(const CollisionWorld& world, const SplineSmoother& smoother, const SmootherOptions& o, Layout layout,
               std::vector<double> x0, int samples_per_segment)
-      : world_(world), margins_(margins), o_(o), layout_(std::move(layout)), x0_(std::move(x0)) {
+      : world_(world), smoother_(smoother), o_(o), layout_(std::move(layout)), x0_(std::move(x0)) {
     for (int k = 0; k < layout_.segments; ++k) {
       for (int i = 0; i < samples_per_segment; ++i) {
         if (k == 0 && i == 0) continue;  // the fixed start
@@ -217,7 +217,7 @@ class SmootherNlp final : public Ipopt::TNLP {
         row[j] = v[j];
         row[3 + j] = a[j];
       }
-      row[6] = SoftSlack(q);
+      row[6] = SoftSlack(q, smp.t);
     }
     return true;
   }
@@ -233,7 +233,7 @@ class SmootherNlp final : public Ipopt::TNLP {
       if (values) {
         Eigen::Vector3d q, v, a;
         Evaluate(x, smp, &q, &v, &a);
-        SoftSlack(q, &grad_q);
+        SoftSlack(q, smp.t, &grad_q);
       }
       for (int j = 0; j < 3; ++j) {  // velocity and acceleration of joint j
         for (int c = 0; c < 6; ++c) {
@@ -300,14 +300,14 @@ class SmootherNlp final : public Ipopt::TNLP {
   // (never above the minimum, at most tau log(#pairs) below it) [m].
   // With `gradient`: also its gradient in q2 [m/rad], analytic (CollisionWorld::DistanceGradients)
   // or, if SmootherOptions::analytic_gradient is false, by central differences.
-  double SoftSlack(const Eigen::Vector3d& q, Eigen::Vector3d* gradient = nullptr) const {
+  double SoftSlack(const Eigen::Vector3d& q, double t, Eigen::Vector3d* gradient = nullptr) const {
     const double tau = o_.softmin_scale;
     if (gradient && o_.analytic_gradient) {
       world_.DistanceGradients(q, &distances_, &gradients_);
     } else {
       world_.Distances(q, &distances_);
     }
-    const Eigen::ArrayXd s = (distances_ - margins_).array();
+    const Eigen::ArrayXd s = (distances_ - smoother_.MarginsAt(t)).array();
     const double m = s.minCoeff();
     const Eigen::ArrayXd w = (-(s - m) / tau).exp();
     const double value = m - tau * std::log(w.sum());
@@ -319,7 +319,7 @@ class SmootherNlp final : public Ipopt::TNLP {
           Eigen::Vector3d qp = q, qm = q;
           qp[j] += o_.fd_step;
           qm[j] -= o_.fd_step;
-          (*gradient)[j] = (SoftSlack(qp) - SoftSlack(qm)) / (2.0 * o_.fd_step);
+          (*gradient)[j] = (SoftSlack(qp, t) - SoftSlack(qm, t)) / (2.0 * o_.fd_step);
         }
       }
     }
@@ -361,7 +361,7 @@ class SmootherNlp final : public Ipopt::TNLP {
   }
 
   const CollisionWorld& world_;
-  const Eigen::VectorXd& margins_;
+  const SplineSmoother& smoother_;  // its margins at time t
   const SmootherOptions& o_;
   Layout layout_;
   std::vector<double> x0_;
@@ -429,13 +429,14 @@ struct DenseCheck {
   double min_slack = std::numeric_limits<double>::infinity();
   double slack_time = 0.0;
   int slack_pair = 0;
+  double slack_margin = 0.0;  // that pair's margin at slack_time [m]
   double max_velocity = 0.0, velocity_time = 0.0;
   int velocity_joint = 0;
   double max_acceleration = 0.0, acceleration_time = 0.0;
   int acceleration_joint = 0;
 };
 
-DenseCheck Check(const CollisionWorld& world, const Eigen::VectorXd& margins, const QuinticSpline& spline, double dt) {
+DenseCheck Check(const CollisionWorld& world, const SplineSmoother& smoother, const QuinticSpline& spline, double dt) {
   DenseCheck c;
   Eigen::VectorXd y(9), yd(9), ydd(9);
   const int n = static_cast<int>(std::ceil(spline.end_time() / dt));
@@ -443,11 +444,13 @@ DenseCheck Check(const CollisionWorld& world, const Eigen::VectorXd& margins, co
     const double t = std::min(spline.end_time(), i * dt);
     spline.Evaluate(t, y, yd, ydd);
     int pair = 0;
+    const Eigen::VectorXd margins = smoother.MarginsAt(t);
     const double slack = world.MinSlack(y.tail<3>(), margins, &pair);
     if (slack < c.min_slack) {
       c.min_slack = slack;
       c.slack_time = t;
       c.slack_pair = pair;
+      c.slack_margin = margins[pair];
     }
     for (int j = 0; j < 3; ++j) {
       if (std::abs(yd[6 + j]) > c.max_velocity) {
@@ -466,13 +469,12 @@ DenseCheck Check(const CollisionWorld& world, const Eigen::VectorXd& margins, co
 }
 
 // The most violated requirement of a dense check, or "" if none is.
-std::string Violation(const CollisionWorld& world, const Eigen::VectorXd& margins, const SmootherOptions& o,
-                      const DenseCheck& c) {
+std::string Violation(const CollisionWorld& world, const SmootherOptions& o, const DenseCheck& c) {
   std::vector<std::pair<double, std::string>> v;
   if (c.min_slack < 0.0) {
-    v.push_back({-c.min_slack / std::max(1e-9, margins.maxCoeff()),
+    v.push_back({-c.min_slack / std::max(1e-9, c.slack_margin),
                  "clearance of " + world.pairs()[c.slack_pair].name + " at t = " + FormatForMessage(c.slack_time) + " s: distance " +
-                     FormatForMessage(c.min_slack + margins[c.slack_pair]) + " m < margin " + FormatForMessage(margins[c.slack_pair]) + " m"});
+                     FormatForMessage(c.min_slack + c.slack_margin) + " m < margin " + FormatForMessage(c.slack_margin) + " m"});
   }
   if (c.max_velocity > o.max_velocity) {
     v.push_back({c.max_velocity / o.max_velocity - 1.0, "velocity of " + std::string(kJoints[c.velocity_joint]) +
@@ -514,6 +516,21 @@ SplineSmoother::SplineSmoother(const CollisionWorld& world, SmootherOptions opti
   } else {
     margins_ = o.margins;
   }
+  if (o.tube_radius && o.tube_gains.size() != pairs) {
+    throw std::invalid_argument("smoother tube_gains: " + std::to_string(o.tube_gains.size()) + " values for " +
+                                std::to_string(pairs) + " pairs");
+  }
+  if (o.tube_radius && !o.tube_gains.allFinite()) throw std::invalid_argument("smoother tube_gains must be finite");
+}
+
+Eigen::VectorXd SplineSmoother::MarginsAt(double t) const {
+  if (!options_.tube_radius) return margins_;
+  const double r = options_.tube_radius(t);
+  if (!(r >= 0.0) || !std::isfinite(r)) {
+    throw std::invalid_argument("smoother tube_radius(" + FormatForMessage(t) + ") = " + FormatForMessage(r) +
+                                ", expected 0 <= radius < inf");
+  }
+  return margins_ + options_.tube_gains * r;
 }
 
 SmoothingResult SplineSmoother::Smooth(const PlannedPath& path) const {
@@ -562,7 +579,7 @@ SmoothingResult SplineSmoother::Smooth(const PlannedPath& path) const {
     if (status != Ipopt::Solve_Succeeded) {
       throw PlanningError(PlanningError::Kind::kSmoothingFailed, "Ipopt failed to initialise: " + StatusName(status));
     }
-    auto* raw = new SmootherNlp(world_, margins_, o, layout, x, samples);
+    auto* raw = new SmootherNlp(world_, *this, o, layout, x, samples);
     // The objective scaled to about 1 at the initial guess.
     const double f0 = raw->ObjectiveAt(x.data());
     app->Options()->SetNumericValue("obj_scaling_factor", f0 > 1e-300 ? 1.0 / f0 : 1.0);
@@ -572,8 +589,8 @@ SmoothingResult SplineSmoother::Smooth(const PlannedPath& path) const {
     if (Ipopt::IsValid(app->Statistics())) result.iterations += app->Statistics()->IterationCount();
     x = raw->solution();
     auto spline = MakeSpline(layout, x, world_.scene().body_pose);
-    const DenseCheck check = Check(world_, margins_, *spline, o.check_dt);
-    const std::string violation = Violation(world_, margins_, o, check);
+    const DenseCheck check = Check(world_, *this, *spline, o.check_dt);
+    const std::string violation = Violation(world_, o, check);
     const bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
     if (converged && violation.empty()) {
       result.spline = spline;

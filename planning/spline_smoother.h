@@ -2,6 +2,7 @@
 /// @file
 /// SplineSmoother: a collision-free path becomes a smooth, bounded C2 spline (Ipopt).
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -32,6 +33,12 @@ struct SmootherOptions {
   Eigen::VectorXd margins;
   /// Uniform margin when `margins` is empty [m].
   double clearance_margin = 0.05;
+  /// Time-varying margins (a tube whose radius changes along the reference): if set,
+  /// pair p needs margins_p + tube_gains_p * tube_radius(t) at time t [m], e.g. the
+  /// certificate's L_p times a shaped funnel's radius 1/phi(t). Empty: constant margins.
+  std::function<double(double)> tube_radius;
+  /// Per pair [m per unit of radius] (CollisionWorld::pairs() order), with tube_radius.
+  Eigen::VectorXd tube_gains;
   /// Extra slack demanded at the sample times [m], and the fraction of the velocity
   /// and acceleration bounds enforced there (what lies between samples is checked
   /// densely afterwards; if it fails the samples are doubled and the problem solved
@@ -108,8 +115,10 @@ class SplineSmoother {
   /// constraint (which bound or pair, at what time, by how much).
   SmoothingResult Smooth(const PlannedPath& path) const;
 
-  /// The margins in use, one per pair [m].
+  /// The constant part of the margins, one per pair [m].
   const Eigen::VectorXd& margins() const { return margins_; }
+  /// The margins in use at time t [m]: margins() plus tube_gains * tube_radius(t).
+  Eigen::VectorXd MarginsAt(double t) const;
 
  private:
   const CollisionWorld& world_;

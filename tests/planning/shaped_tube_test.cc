@@ -245,6 +245,39 @@ TEST_CASE("ShapeFunnel: the default plan's shaped funnel is certified, in its cl
   CHECK(worst > 0.0);
 }
 
+TEST_CASE("PlanReference with a given time-varying funnel: the spline keeps each time's tube, and is certified") {
+  const CollisionWorld world(DefaultDockingScene());
+  ReferencePlanOptions options;
+  // Wide (radius 1/12) while the arm is far from the target, tight (1/30) from 12 s on.
+  options.funnel = FunnelFunction::Profile(FunnelProfile({0.0, 6.0, 12.0}, {12.0, 12.0, 30.0}));
+  const ReferencePlan plan = PlanReference(world, options);
+  INFO(plan.certificate.Summary());
+  CHECK(plan.certificate.certified);
+  const TubeCertificate cert(world.scene().chaser);
+  const double l2 = cert.lipschitz().link2;
+  CHECK(plan.margins.maxCoeff() == Approx(l2 / 30.0 + options.extra_margin).epsilon(1e-12));  // the path: tightest tube
+  // Link 2's clearance, independently, against its time-varying margin L2 r(t) + extra.
+  const Scene& scene = world.scene();
+  Eigen::VectorXd y(9), yd(9), ydd(9);
+  double worst = 1e9, wide_needed = 0.0;
+  for (int i = 0; i <= 3000; ++i) {
+    const double t = i * 1e-2;
+    plan.smoothing.spline->Evaluate(t, y, yd, ydd);
+    const SatelliteKinematics k = world.dynamics().ForwardKinematics(Vector9d(y));
+    double d = 1e9;
+    for (int o = 0; o < static_cast<int>(scene.obstacles.size()); ++o) {
+      const auto f = [&](const Eigen::Vector3d& x) { return test::PointObstacleDistance(scene, o, x); };
+      d = std::min(d, test::CapsuleDistanceLowerBound(k.link2_capsule.a, k.link2_capsule.b, scene.chaser.link_radius, f, 1000));
+    }
+    const double needed = l2 * options.funnel.radius(t) + options.extra_margin;
+    wide_needed = std::max(wide_needed, needed);
+    worst = std::min(worst, d - needed);
+  }
+  INFO("link 2's smallest slack to its time-varying margin " << worst << " m");
+  CHECK(worst >= -5e-4);
+  CHECK(wide_needed > plan.margins.maxCoeff() + 0.2);  // more than the path's margin: the smoother enforced it
+}
+
 TEST_CASE("Closed loop on the shaped funnel: random policy, 20 seeds, inside the funnel, never colliding") {
   const CollisionWorld world(DefaultDockingScene());
   ReferencePlanOptions options;

@@ -5,7 +5,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <memory>
+
 #include "safedock/planning/planning_error.h"
+#include "safedock/systems/control/funnel_profile.h"
 #include "tests/planning/independent_geometry.h"
 #include "tests/planning/test_scenes.h"
 
@@ -101,6 +104,53 @@ TEST_CASE("SplineSmoother: finite-difference clearance gradients give a valid sp
   o.fd_step = 1e-3;
   const SmoothingResult r = SplineSmoother(f.world, o).Smooth(f.path);
   CheckSpline(f, o, r);
+}
+
+TEST_CASE("SplineSmoother: time-varying margins are met at dense samples where a constant one would not be") {
+  const Fixture f;
+  SmootherOptions o;
+  o.duration = 30.0;
+  o.clearance_margin = 0.05;
+  const SmoothingResult constant = SplineSmoother(f.world, o).Smooth(f.path);
+  // Where the constant-margin spline is tightest, demand 3 cm more (a tube of radius
+  // 0.03 / 1.0 around that time, blended in and out over 2 s).
+  const double t_tight = [&] {
+    Eigen::VectorXd y(9), yd(9), ydd(9);
+    double best = 1e9, at = 0.0;
+    for (int i = 0; i <= 3000; ++i) {
+      constant.spline->Evaluate(i * 1e-2, y, yd, ydd);
+      const double c = test::CheckedPairsLowerBound(f.scene, f.world.dynamics(), Vector9d(y), 400);
+      if (c < best) best = c, at = i * 1e-2;
+    }
+    return at;
+  }();
+  const auto bump = std::make_shared<const FunnelProfile>(
+      std::vector<double>{t_tight - 3.0, t_tight - 1.0, t_tight + 1.0, t_tight + 3.0},
+      std::vector<double>{1e6, 1.0 / 0.03, 1.0 / 0.03, 1e6});  // phi: the radius is 1/phi
+  SmootherOptions tv = o;
+  tv.tube_radius = [bump](double t) { return 1.0 / bump->phi(t); };
+  tv.tube_gains = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(f.world.pairs().size()));
+  const SplineSmoother smoother(f.world, tv);
+  CHECK(smoother.MarginsAt(t_tight)[0] == Approx(0.08).epsilon(1e-12));
+  CHECK(smoother.MarginsAt(t_tight - 5.0)[0] == Approx(0.05 + 1e-6).epsilon(1e-12));  // radius 1/phi = 1e-6 there
+  const SmoothingResult r = smoother.Smooth(f.path);
+  Eigen::VectorXd y(9), yd(9), ydd(9);
+  double worst = 1e9, constant_worst = 1e9;
+  for (int i = 0; i <= 3000; ++i) {
+    const double t = i * 1e-2;
+    const double margin = smoother.MarginsAt(t)[0];
+    r.spline->Evaluate(t, y, yd, ydd);
+    worst = std::min(worst, test::CheckedPairsLowerBound(f.scene, f.world.dynamics(), Vector9d(y), 1000) - margin);
+    constant.spline->Evaluate(t, y, yd, ydd);
+    constant_worst = std::min(constant_worst, test::CheckedPairsLowerBound(f.scene, f.world.dynamics(), Vector9d(y), 1000) - margin);
+  }
+  INFO("slack to the time-varying margin: " << worst << " m (the constant-margin spline's: " << constant_worst << " m)");
+  CHECK(worst >= -5e-4);         // independent lower bound: at most 0.5 mm low
+  CHECK(constant_worst < -0.02);  // the constant-margin spline breaks the time-varying margin
+  CHECK(r.dense_min_slack >= 0.0);
+  SmootherOptions bad = tv;
+  bad.tube_gains = Eigen::VectorXd::Ones(2);
+  CHECK_THROWS_WITH(SplineSmoother(f.world, bad), Catch::Contains("tube_gains: 2 values for"));
 }
 
 TEST_CASE("SplineSmoother: a duration too short for the bounds fails, naming the violated constraint") {
