@@ -8,9 +8,10 @@
 namespace safedock {
 namespace {
 
-void BM_PlanSmoothCertify(benchmark::State& state) {
+// Runs the pipeline once per iteration (seeds 1, 2, ...) with `options`, reporting
+// each stage's mean wall time (certify_ms includes the funnel shaping).
+void RunPipeline(benchmark::State& state, ReferencePlanOptions options) {
   const CollisionWorld world(DefaultDockingScene());
-  ReferencePlanOptions options;  // RRTConnect, 30 s, phi = 30
   double plan = 0, smooth = 0, certify = 0, iterations = 0, certified = 0;
   std::uint64_t seed = 1;
   for (auto _ : state) {
@@ -26,10 +27,30 @@ void BM_PlanSmoothCertify(benchmark::State& state) {
   state.counters["plan_ms"] = 1e3 * plan / n;
   state.counters["smooth_ms"] = 1e3 * smooth / n;
   state.counters["certify_ms"] = 1e3 * certify / n;
+  state.counters["total_ms"] = 1e3 * (plan + smooth + certify) / n;
   state.counters["ipopt_iter"] = iterations / n;
   state.counters["certified"] = certified / n;
 }
+
+// RRTConnect, 30 s, phi = 30, the global Lipschitz bound (the certificate before issue 16).
+void BM_PlanSmoothCertify(benchmark::State& state) {
+  ReferencePlanOptions options;
+  options.bound = TubeBound::kGlobal;
+  RunPipeline(state, options);
+}
 BENCHMARK(BM_PlanSmoothCertify)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+// The same with the local (Jacobian) bound.
+void BM_PlanSmoothCertifyLocal(benchmark::State& state) { RunPipeline(state, ReferencePlanOptions{}); }
+BENCHMARK(BM_PlanSmoothCertifyLocal)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+// Plan, smooth, shape the funnel from the clearance and certify it (safedock plan --shape-funnel).
+void BM_PlanSmoothShapeCertify(benchmark::State& state) {
+  ReferencePlanOptions options;
+  options.shaping = FunnelShapingOptions{};
+  RunPipeline(state, options);
+}
+BENCHMARK(BM_PlanSmoothShapeCertify)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 void BM_ClearanceQuery(benchmark::State& state) {
   const CollisionWorld world(DefaultDockingScene());

@@ -1,6 +1,7 @@
 #include "safedock/planning/tube_certificate.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -109,52 +110,68 @@ double TubeCertificate::PairJacobianLipschitz(const CollisionWorld& world, int p
   return lipschitz_.link2_jacobian;
 }
 
-double TubeCertificate::PairJacobianNorm(const CollisionWorld& world, int p, const Vector9d& q) const {
+int TubeCertificate::PartIndex(const CollisionWorld& world, int p) {
   const CollisionPair& pair = world.pairs().at(static_cast<size_t>(p));
-  const SatelliteKinematics k = dynamics_.ForwardKinematics(q);
-  // J is affine in the point's position along the link (or in the box), so its norm
-  // is convex there and largest at an extreme point.
-  // The body-link 2 pair (obstacle < 0) moves link 2 relative to the body.
-  const ChaserPart part = pair.obstacle < 0 ? ChaserPart::kLink2 : pair.part;
-  std::vector<Eigen::Vector3d> points;
-  if (part == ChaserPart::kBody) {
-    const SatelliteParameters& c = dynamics_.parameters();
-    for (int i = 0; i < 8; ++i) {
-      const Eigen::Vector3d w(((i & 1) ? 0.5 : -0.5) * c.body_length, ((i & 2) ? 0.5 : -0.5) * c.body_width,
-                              ((i & 4) ? 0.5 : -0.5) * c.body_height);
-      points.push_back(k.body_position + k.body_rotation * w);
-    }
-  } else if (part == ChaserPart::kLink1) {
-    points = {k.shoulder, k.elbow};
-  } else {
-    points = {k.elbow, k.tip};
+  if (pair.obstacle < 0) return 3;  // body/link 2: link 2 relative to the body
+  switch (pair.part) {
+    case ChaserPart::kBody: return 0;
+    case ChaserPart::kLink1: return 1;
+    case ChaserPart::kLink2: return 2;
   }
-  const bool arm = part != ChaserPart::kBody, on_link2 = part == ChaserPart::kLink2;
-  double norm = 0.0;
-  for (const Eigen::Vector3d& x : points) {
-    const Jacobian j = PointJacobian(q, k, x, arm, on_link2);
-    // body/link2 moves in B with the joints only: the joint columns (R_B^T is orthogonal).
-    const Eigen::Matrix3d jjt = pair.obstacle < 0 ? Eigen::Matrix3d(j.rightCols<3>() * j.rightCols<3>().transpose())
-                                                  : Eigen::Matrix3d(j * j.transpose());
-    norm = std::max(norm, SpectralNorm(jjt));
-  }
-  return norm;
+  return 2;
 }
 
-double TubeCertificate::PairDisplacement(const CollisionWorld& world, int p, const Vector9d& q, double rho,
-                                         TubeBound bound) const {
+std::array<double, 4> TubeCertificate::PartJacobianNorms(const Vector9d& q) const {
+  const SatelliteKinematics k = dynamics_.ForwardKinematics(q);
+  const SatelliteParameters& c = dynamics_.parameters();
+  // J is affine in the point's position along a link (or in the box), so its norm is
+  // convex there and largest at an extreme point.
+  const auto norm = [&](const Eigen::Vector3d& x, bool arm, bool on_link2, bool joints_only) {
+    const Jacobian j = PointJacobian(q, k, x, arm, on_link2);
+    // Link 2 relative to the body moves with the joints only (R_B^T is orthogonal).
+    return SpectralNorm(joints_only ? Eigen::Matrix3d(j.rightCols<3>() * j.rightCols<3>().transpose())
+                                    : Eigen::Matrix3d(j * j.transpose()));
+  };
+  std::array<double, 4> n{0.0, 0.0, 0.0, 0.0};
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d w(((i & 1) ? 0.5 : -0.5) * c.body_length, ((i & 2) ? 0.5 : -0.5) * c.body_width,
+                            ((i & 4) ? 0.5 : -0.5) * c.body_height);
+    n[0] = std::max(n[0], norm(k.body_position + k.body_rotation * w, false, false, false));
+  }
+  n[1] = std::max(norm(k.shoulder, true, false, false), norm(k.elbow, true, false, false));
+  n[2] = std::max(norm(k.elbow, true, true, false), norm(k.tip, true, true, false));
+  n[3] = std::max(norm(k.elbow, true, true, true), norm(k.tip, true, true, true));
+  return n;
+}
+
+double TubeCertificate::PairJacobianNorm(const CollisionWorld& world, int p, const Vector9d& q) const {
+  return PartJacobianNorms(q)[static_cast<size_t>(PartIndex(world, p))];
+}
+
+double TubeCertificate::Displacement(const CollisionWorld& world, int p, double jacobian_norm, double rho,
+                                     TubeBound bound) const {
   const double global = PairLipschitz(world, p) * rho;
   if (bound == TubeBound::kGlobal) return global;
-  return std::min(global, (PairJacobianNorm(world, p, q) + PairJacobianLipschitz(world, p) * rho) * rho);
+  return std::min(global, (jacobian_norm + PairJacobianLipschitz(world, p) * rho) * rho);
 }
 
-double TubeCertificate::PairLargestTube(const CollisionWorld& world, int p, const Vector9d& q, double clearance,
-                                        TubeBound bound) const {
+double TubeCertificate::LargestTube(const CollisionWorld& world, int p, double jacobian_norm, double clearance,
+                                    TubeBound bound) const {
   if (!(clearance > 0.0)) return 0.0;
   const double global = clearance / PairLipschitz(world, p);
   if (bound == TubeBound::kGlobal) return global;
   // min(f, g) <= c iff f <= c or g <= c: the larger of the two inverses.
-  return std::max(global, QuadraticRoot(PairJacobianNorm(world, p, q), PairJacobianLipschitz(world, p), clearance));
+  return std::max(global, QuadraticRoot(jacobian_norm, PairJacobianLipschitz(world, p), clearance));
+}
+
+double TubeCertificate::PairDisplacement(const CollisionWorld& world, int p, const Vector9d& q, double rho,
+                                         TubeBound bound) const {
+  return Displacement(world, p, bound == TubeBound::kLocal ? PairJacobianNorm(world, p, q) : 0.0, rho, bound);
+}
+
+double TubeCertificate::PairLargestTube(const CollisionWorld& world, int p, const Vector9d& q, double clearance,
+                                        TubeBound bound) const {
+  return LargestTube(world, p, bound == TubeBound::kLocal ? PairJacobianNorm(world, p, q) : 0.0, clearance, bound);
 }
 
 double TubeCertificate::PairLipschitz(const CollisionWorld& world, int p) const {
@@ -253,16 +270,18 @@ CertificateSample TubeCertificate::CheckSample(const CollisionWorld& world, cons
   smp.clearance = std::numeric_limits<double>::infinity();
   smp.largest_radius = std::numeric_limits<double>::infinity();
   double worst = std::numeric_limits<double>::infinity();
+  const std::array<double, 4> norms = bound == TubeBound::kLocal ? PartJacobianNorms(q) : std::array<double, 4>{};
   for (int p = 0; p < static_cast<int>(d.size()); ++p) {
     smp.clearance = std::min(smp.clearance, d[p].distance);
-    const double needed = PairDisplacement(world, p, q, smp.radius + smp.motion, bound);
+    const double a = norms[static_cast<size_t>(PartIndex(world, p))];
+    const double needed = Displacement(world, p, a, smp.radius + smp.motion, bound);
     if (d[p].distance - needed < worst) {
       worst = d[p].distance - needed;
       smp.pair = p;
       smp.distance = d[p].distance;
       smp.needed = needed;
     }
-    const double tube = PairLargestTube(world, p, q, d[p].distance - kDistanceAccuracy - reserve, bound);
+    const double tube = LargestTube(world, p, a, d[p].distance - kDistanceAccuracy - reserve, bound);
     smp.largest_radius = std::min(smp.largest_radius, std::max(0.0, tube - smp.motion));
   }
   return smp;

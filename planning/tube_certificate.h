@@ -2,6 +2,7 @@
 /// @file
 /// TubeCertificate: does every output inside the funnel around a reference stay clear?
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -152,6 +153,13 @@ class TubeCertificate {
   CertificateSample CheckSample(const CollisionWorld& world, const QuinticSpline& reference,
                                 const FunnelFunction& funnel, double t, double t_next, bool hold,
                                 TubeBound bound, double reserve) const;
+  // 0 body, 1 link 1, 2 link 2 (in N), 3 link 2 relative to the body: pair p's moving part.
+  static int PartIndex(const CollisionWorld& world, int p);
+  // The largest point-Jacobian norm of each part (PartIndex order) at q: one forward kinematics.
+  std::array<double, 4> PartJacobianNorms(const Vector9d& q) const;
+  // PairDisplacement and PairLargestTube with the part's Jacobian norm given.
+  double Displacement(const CollisionWorld& world, int p, double jacobian_norm, double rho, TubeBound bound) const;
+  double LargestTube(const CollisionWorld& world, int p, double jacobian_norm, double clearance, TubeBound bound) const;
   // K_p of pair p (the moving part's Jacobian Lipschitz constant).
   double PairJacobianLipschitz(const CollisionWorld& world, int p) const;
 
