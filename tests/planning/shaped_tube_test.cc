@@ -296,12 +296,22 @@ TEST_CASE("Closed loop on the shaped funnel: random policy, 20 seeds, inside the
   const DockingDiagram docking = MakeDockingDiagram(scenario, policy);
   const auto& columns = DockingDiagram::LogColumns();
   const int ref0 = static_cast<int>(std::find(columns.begin(), columns.end(), "x_ref") - columns.begin());
-  double worst_clearance = 1e9, worst_ratio = 0.0;
+  // The rate bound's consequence (docs/control.md): while |e2| < 1, |e1| <= x*(kappa),
+  // x / (1 - x^2) = kappa x + 1, found here by bisection.
+  const double kappa = plan.funnel.profile()->max_log_rate_bound();
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 100; ++i) {
+    const double x = 0.5 * (lo + hi);
+    (x / (1.0 - x * x) > kappa * x + 1.0 ? hi : lo) = x;
+  }
+  double worst_clearance = 1e9, worst_ratio = 0.0, worst_e1 = 0.0;
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     const DockingEpisodeResult r = RunDockingEpisode(docking, seed);
     INFO("seed " << seed << ": " << r.violation_message);
     REQUIRE_FALSE(r.violated);
     CHECK(r.end_time == scenario.horizon);
+    CHECK(r.max_e1_norm <= hi + 1e-3);
+    worst_e1 = std::max(worst_e1, r.max_e1_norm);
     for (int i = 0; i < r.log.num_samples(); ++i) {
       const auto v = r.log.value(i);
       const Vector9d q = v.head<9>();
@@ -311,7 +321,8 @@ TEST_CASE("Closed loop on the shaped funnel: random policy, 20 seeds, inside the
     }
   }
   std::remove(path.c_str());
-  INFO("worst |e| / radius " << worst_ratio << ", smallest independent clearance " << worst_clearance << " m");
+  INFO("worst |e| / radius " << worst_ratio << ", smallest independent clearance " << worst_clearance << " m, max |e1| "
+                              << worst_e1 << " <= x*(" << kappa << ") = " << hi);
   CHECK(worst_ratio < 1.0);
   CHECK(worst_clearance > 0.0);
 }
