@@ -53,6 +53,35 @@ std::string Stem(std::string path) {
   return path;
 }
 
+// The joint-reference and clearance figures of REF.csv (`csv`), beside it (`stem`).
+void WritePlots(const std::string& csv, const std::string& stem) {
+  std::string joints = "set datafile separator ','\nset key autotitle columnhead\nset multiplot layout 3,1 title "
+                       "'Planned joint references'\nset grid\n";
+  const char* rows[3][2] = {{"2:3:4", "q2_ref [rad]"}, {"5:6:7", "q2_ref_dot [rad/s]"}, {"8:9:10", "q2_ref_ddot [rad/s^2]"}};
+  for (int r = 0; r < 3; ++r) {
+    const int c0 = 2 + 3 * r;
+    joints += std::string("set ylabel '") + rows[r][1] + "'\n" + (r == 2 ? "set xlabel 't [s]'\n" : "") + "plot ";
+    for (int j = 0; j < 3; ++j) {
+      joints += (j ? ", " : "") + GnuplotQuote(csv) + " using 1:" + std::to_string(c0 + j) + " with lines lw 2";
+    }
+    joints += "\n";
+  }
+  joints += "unset multiplot\n";
+  Plot(joints, stem + "_joints.png", "the joint reference figure");
+  const std::string clearance =
+      "set datafile separator ','\nset grid\nset xlabel 't [s]'\nset ylabel '[m]'\nset title 'Clearance along the "
+      "reference and the clearance the funnel tube needs (tightest pair)'\nplot " +
+      GnuplotQuote(csv) + " using 1:11 with lines lw 2 title 'clearance (smallest distance)', '' using 1:12 with lines "
+      "lw 2 dt 2 title 'needed by the tube', '' using 1:13 with lines lw 1 title 'slack of the tightest pair'\n";
+  Plot(clearance, stem + "_clearance.png", "the clearance figure");
+  const std::string tube =
+      "set datafile separator ','\nset grid\nset xlabel 't [s]'\nset ylabel 'radius [m, rad]'\nset title 'Funnel "
+      "radius 1/phi(t) and the largest radius the certificate accepts'\nplot " +
+      GnuplotQuote(csv) + " using 1:14 with lines lw 2 title 'funnel radius', '' using 1:15 with lines lw 2 dt 2 "
+      "title 'largest certifiable radius'\n";
+  Plot(tube, stem + "_tube.png", "the tube figure");
+}
+
 // The docking scenario beside the reference: the seed's keys, with the planned reference
 // (as `reference_path` names it), the certified funnel, the certified horizon and the
 // reference's start as the initial state.
@@ -157,34 +186,15 @@ int RunPlan(const PlanOptions& o) {
   const std::string stem = out.File(Stem(name)), final_stem = Stem(out.final_path());
   const std::string csv = stem + ".csv";
   WriteFileAtomically(csv, ReferencePlanCsv(plan, world, 0.05));
-  if (o.plots) {
-    std::string joints = "set datafile separator ','\nset key autotitle columnhead\nset multiplot layout 3,1 title "
-                         "'Planned joint references'\nset grid\n";
-    const char* rows[3][2] = {{"2:3:4", "q2_ref [rad]"}, {"5:6:7", "q2_ref_dot [rad/s]"}, {"8:9:10", "q2_ref_ddot [rad/s^2]"}};
-    for (int r = 0; r < 3; ++r) {
-      const int c0 = 2 + 3 * r;
-      joints += std::string("set ylabel '") + rows[r][1] + "'\n" + (r == 2 ? "set xlabel 't [s]'\n" : "") + "plot ";
-      for (int j = 0; j < 3; ++j) {
-        joints += (j ? ", " : "") + GnuplotQuote(csv) + " using 1:" + std::to_string(c0 + j) + " with lines lw 2";
-      }
-      joints += "\n";
-    }
-    joints += "unset multiplot\n";
-    Plot(joints, stem + "_joints.png", "the joint reference figure");
-    const std::string clearance =
-        "set datafile separator ','\nset grid\nset xlabel 't [s]'\nset ylabel '[m]'\nset title 'Clearance along the "
-        "reference and the clearance the funnel tube needs (tightest pair)'\nplot " +
-        GnuplotQuote(csv) + " using 1:11 with lines lw 2 title 'clearance (smallest distance)', '' using 1:12 with lines "
-        "lw 2 dt 2 title 'needed by the tube', '' using 1:13 with lines lw 1 title 'slack of the tightest pair'\n";
-    Plot(clearance, stem + "_clearance.png", "the clearance figure");
-  }
+  if (o.plots) WritePlots(csv, stem);
   const std::string scenario_name = Stem(name) + ".scenario.yaml";
   WriteFileAtomically(out.File(scenario_name), PlannedScenarioYaml(plan, out.final_path()));
   WriteFileAtomically(out.File(name), ReferencePlanYaml(plan, world, options));
   out.Commit();  // the reference file last: it appears only when everything else is in place
   std::printf("wrote %s, %s, %s%s\n", out.final_path().c_str(), (final_stem + ".scenario.yaml").c_str(),
               (final_stem + ".csv").c_str(),
-              o.plots ? (", " + final_stem + "_joints.png, " + final_stem + "_clearance.png").c_str() : "");
+              o.plots ? (", " + final_stem + "_joints.png, " + final_stem + "_clearance.png, " + final_stem + "_tube.png").c_str()
+                      : "");
   if (!plan.certificate.certified) {
     std::printf("warning: the reference is NOT certified for this funnel (exit status 2)\n");
     return 2;

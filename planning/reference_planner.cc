@@ -182,7 +182,7 @@ std::string FunnelPhiYaml(const FunnelFunction& funnel) {
 std::string ReferencePlanCsv(const ReferencePlan& plan, const CollisionWorld& world, double dt) {
   std::ostringstream out;
   out << "t,theta1_ref,psi1_ref,theta2_ref,theta1_ref_dot,psi1_ref_dot,theta2_ref_dot,theta1_ref_ddot,psi1_ref_ddot,"
-         "theta2_ref_ddot,clearance,needed,slack\n";
+         "theta2_ref_ddot,clearance,needed,slack,radius,largest_radius\n";
   const QuinticSpline& s = *plan.smoothing.spline;
   const CertificateResult& c = plan.certificate;
   Eigen::VectorXd y(9), yd(9), ydd(9), d;
@@ -192,17 +192,19 @@ std::string ReferencePlanCsv(const ReferencePlan& plan, const CollisionWorld& wo
     s.Evaluate(t, y, yd, ydd);
     world.Distances(Eigen::Vector3d(y.tail<3>()), &d);
     // The certificate's sample at (or just before) t.
-    double needed = 0.0, slack = 0.0;
+    double needed = 0.0, slack = 0.0, largest = 0.0;
     if (!c.samples.empty()) {
       const size_t k = std::min(c.samples.size() - 1, static_cast<size_t>(std::max(0.0, std::floor((t - c.t_begin) / c.dt + 1e-9))));
       needed = c.samples[k].needed;
       slack = c.samples[k].distance - c.samples[k].needed;
+      largest = c.samples[k].largest_radius;
     }
     out << FormatDouble(t);
     for (int j = 6; j < 9; ++j) out << "," << FormatDouble(y[j]);
     for (int j = 6; j < 9; ++j) out << "," << FormatDouble(yd[j]);
     for (int j = 6; j < 9; ++j) out << "," << FormatDouble(ydd[j]);
-    out << "," << FormatDouble(d.minCoeff()) << "," << FormatDouble(needed) << "," << FormatDouble(slack) << "\n";
+    out << "," << FormatDouble(d.minCoeff()) << "," << FormatDouble(needed) << "," << FormatDouble(slack) << ","
+        << FormatDouble(plan.funnel.radius(t)) << "," << FormatDouble(largest) << "\n";
   }
   return out.str();
 }

@@ -97,7 +97,9 @@ std::string FunnelPhiYaml(const FunnelFunction& funnel);
 
 /// CSV of the reference every `dt` [s]: t, theta1_ref, psi1_ref, theta2_ref, their
 /// first and second derivatives, clearance (smallest distance over pairs) [m],
-/// needed (the certificate's needed clearance of the tightest pair) [m], slack [m].
+/// needed (the certificate's needed clearance of the tightest pair) [m], slack [m],
+/// radius (the certified funnel's radius 1/phi(t)) and largest_radius (the largest
+/// radius the certificate's sample at t would accept, CertificateSample::largest_radius).
 std::string ReferencePlanCsv(const ReferencePlan& plan, const CollisionWorld& world, double dt);
 
 }  // namespace safedock

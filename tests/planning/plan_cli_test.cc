@@ -51,10 +51,12 @@ TEST_CASE("safedock plan: writes a reference the docking scenario reads, a CSV a
   const auto spline = LoadReferenceFile(out);
   CHECK(spline->end_time() == Approx(30.0));
   const NumericCsv csv = ReadNumericCsv((dir / "ref.csv").string());
-  CHECK(csv.header.size() == 13);
+  CHECK(csv.header.size() == 15);
   CHECK(csv.rows.size() == 601);  // every 0.05 s on [0, 30]
   CHECK(fs::file_size(dir / "ref_joints.png") > 1000);
   CHECK(fs::file_size(dir / "ref_clearance.png") > 1000);
+  CHECK(fs::file_size(dir / "ref_tube.png") > 1000);
+  CHECK(fs::exists(dir / "ref.scenario.yaml"));
   std::ifstream in(out);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Catch::Contains("certified: true") && Catch::Contains("planner: rrtconnect"));
