@@ -189,10 +189,14 @@ int RunPlan(const PlanOptions& o) {
   if (o.plots) WritePlots(csv, stem);
   const std::string scenario_name = Stem(name) + ".scenario.yaml";
   WriteFileAtomically(out.File(scenario_name), PlannedScenarioYaml(plan, out.final_path()));
+  // A training config on that scenario, for `safedock train --config` and `experiment --config`.
+  WriteFileAtomically(out.File(Stem(name) + ".train.yaml"),
+                      "# Written by `safedock plan`: a training config (docs/learning.md) on the planned scenario.\n"
+                      "scenario: " + scenario_name + "  # relative to this file\n");
   WriteFileAtomically(out.File(name), ReferencePlanYaml(plan, world, options));
   out.Commit();  // the reference file last: it appears only when everything else is in place
-  std::printf("wrote %s, %s, %s%s\n", out.final_path().c_str(), (final_stem + ".scenario.yaml").c_str(),
-              (final_stem + ".csv").c_str(),
+  std::printf("wrote %s, %s, %s, %s%s\n", out.final_path().c_str(), (final_stem + ".scenario.yaml").c_str(),
+              (final_stem + ".train.yaml").c_str(), (final_stem + ".csv").c_str(),
               o.plots ? (", " + final_stem + "_joints.png, " + final_stem + "_clearance.png, " + final_stem + "_tube.png").c_str()
                       : "");
   if (!plan.certificate.certified) {

@@ -57,6 +57,7 @@ TEST_CASE("safedock plan: writes a reference the docking scenario reads, a CSV a
   CHECK(fs::file_size(dir / "ref_clearance.png") > 1000);
   CHECK(fs::file_size(dir / "ref_tube.png") > 1000);
   CHECK(fs::exists(dir / "ref.scenario.yaml"));
+  CHECK(fs::exists(dir / "ref.train.yaml"));
   std::ifstream in(out);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Catch::Contains("certified: true") && Catch::Contains("planner: rrtconnect"));
