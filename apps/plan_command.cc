@@ -121,9 +121,16 @@ void SetFunnel(const PlanOptions& o, ReferencePlanOptions* options) {
   }
   options->bound = o.bound == "local" ? TubeBound::kLocal : TubeBound::kGlobal;
   if (o.shape_funnel) {
+    RequireInRange(o.min_phi, "--min-phi", 1e12, "1/(m, rad)");
+    RequireInRange(o.max_log_rate, "--max-log-rate", 1e12, "1/s");
+    RequireInRange(o.knot_spacing, "--knot-spacing", kMaxPlanDuration, "s");
+    if (o.min_phi > largest_phi) {
+      throw std::invalid_argument("--min-phi " + FormatForMessage(o.min_phi) + " exceeds the funnel's largest phi " +
+                                  FormatForMessage(largest_phi) + " (--phi or the scenario's), expected min-phi <= phi");
+    }
     FunnelShapingOptions shaping;
     shaping.min_phi = o.min_phi;
-    shaping.max_phi = std::max(largest_phi, o.min_phi);
+    shaping.max_phi = largest_phi;
     shaping.max_log_rate = o.max_log_rate;
     shaping.knot_spacing = o.knot_spacing;
     shaping.extra_margin = o.extra_margin;

@@ -123,6 +123,30 @@ TEST_CASE("safedock plan --shape-funnel writes REF.scenario.yaml, and simulate o
   fs::remove_all(dir);
 }
 
+TEST_CASE("safedock plan: bad shaping and bound options are refused before planning, naming the option") {
+  const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_shaping_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string out = " --out " + (dir / "ref.yaml").string();
+  const std::pair<std::string, std::string> cases[] = {
+      {"--shape-funnel --min-phi 0", "--min-phi 0 is out of range"},
+      {"--shape-funnel --min-phi nan", "--min-phi nan is out of range"},
+      {"--shape-funnel --max-log-rate -1", "--max-log-rate -1 is out of range"},
+      {"--shape-funnel --knot-spacing inf", "--knot-spacing inf is out of range"},
+      {"--shape-funnel --min-phi 40", "--min-phi 40 exceeds the funnel's largest phi 30"},
+      {"--bound tight", "--bound is 'tight', expected local or global"},
+      {"--phi inf", "--phi inf must be > 0 and finite"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Run r = RunCli("plan " + args + out);
+    INFO(args << "\n" << r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Catch::Contains(message));
+    CHECK_THAT(r.output, !Catch::Contains("planning:"));
+  }
+  CHECK_FALSE(fs::exists(dir / "ref.yaml"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("safedock plan --iterations: the same seed writes the same RRT* spline") {
   const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_iterations_" + std::to_string(::getpid()));
   fs::remove_all(dir);

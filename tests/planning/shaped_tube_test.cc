@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -243,6 +244,37 @@ TEST_CASE("ShapeFunnel: the default plan's shaped funnel is certified, in its cl
   }
   INFO("smallest independent clearance inside the shaped tube " << worst << " m");
   CHECK(worst > 0.0);
+}
+
+TEST_CASE("ShapeFunnel refuses options out of range, naming them") {
+  const StaticCase k(0.2);
+  const CollisionWorld world(k.scene);
+  const TubeCertificate cert(k.scene.chaser);
+  const auto fails = [&](FunnelShapingOptions o, const std::string& message) {
+    CHECK_THROWS_WITH(ShapeFunnel(world, *k.reference, cert, 10.0, o), Catch::Contains(message));
+  };
+  FunnelShapingOptions o;
+  o.max_phi = 1.0;
+  fails(o, "max_phi = 1 is out of range, expected min_phi <= max_phi < inf");
+  o = {};
+  o.max_log_rate = 0.0;
+  fails(o, "max_log_rate = 0 is out of range");
+  o = {};
+  o.knot_spacing = std::numeric_limits<double>::quiet_NaN();
+  fails(o, "knot_spacing = nan is out of range");
+  o = {};
+  o.extra_margin = -0.01;
+  fails(o, "extra_margin = -0.01 is out of range");
+  CHECK_THROWS_WITH(ShapeFunnel(world, *k.reference, cert, -1.0, FunnelShapingOptions{}),
+                    Catch::Contains("horizon = -1 is out of range"));
+  // In range: a static reference 0.2 m below a box gets a constant shaped funnel, its
+  // radius the largest the bound accepts with the reserve: (0.2 - 0.02 - 2e-6) / ... (local).
+  const FunnelProfile p = ShapeFunnel(world, *k.reference, cert, 10.0, FunnelShapingOptions{});
+  CHECK(p.max_phi() == Approx(p.min_phi()).epsilon(1e-12));
+  const Vector9d q0 = Vector9d::Zero();
+  const int link2 = PairIndex(world, "link2/box");
+  CHECK(cert.PairDisplacement(world, link2, q0, 1.0 / p.min_phi(), TubeBound::kLocal) ==
+        Approx(0.2 - 0.02).margin(3e-6));
 }
 
 TEST_CASE("PlanReference with a given time-varying funnel: the spline keeps each time's tube, and is certified") {
