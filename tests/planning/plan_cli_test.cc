@@ -56,6 +56,8 @@ TEST_CASE("safedock plan: writes a reference the docking scenario reads, a CSV a
   CHECK(fs::file_size(dir / "ref_joints.png") > 1000);
   CHECK(fs::file_size(dir / "ref_clearance.png") > 1000);
   CHECK(fs::file_size(dir / "ref_tube.png") > 1000);
+  CHECK(fs::file_size(dir / "ref_workspace.png") > 1000);
+  CHECK_FALSE(fs::exists(dir / "ref_workspace_path.dat"));  // the figure's data is removed
   CHECK(fs::exists(dir / "ref.scenario.yaml"));
   CHECK(fs::exists(dir / "ref.train.yaml"));
   std::ifstream in(out);
