@@ -3,8 +3,11 @@
 #include <stdexcept>
 
 #ifdef SAFEDOCK_WITH_PLANNING
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <sstream>
 #include <string>
 
 #include "gnuplot.h"
@@ -51,6 +54,189 @@ std::string Stem(std::string path) {
   return path;
 }
 
+// The joint-reference and clearance figures of REF.csv (`csv`), beside it (`stem`).
+void WritePlots(const std::string& csv, const std::string& stem) {
+  std::string joints = "set datafile separator ','\nset key autotitle columnhead\nset multiplot layout 3,1 title "
+                       "'Planned joint references'\nset grid\n";
+  const char* rows[3][2] = {{"2:3:4", "q2_ref [rad]"}, {"5:6:7", "q2_ref_dot [rad/s]"}, {"8:9:10", "q2_ref_ddot [rad/s^2]"}};
+  for (int r = 0; r < 3; ++r) {
+    const int c0 = 2 + 3 * r;
+    joints += std::string("set ylabel '") + rows[r][1] + "'\n" + (r == 2 ? "set xlabel 't [s]'\n" : "") + "plot ";
+    for (int j = 0; j < 3; ++j) {
+      joints += (j ? ", " : "") + GnuplotQuote(csv) + " using 1:" + std::to_string(c0 + j) + " with lines lw 2";
+    }
+    joints += "\n";
+  }
+  joints += "unset multiplot\n";
+  Plot(joints, stem + "_joints.png", "the joint reference figure");
+  const std::string clearance =
+      "set datafile separator ','\nset grid\nset xlabel 't [s]'\nset ylabel '[m]'\nset title 'Clearance along the "
+      "reference and the clearance the funnel tube needs (tightest pair)'\nplot " +
+      GnuplotQuote(csv) + " using 1:11 with lines lw 2 title 'clearance (smallest distance)', '' using 1:12 with lines "
+      "lw 2 dt 2 title 'needed by the tube', '' using 1:13 with lines lw 1 title 'slack of the tightest pair'\n";
+  Plot(clearance, stem + "_clearance.png", "the clearance figure");
+  const std::string tube =
+      "set datafile separator ','\nset grid\nset xlabel 't [s]'\nset ylabel 'radius [m, rad]'\nset title 'Funnel "
+      "radius 1/phi(t) and the largest radius the certificate accepts'\nplot " +
+      GnuplotQuote(csv) + " using 1:14 with lines lw 2 title 'funnel radius', '' using 1:15 with lines lw 2 dt 2 "
+      "title 'largest certifiable radius'\n";
+  Plot(tube, stem + "_tube.png", "the tube figure");
+}
+
+// The edges of obstacle i as gnuplot line segments (x y z per point, a blank line
+// after each edge): a box's 12 edges; a cylinder's two rims (24 segments each) and
+// four generators.
+std::string ObstacleEdges(const Scene& scene, int i) {
+  Eigen::Vector3d c;
+  Eigen::Matrix3d r;
+  scene.ObstaclePose(i, &c, &r);
+  const SceneObstacle& o = scene.obstacles[static_cast<size_t>(i)];
+  std::ostringstream out;
+  const auto point = [&](const Eigen::Vector3d& local) {
+    const Eigen::Vector3d x = c + r * local;
+    out << x[0] << " " << x[1] << " " << x[2] << "\n";
+  };
+  const auto segment = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    point(a);
+    point(b);
+    out << "\n";
+  };
+  if (o.shape == SceneObstacle::Shape::kBox) {
+    const Eigen::Vector3d h = 0.5 * o.size;
+    for (int k = 0; k < 8; ++k) {
+      for (int axis = 0; axis < 3; ++axis) {
+        if (k & (1 << axis)) continue;  // each edge once: from the corner with that bit clear
+        Eigen::Vector3d a((k & 1) ? h[0] : -h[0], (k & 2) ? h[1] : -h[1], (k & 4) ? h[2] : -h[2]);
+        Eigen::Vector3d b = a;
+        b[axis] = -a[axis];
+        segment(a, b);
+      }
+    }
+    return out.str();
+  }
+  const double pi = 3.14159265358979323846;
+  for (double z : {-0.5 * o.length, 0.5 * o.length}) {
+    for (int k = 0; k < 24; ++k) {
+      const double a = 2 * pi * k / 24, b = 2 * pi * (k + 1) / 24;
+      segment({o.radius * std::cos(a), o.radius * std::sin(a), z}, {o.radius * std::cos(b), o.radius * std::sin(b), z});
+    }
+  }
+  for (int k = 0; k < 4; ++k) {
+    const double a = pi * k / 2;
+    const Eigen::Vector3d rim(o.radius * std::cos(a), o.radius * std::sin(a), 0.0);
+    segment(rim + Eigen::Vector3d(0, 0, -0.5 * o.length), rim + Eigen::Vector3d(0, 0, 0.5 * o.length));
+  }
+  return out.str();
+}
+
+// The workspace figure: the tip's path in N, top view (x-y) and side view (x-z), with
+// the tube envelope (circles of the certificate's bound on link 2's displacement
+// every 0.5 s) and the obstacles' edges. Data files beside it, removed afterwards.
+void PlotWorkspace(const ReferencePlan& plan, const CollisionWorld& world, const TubeBound bound,
+                   const std::string& stem) {
+  const TubeCertificate cert(world.scene().chaser);
+  int link2 = 0;  // the pair of link 2 and the first obstacle: its displacement bound is the tip's envelope
+  while (link2 + 1 < static_cast<int>(world.pairs().size()) && world.pairs()[link2].part != ChaserPart::kLink2) ++link2;
+  std::ostringstream path;
+  Eigen::VectorXd y(9), yd(9), ydd(9);
+  const QuinticSpline& s = *plan.smoothing.spline;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;  // the figure's extent
+  for (double t = s.start_time(); t <= s.end_time() + 1e-9; t += 0.05) {
+    s.Evaluate(t, y, yd, ydd);
+    const Eigen::Vector3d tip = world.dynamics().ForwardKinematics(Vector9d(y)).tip;
+    const double envelope = cert.PairDisplacement(world, link2, Vector9d(y), plan.funnel.radius(t), bound);
+    path << t << " " << tip[0] << " " << tip[1] << " " << tip[2] << " " << envelope << "\n";
+    lo = lo.cwiseMin(tip - Eigen::Vector3d::Constant(envelope));
+    hi = hi.cwiseMax(tip + Eigen::Vector3d::Constant(envelope));
+  }
+  std::string edges;
+  for (int i = 0; i < static_cast<int>(world.scene().obstacles.size()); ++i) edges += ObstacleEdges(world.scene(), i);
+  std::istringstream points(edges);
+  for (Eigen::Vector3d x; points >> x[0] >> x[1] >> x[2];) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  const auto range = [&](const char* axis, int k) {
+    return std::string("set ") + axis + "range [" + std::to_string(lo[k] - 0.1) + ":" + std::to_string(hi[k] + 0.1) + "]\n";
+  };
+  const std::string data = stem + "_workspace_path.dat", obstacles = stem + "_workspace_obstacles.dat";
+  WriteFileAtomically(data, path.str());
+  WriteFileAtomically(obstacles, edges);
+  const std::string q = GnuplotQuote(data), qo = GnuplotQuote(obstacles);
+  const auto view = [&](const char* title, const char* ylabel, int ycol) {
+    const std::string y_axis = std::to_string(ycol);
+    return std::string("set title '") + title + "'\nset xlabel 'x [m]'\nset ylabel '" + ylabel + "'\n" +
+           range("x", 0) + range("y", ycol - 2) + "plot " + qo +
+           " using 1:" + std::to_string(ycol - 1) + " with lines lc 'gray40' title 'obstacles', " + q +
+           " every 10 using 2:" + y_axis + ":5 with circles lc 'orange' title "
+           "'tube envelope (bound on link 2 displacement)', " + q + " using 2:" + y_axis +
+           " with lines lw 2 lc 'blue' title 'tip path'\n";
+  };
+  Plot("set grid\nset size ratio -1\nset key outside right top\nset style fill transparent solid 0.15 noborder\n"
+       "set multiplot layout 2,1 title 'Planned tip path, tube and obstacles (N)'\n" +
+           view("top view", "y [m]", 3) + view("side view", "z [m]", 4) + "unset multiplot\n",
+       stem + "_workspace.png", "the workspace figure");
+  std::filesystem::remove(data);
+  std::filesystem::remove(obstacles);
+}
+
+// The docking scenario beside the reference: the seed's keys, with the planned reference
+// (as `reference_path` names it), the certified funnel, the certified horizon and the
+// reference's start as the initial state.
+std::string PlannedScenarioYaml(const ReferencePlan& plan, const std::string& reference_path) {
+  DockingScenario s;
+  s.reference = reference_path;
+  s.horizon = plan.certificate.t_end;
+  if (const FunnelProfile* profile = plan.funnel.profile()) {
+    s.funnel.kind = FunnelSpec::Kind::kProfile;
+    s.funnel.profile = std::make_shared<const FunnelProfile>(*profile);
+  } else {
+    s.funnel.kind = FunnelSpec::Kind::kConstant;
+    s.funnel.phi = plan.funnel.phi(0.0);
+  }
+  Eigen::VectorXd y(9), yd(9), ydd(9);
+  plan.smoothing.spline->Evaluate(plan.smoothing.spline->start_time(), y, yd, ydd);
+  s.initial_state.head<9>() = y;
+  s.initial_state.tail<9>() = yd;
+  return "# Written by `safedock plan` beside its reference: " + plan.certificate.Summary() + "\n" +
+         DockingScenarioToYaml(s);
+}
+
+// The funnel and the certificate's options from the command line.
+void SetFunnel(const PlanOptions& o, ReferencePlanOptions* options) {
+  double largest_phi = o.phi;
+  if (!o.scenario.empty()) {
+    const DockingScenario s = LoadDockingScenario(o.scenario);
+    options->funnel = MakeScenarioFunnel(s);
+    options->horizon = s.horizon;
+    largest_phi = 1.0 / TubeCertificate::MaxRadius(options->funnel, 0.0, s.horizon, 0.01);
+  } else {
+    if (!(o.phi > 0.0) || !std::isfinite(o.phi)) throw std::invalid_argument("--phi " + FormatForMessage(o.phi) + " must be > 0 and finite");
+    options->funnel = FunnelFunction::Constant(o.phi);
+  }
+  if (o.bound != "local" && o.bound != "global") {
+    throw std::invalid_argument("--bound is '" + o.bound + "', expected local or global");
+  }
+  options->bound = o.bound == "local" ? TubeBound::kLocal : TubeBound::kGlobal;
+  if (o.shape_funnel) {
+    RequireInRange(o.min_phi, "--min-phi", 1e12, "1/(m, rad)");
+    RequireInRange(o.max_log_rate, "--max-log-rate", 1e12, "1/s");
+    RequireInRange(o.knot_spacing, "--knot-spacing", kMaxPlanDuration, "s");
+    if (o.min_phi > largest_phi) {
+      throw std::invalid_argument("--min-phi " + FormatForMessage(o.min_phi) + " exceeds the funnel's largest phi " +
+                                  FormatForMessage(largest_phi) + " (--phi or the scenario's), expected min-phi <= phi");
+    }
+    FunnelShapingOptions shaping;
+    shaping.min_phi = o.min_phi;
+    shaping.max_phi = largest_phi;
+    shaping.max_log_rate = o.max_log_rate;
+    shaping.knot_spacing = o.knot_spacing;
+    shaping.extra_margin = o.extra_margin;
+    shaping.bound = options->bound;
+    options->shaping = shaping;
+  }
+}
+
 }  // namespace
 
 int RunPlan(const PlanOptions& o) {
@@ -78,14 +264,7 @@ int RunPlan(const PlanOptions& o) {
   options.smoother.max_velocity = o.max_velocity;
   options.smoother.max_acceleration = o.max_acceleration;
   options.extra_margin = o.extra_margin;
-  if (!o.scenario.empty()) {
-    const DockingScenario s = LoadDockingScenario(o.scenario);
-    options.funnel = MakeScenarioFunnel(s);
-    options.horizon = s.horizon;
-  } else {
-    if (!(o.phi > 0.0)) throw std::invalid_argument("--phi must be > 0");
-    options.funnel = FunnelFunction::Constant(o.phi);
-  }
+  SetFunnel(o, &options);
   std::printf("planning: %s scene, %s, seed %llu, duration %g s\n",
               o.scene.empty() ? "built-in" : o.scene.c_str(), o.planner.c_str(),
               static_cast<unsigned long long>(o.seed), o.duration);
@@ -100,38 +279,35 @@ int RunPlan(const PlanOptions& o) {
   std::printf("  spline: %zu pieces, Ipopt %s in %d iterations, smooth %.1f ms; max |v| %.4f rad/s, max |a| %.4f rad/s^2\n",
               plan.smoothing.spline->knots().size() - 1, plan.smoothing.status.c_str(), plan.smoothing.iterations,
               1e3 * plan.smooth_time, plan.smoothing.dense_max_velocity, plan.smoothing.dense_max_acceleration);
-  std::printf("  certificate (funnel radius up to %.4f): %s, %.1f ms\n", plan.max_radius,
-              plan.certificate.Summary().c_str(), 1e3 * plan.certify_time);
+  if (const FunnelProfile* p = plan.funnel.profile()) {
+    std::printf("  shaped funnel: %zu knots, phi in [%.4g, %.4g] (radius %.4g to %.4g), |phi'|/phi <= %.4g 1/s\n",
+                p->times().size(), p->min_phi(), p->max_phi(), 1.0 / p->max_phi(), 1.0 / p->min_phi(),
+                p->max_log_rate_bound());
+  }
+  std::printf("  certificate (%s bound; path and spline kept clear of radius %.4f): %s, %.1f ms\n",
+              o.bound.c_str(), plan.max_radius, plan.certificate.Summary().c_str(), 1e3 * plan.certify_time);
 
   const std::string name = std::filesystem::path(out.final_path()).filename().string();
   const std::string stem = out.File(Stem(name)), final_stem = Stem(out.final_path());
   const std::string csv = stem + ".csv";
   WriteFileAtomically(csv, ReferencePlanCsv(plan, world, 0.05));
   if (o.plots) {
-    std::string joints = "set datafile separator ','\nset key autotitle columnhead\nset multiplot layout 3,1 title "
-                         "'Planned joint references'\nset grid\n";
-    const char* rows[3][2] = {{"2:3:4", "q2_ref [rad]"}, {"5:6:7", "q2_ref_dot [rad/s]"}, {"8:9:10", "q2_ref_ddot [rad/s^2]"}};
-    for (int r = 0; r < 3; ++r) {
-      const int c0 = 2 + 3 * r;
-      joints += std::string("set ylabel '") + rows[r][1] + "'\n" + (r == 2 ? "set xlabel 't [s]'\n" : "") + "plot ";
-      for (int j = 0; j < 3; ++j) {
-        joints += (j ? ", " : "") + GnuplotQuote(csv) + " using 1:" + std::to_string(c0 + j) + " with lines lw 2";
-      }
-      joints += "\n";
-    }
-    joints += "unset multiplot\n";
-    Plot(joints, stem + "_joints.png", "the joint reference figure");
-    const std::string clearance =
-        "set datafile separator ','\nset grid\nset xlabel 't [s]'\nset ylabel '[m]'\nset title 'Clearance along the "
-        "reference and the clearance the funnel tube needs (tightest pair)'\nplot " +
-        GnuplotQuote(csv) + " using 1:11 with lines lw 2 title 'clearance (smallest distance)', '' using 1:12 with lines "
-        "lw 2 dt 2 title 'needed by the tube', '' using 1:13 with lines lw 1 title 'slack of the tightest pair'\n";
-    Plot(clearance, stem + "_clearance.png", "the clearance figure");
+    WritePlots(csv, stem);
+    PlotWorkspace(plan, world, options.bound, stem);
   }
+  const std::string scenario_name = Stem(name) + ".scenario.yaml";
+  WriteFileAtomically(out.File(scenario_name), PlannedScenarioYaml(plan, out.final_path()));
+  // A training config on that scenario, for `safedock train --config` and `experiment --config`.
+  WriteFileAtomically(out.File(Stem(name) + ".train.yaml"),
+                      "# Written by `safedock plan`: a training config (docs/learning.md) on the planned scenario.\n"
+                      "scenario: " + scenario_name + "  # relative to this file\n");
   WriteFileAtomically(out.File(name), ReferencePlanYaml(plan, world, options));
   out.Commit();  // the reference file last: it appears only when everything else is in place
-  std::printf("wrote %s, %s%s\n", out.final_path().c_str(), (final_stem + ".csv").c_str(),
-              o.plots ? (", " + final_stem + "_joints.png, " + final_stem + "_clearance.png").c_str() : "");
+  std::printf("wrote %s, %s, %s, %s%s\n", out.final_path().c_str(), (final_stem + ".scenario.yaml").c_str(),
+              (final_stem + ".train.yaml").c_str(), (final_stem + ".csv").c_str(),
+              o.plots ? (", " + final_stem + "_joints.png, " + final_stem + "_clearance.png, " + final_stem + "_tube.png, " + final_stem +
+                           "_workspace.png").c_str()
+                      : "");
   if (!plan.certificate.certified) {
     std::printf("warning: the reference is NOT certified for this funnel (exit status 2)\n");
     return 2;
