@@ -37,6 +37,13 @@ if(TARGET safedock_cli AND MPI_C_FOUND)
     # the cross-process memory copies of Open MPI's shared-memory transport.
     set(_safedock_mpirun "env OMPI_MCA_btl_vader_single_copy_mechanism=none ${_safedock_mpirun} --allow-run-as-root --oversubscribe")
   endif()
+  if(SAFEDOCK_SANITIZE)
+    # Open MPI 4.1 leaks at MPI_Finalize in its plugins (MCA components it has
+    # dlclose'd, so LeakSanitizer cannot even name the frames to suppress them). The
+    # ranks run without leak checking; each test's single-process runs of the same
+    # commands keep it.
+    set(_safedock_mpirun "env ASAN_OPTIONS=detect_leaks=0 ${_safedock_mpirun}")
+  endif()
   safedock_add_test(mpi_cli_test mpi_cli_test.cc)
   # The launcher up to the number of ranks: "<mpiexec> [flags] -n".
   target_compile_definitions(mpi_cli_test PRIVATE SAFEDOCK_CLI="$<TARGET_FILE:safedock_cli>"
