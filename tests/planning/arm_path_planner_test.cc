@@ -70,7 +70,11 @@ TEST_CASE("ArmPathPlanner: RRT*, BIT* and PRM* are selectable and give collision
   for (const char* name : {"rrtstar", "bitstar", "prmstar"}) {
     PlannerOptions options;
     options.planner = name;
-    options.time_limit = 0.3;
+    // An iteration budget, not a wall-clock one: a loaded machine or a sanitizer build
+    // (several times slower) must not turn a found path into "no path in time". The
+    // time limit is a ceiling only.
+    options.max_iterations = 300;
+    options.time_limit = 30.0;
     const ArmPathPlanner planner(world, options);
     const PlannedPath path = planner.Plan(scene.start, test::WallGoal());
     INFO(name);
