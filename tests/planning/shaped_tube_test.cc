@@ -23,25 +23,12 @@
 #include "safedock/planning/tube_certificate.h"
 #include "safedock/systems/control/uniform_random_policy.h"
 #include "tests/planning/independent_geometry.h"
+#include "tests/planning/test_scenes.h"
 
 namespace safedock {
 namespace {
 
-// The arm stretched along +x (q2 = 0) held still, a 0.2 m cube whose bottom face is
-// `c` above link 2's capsule: link2/box is the binding pair, at distance c.
-struct StaticCase {
-  Scene scene;
-  std::shared_ptr<QuinticSpline> reference;
-  explicit StaticCase(double c) {
-    SceneObstacle box;
-    box.name = "box";
-    box.size = Eigen::Vector3d(0.2, 0.2, 0.2);
-    box.center = Eigen::Vector3d(1.9, 0.0, 0.25 + 0.1 + c + 0.1);
-    scene.obstacles = {box};
-    const Eigen::MatrixXd z = Eigen::MatrixXd::Zero(2, 9);
-    reference = std::make_shared<QuinticSpline>(std::vector<double>{0.0, 10.0}, z, z, z);
-  }
-};
+using test::StaticCase;
 
 // Index of the pair named `name`.
 int PairIndex(const CollisionWorld& world, const std::string& name) {

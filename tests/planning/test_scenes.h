@@ -1,5 +1,11 @@
 #pragma once
 // Scenes for the planning tests.
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "safedock/common/trajectories/quintic_spline.h"
 #include "safedock/planning/scene.h"
 
 namespace safedock::test {
@@ -21,5 +27,21 @@ inline Scene WallScene() {
 }
 
 inline Eigen::Vector3d WallGoal() { return Eigen::Vector3d(0.0, 1.0, 0.0); }
+
+// The arm held stretched along +x (q2 = 0) and a 0.2 m cube whose bottom face is `c`
+// above link 2's capsule: link2/box is the binding pair, at distance c.
+struct StaticCase {
+  Scene scene;
+  std::shared_ptr<QuinticSpline> reference;
+  explicit StaticCase(double c) {
+    SceneObstacle box;
+    box.name = "box";
+    box.size = Eigen::Vector3d(0.2, 0.2, 0.2);
+    box.center = Eigen::Vector3d(1.9, 0.0, 0.25 + 0.1 + c + 0.1);
+    scene.obstacles = {box};
+    const Eigen::MatrixXd z = Eigen::MatrixXd::Zero(2, 9);
+    reference = std::make_shared<QuinticSpline>(std::vector<double>{0.0, 10.0}, z, z, z);
+  }
+};
 
 }  // namespace safedock::test

@@ -10,6 +10,7 @@
 
 #include "safedock/planning/reference_planner.h"
 #include "tests/planning/independent_geometry.h"
+#include "tests/planning/test_scenes.h"
 
 namespace safedock {
 namespace {
@@ -70,21 +71,7 @@ TEST_CASE("TubeCertificate: the Lipschitz bounds hold for random configurations 
   CHECK(tightest[2] > 0.4);
 }
 
-// The arm held stretched along +x (q2 = 0) and a 0.2 m cube whose bottom face is `c`
-// above link 2's capsule: link2/box is the binding pair, at distance c.
-struct StaticCase {
-  Scene scene;
-  std::shared_ptr<QuinticSpline> reference;
-  explicit StaticCase(double c) {
-    SceneObstacle box;
-    box.name = "box";
-    box.size = Eigen::Vector3d(0.2, 0.2, 0.2);
-    box.center = Eigen::Vector3d(1.9, 0.0, 0.25 + 0.1 + c + 0.1);
-    scene.obstacles = {box};
-    const Eigen::MatrixXd z = Eigen::MatrixXd::Zero(2, 9);
-    reference = std::make_shared<QuinticSpline>(std::vector<double>{0.0, 10.0}, z, z, z);
-  }
-};
+using test::StaticCase;
 
 TEST_CASE("TubeCertificate: a known case passes below the bound's radius and fails above it, with both numbers") {
   const double c = 0.2;
