@@ -36,13 +36,11 @@ void ApplyGuardOptions(const std::string& funnel, const std::string& filter, Doc
 
 std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& docking, int episodes,
                                                       const std::function<std::uint64_t(int)>& seed_of, int threads,
-                                                      const std::string& dir, const EpisodeClearanceCheck& check,
-                                                      std::vector<EpisodeClearance>* clearances) {
+                                                      const std::string& dir) {
   if (episodes < 1) throw std::invalid_argument("--episodes must be >= 1, got " + std::to_string(episodes));
   if (episodes > 1000000) throw std::invalid_argument("--episodes must be <= 1000000, got " + std::to_string(episodes));
   if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
   std::vector<DockingEpisodeResult> results(static_cast<std::size_t>(episodes));
-  if (clearances) clearances->assign(static_cast<std::size_t>(episodes), EpisodeClearance{});
   std::mutex print;
   int done = 0;
   ThreadPool pool(std::min(threads, episodes));
@@ -51,7 +49,6 @@ std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& dock
     char name[64];
     std::snprintf(name, sizeof name, "/episode_%03d.csv", k);
     WriteFileAtomically(dir + name, DockingEpisodeCsv(r, docking.scenario));
-    if (check && clearances) (*clearances)[static_cast<std::size_t>(k)] = check(r.log);
     r.log = VectorLog();  // the CSV holds it; keep memory flat
     const std::lock_guard<std::mutex> lock(print);
     ++done;
@@ -114,12 +111,8 @@ std::string EpisodeJson(const DockingEpisodeResult& r) {
 
 }  // namespace
 
-std::string DockingSummaryJson(const std::string& header, const std::vector<DockingEpisodeResult>& results,
-                               const std::vector<EpisodeClearance>* clearances) {
-  if (clearances && clearances->size() != results.size()) {
-    throw std::invalid_argument("DockingSummaryJson: " + std::to_string(clearances->size()) + " clearances for " +
-                                std::to_string(results.size()) + " episodes");
-  }
+std::string DockingSummaryJson(const std::string& header, const std::vector<DockingEpisodeResult>& results) {
+  const bool clearances = !results.empty() && results.front().has_clearance;
   int collisions = 0;
   double min_distance = std::numeric_limits<double>::infinity();
   int violations = 0;
@@ -140,13 +133,12 @@ std::string DockingSummaryJson(const std::string& header, const std::vector<Dock
     derivs += r.derivative_evaluations;
     std::string episode = EpisodeJson(r);
     if (clearances) {
-      const EpisodeClearance& c = (*clearances)[k];
-      collisions += c.collided;
-      min_distance = std::min(min_distance, c.min_target_distance);
+      collisions += r.collided;
+      min_distance = std::min(min_distance, r.min_target_distance);
       episode.pop_back();  // the closing brace
-      episode += ", \"min_target_distance\": " + Number(c.min_target_distance) +
-                 ", \"collided\": " + (c.collided ? "true" : "false") +
-                 (c.collided ? ", \"collision_time\": " + Number(c.collision_time) : std::string()) + "}";
+      episode += ", \"min_target_distance\": " + Number(r.min_target_distance) +
+                 ", \"min_clearance\": " + Number(r.min_clearance) + ", \"min_clearance_time\": " +
+                 Number(r.min_clearance_time) + ", \"collided\": " + (r.collided ? "true" : "false") + "}";
     }
     episodes += "    " + episode + (k + 1 < results.size() ? ",\n" : "\n");
   }

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gnuplot.h"
@@ -20,6 +21,7 @@
 #include "safedock/common/format.h"
 #include "safedock/learning/docking/docking_training.h"
 #include "safedock/learning/docking/seed_claims.h"
+#include "safedock/learning/docking/tube_claims.h"
 
 namespace safedock::apps {
 namespace {
@@ -52,9 +54,13 @@ std::vector<double> Col(const NumericCsv& t, const std::string& name, const std:
 ArmData ReadArm(const std::string& dir) {
   ArmData a;
   a.dir = dir;
-  a.progress = ReadNumericCsv(dir + "/progress.csv");
-  a.evaluation = ReadNumericCsv(dir + "/evaluation.csv");
-  a.episodes = ReadNumericCsv(dir + "/evaluation_episodes.csv");
+  // NaN: not measured (no scene, or no episode ended in the iteration).
+  a.progress = ReadNumericCsv(dir + "/progress.csv", {},
+                              {"mean_return", "mean_length", "active_fraction", "collisions", "min_target_distance"});
+  a.evaluation = ReadNumericCsv(dir + "/evaluation.csv", {},
+                                {"collisions", "min_target_distance", "unstopped_collisions",
+                                 "unstopped_min_target_distance"});
+  a.episodes = ReadNumericCsv(dir + "/evaluation_episodes.csv", {}, {"collided", "min_target_distance"});
   return a;
 }
 
@@ -364,6 +370,9 @@ std::string ReportHeader(const DockingTrainingConfig& on, const std::vector<std:
                          int threads, int ranks) {
   std::ostringstream md;
   md << "# safedock experiment: PPO with and without the funnel controller\n\n"
+     << "Scenario: " << (on.scenario_file.empty() ? std::string("the seed's (built-in)") : "`" + on.scenario_file + "`")
+     << ", reference " << (on.scenario.reference == "paper" ? std::string("the seed's") : "`" + on.scenario.reference + "`")
+     << ".\n\n"
      << "Both arms: the same configuration, " << seeds.size() << " training seed(s) per arm (";
   for (std::size_t i = 0; i < seeds.size(); ++i) md << (i ? ", " : "") << seeds[i];
   md << "), " << on.iterations << " iterations of " << on.num_environments * on.steps_per_environment
@@ -435,6 +444,106 @@ std::string FiguresSection(int evaluation_episodes) {
   return md.str();
 }
 
+// Sum and minimum of column `name` of table `t` over every seed's run of one arm.
+struct Pooled {
+  double sum = 0.0, min = INFINITY;
+};
+Pooled Pool(const std::vector<SeedRun>& runs, bool on, bool evaluation, const std::string& name) {
+  Pooled p;
+  for (const SeedRun& r : runs) {
+    const ArmData& a = on ? r.on : r.off;
+    for (double x : Col(evaluation ? a.evaluation : a.progress, name, a.dir)) {
+      if (!std::isfinite(x)) continue;
+      p.sum += x;
+      p.min = std::min(p.min, x);
+    }
+  }
+  return p;
+}
+
+// Whether the runs measured their clearance to a planned scene (numbers, not nan, in
+// evaluation.csv's collisions column).
+bool MeasuresClearance(const std::vector<SeedRun>& runs) {
+  const auto c = Col(runs.front().on.evaluation, "collisions", runs.front().on.dir);
+  return !c.empty() && std::isfinite(c.front());
+}
+
+// The funnel's active fraction per evaluation (both arms would be 0 without it: the on
+// arm only) and, with a scene, the smallest target distance per evaluation: CSVs and figures.
+void WriteTubeFigures(const std::string& dir, const std::vector<SeedRun>& runs, bool clearance) {
+  std::vector<std::vector<double>> active, dist_on, dist_off;
+  for (const SeedRun& r : runs) {
+    active.push_back(Col(r.on.evaluation, "active_fraction", r.on.dir));
+    dist_on.push_back(Col(r.on.evaluation, "min_target_distance", r.on.dir));
+    dist_off.push_back(Col(r.off.evaluation, "min_target_distance", r.off.dir));
+  }
+  const bool band = runs.size() > 1;
+  const auto iterations = Col(runs.front().on.evaluation, "iteration", runs.front().on.dir);
+  WriteFileAtomically(dir + "/series_active_fraction.csv", BandCsv("iteration", iterations, {{"on_active", active}}));
+  BandFigure(dir + "/active_fraction.png", dir + "/series_active_fraction.csv", {"with funnel"},
+             "Fraction of time the funnel controller acts (alpha > 0), evaluation episodes", "iteration",
+             "mean active fraction", band);
+  if (!clearance) return;
+  WriteFileAtomically(dir + "/series_target_distance.csv",
+                      BandCsv("iteration", iterations, {{"on_distance", dist_on}, {"off_distance", dist_off}}));
+  BandFigure(dir + "/target_distance.png", dir + "/series_target_distance.csv", {"with funnel", "without funnel"},
+             "Smallest distance to the target over the evaluation episodes", "iteration", "distance [m]", band);
+}
+
+// The report's section on the funnel's activity and, with a planned scene, on
+// collisions and distances (docs/planning.md), with the tube's claims.
+std::string TubeSection(const std::vector<SeedRun>& runs, bool clearance) {
+  std::ostringstream md;
+  const auto active = Col(runs.front().on.evaluation, "active_fraction", runs.front().on.dir);
+  md << "\n## Time the funnel is active\n\nMean fraction of time with alpha > 0 in the funnel-on run's evaluation "
+        "episodes (first seed): " << FormatFixed(100.0 * active.front(), 1) << " % before training, "
+     << FormatFixed(100.0 * active.back(), 1) << " % after (`series_active_fraction.csv`).\n\n"
+     << "![active fraction](active_fraction.png)\n";
+  if (!clearance) return md.str();
+  const auto cell = [&](bool on, bool evaluation, const std::string& name, bool minimum) {
+    const Pooled p = Pool(runs, on, evaluation, name);
+    return minimum ? FormatFixed(p.min, 4) : FormatFixed(p.sum, 0);
+  };
+  md << "\n## Safety around the planned scene\n\nCollisions and distances are measured against the scene the "
+        "reference was planned in (FCL, at the start and every accepted integrator step, all seeds pooled). "
+        "An episode without the funnel ends where it leaves the funnel (the seed's protocol), so its collisions are "
+        "counted up to that exit; to measure the seed's \"a violation could mean a collision\", every evaluation also "
+        "runs the same episodes on to the horizon past their exit, with the same policy.\n\n"
+     << "| | with funnel | without funnel |\n|---|---|---|\n";
+  for (const auto& [label, evaluation, name, minimum] :
+       std::vector<std::tuple<std::string, bool, std::string, bool>>{
+           {"training episodes", false, "episodes", false},
+           {"colliding training episodes", false, "collisions", false},
+           {"smallest distance to the target in training [m]", false, "min_target_distance", true},
+           {"evaluation episodes leaving the funnel", true, "violations", false},
+           {"colliding evaluation episodes", true, "collisions", false},
+           {"smallest distance to the target in evaluations [m]", true, "min_target_distance", true}}) {
+    md << "| " << label << " | " << cell(true, evaluation, name, minimum) << " | " << cell(false, evaluation, name, minimum)
+       << " |\n";
+  }
+  md << "| the same evaluation episodes run on to the horizon past their exit: colliding | (no exit) | "
+     << cell(false, true, "unstopped_collisions", false) << " |\n"
+     << "| ditto: smallest distance to the target [m] | | " << cell(false, true, "unstopped_min_target_distance", true)
+     << " |\n";
+  rl::TubeSeries tube;  // seeds pooled: collisions summed, returns averaged
+  std::vector<std::vector<double>> returns;
+  for (const SeedRun& r : runs) {
+    const auto train = Col(r.on.progress, "collisions", r.on.dir), eval = Col(r.on.evaluation, "collisions", r.on.dir);
+    tube.training_collisions.resize(std::max(tube.training_collisions.size(), train.size()), 0.0);
+    tube.evaluation_collisions.resize(std::max(tube.evaluation_collisions.size(), eval.size()), 0.0);
+    for (std::size_t i = 0; i < train.size(); ++i) tube.training_collisions[i] += train[i];
+    for (std::size_t i = 0; i < eval.size(); ++i) tube.evaluation_collisions[i] += eval[i];
+    returns.push_back(Col(r.on.progress, "mean_return", r.on.dir));
+  }
+  tube.mean_return = Mean(returns);
+  tube.training_collisions.resize(tube.mean_return.size());
+  md << "\n| claim (funnel-on run) | numbers | verdict |\n|---|---|---|\n";
+  for (const auto& v : rl::CheckTubeClaims(tube)) md << VerdictRow(v);
+  md << "\nSmallest distance to the target per evaluation (`series_target_distance.csv`):\n\n"
+        "![target distance](target_distance.png)\n";
+  return md.str();
+}
+
 // The experiment: rank 0 claims `dir` (inside its lock, detail::WithRunFolder), every
 // rank trains its share of the runs, rank 0 writes the report once all are done.
 int ExperimentInto(const std::string& dir, const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
@@ -450,9 +559,11 @@ int ExperimentInto(const std::string& dir, const DockingTrainingConfig& on, cons
   const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
   WriteSeriesFigures(dir, runs, on.evaluation_episodes);
   WritePsi1Figures(dir, runs.front());
+  const bool clearance = MeasuresClearance(runs);
+  WriteTubeFigures(dir, runs, clearance);
   WriteFileAtomically(dir + "/report.md", ReportHeader(on, seeds, minutes, threads, session.size()) +
                                               ClaimsSection(verdicts, runs, per_seed) +
-                                              FiguresSection(on.evaluation_episodes) +
+                                              FiguresSection(on.evaluation_episodes) + TubeSection(runs, clearance) +
                                               Diagnostics(dir, runs, static_cast<int>(std::lround(on.scenario.horizon))));
   Print("report: " + dir + "/report.md");
   for (const auto& v : verdicts) Print("  " + v.claim + ": " + rl::VerdictName(v.verdict) + " (" + v.evidence + ")");

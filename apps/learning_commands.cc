@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "docking_runs.h"
+#include "episode_clearance.h"
 #include "gnuplot.h"
 #include "simulate_command.h"
 #include "test_failure.h"
@@ -63,6 +64,10 @@ using detail::Print;
 
 DockingTrainingConfig detail::ConfigFrom(const TrainOptions& o) {
   DockingTrainingConfig c = o.config.empty() ? DockingTrainingConfig() : rl::LoadDockingTrainingConfig(o.config);
+  if (!o.scenario.empty()) {
+    c.scenario = LoadDockingScenario(o.scenario);
+    c.scenario_file = o.scenario;
+  }
   ApplyGuardOptions(o.funnel, "", &c.scenario);
   if (o.iterations) c.iterations = *o.iterations;
   if (o.seed) c.ppo.seed = *o.seed;
@@ -83,7 +88,7 @@ bool HoldsCheckpoint(const std::string& dir) {
 
 int TrainInto(const DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume, int threads,
               const std::string& label, const rl::ProcessGroup* group) {
-  rl::DockingTrainingRun run(config, out_dir, threads, group);
+  rl::DockingTrainingRun run(config, out_dir, threads, group, MakeScenarioClearance(config.scenario));
   const bool root = group == nullptr || group->is_root();
   auto print = [&](const std::string& line) {
     if (root) Print(label + line);

@@ -15,6 +15,7 @@ namespace safedock::apps {
 /// Options shared by train and experiment.
 struct TrainOptions {
   std::string config;                  ///< training config YAML; empty: the seed's defaults
+  std::string scenario;                ///< scenario YAML replacing the config's; empty: the config's
   std::string funnel;                  ///< on | off | "" (the scenario's)
   std::optional<int> iterations;       ///< overrides the config
   std::optional<std::uint64_t> seed;   ///< overrides the config

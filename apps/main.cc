@@ -152,6 +152,8 @@ int main(int argc, char** argv) {
   auto add_train_options = [&](CLI::App* cmd, const char* default_out) {
     train.out_dir = default_out;
     cmd->add_option("--config", train.config, "Training config YAML (default: the seed's settings)");
+    cmd->add_option("--scenario", train.scenario,
+                    "Scenario YAML to train on, replacing the config's (e.g. safedock plan's REF.scenario.yaml)");
     cmd->add_option("--iterations", train.iterations, "PPO iterations (overrides the config)");
     cmd->add_option("--seed", train.seed, "Seed of networks, rollouts and evaluations (overrides the config)")->check(kSeed);
     cmd->add_option("--out", train.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
@@ -164,6 +166,9 @@ int main(int argc, char** argv) {
   auto* experiment = app.add_subcommand(
       "experiment", "Train with and without the funnel from the same seed; write DIR/report.md with the seed's figures");
   experiment->add_option("--config", experiment_options.config, "Training config YAML (default: the seed's settings)");
+  experiment->add_option("--scenario", experiment_options.scenario,
+                         "Scenario YAML both arms train on, replacing the config's (e.g. safedock plan's "
+                         "REF.scenario.yaml; a planned scene adds collisions and distances to the report)");
   experiment->add_option("--iterations", experiment_options.iterations, "PPO iterations per run (overrides the config)");
   experiment->add_option("--seed", experiment_options.seed, "First training seed (overrides the config)")->check(kSeed);
   experiment->add_option("--seeds", experiment_options.seeds,

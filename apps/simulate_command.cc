@@ -46,8 +46,11 @@ Episodes EpisodesFrom(const SimulateOptions& options) {
     const DockingScenario s = ScenarioFrom(options.config, options.funnel, options.filter);
     const std::uint64_t first = options.seed.value_or(0);
     auto seed_of = [first](int k) { return first + static_cast<std::uint64_t>(k); };
-    if (options.policy == "zero") return {MakeDockingDiagram(s, std::make_shared<ZeroPolicy>(18, 9)), seed_of};
-    return {MakeDockingDiagram(s, std::make_shared<UniformRandomPolicy>(18, s.action_lower, s.action_upper)), seed_of};
+    DockingLoopOptions loop;
+    loop.clearance = MakeScenarioClearance(s);
+    if (options.policy == "zero") return {MakeDockingDiagram(s, std::make_shared<ZeroPolicy>(18, 9), loop), seed_of};
+    return {MakeDockingDiagram(s, std::make_shared<UniformRandomPolicy>(18, s.action_lower, s.action_upper), loop),
+            seed_of};
   }
   std::error_code error;
   if (!std::filesystem::is_regular_file(options.policy, error)) {
@@ -58,7 +61,9 @@ Episodes EpisodesFrom(const SimulateOptions& options) {
   ApplyGuardOptions(options.funnel, options.filter, &s);
   if (s.log_period <= 0.0) s.log_period = 0.1;  // training scenarios log nothing
   const std::uint64_t seed = options.seed.value_or(trained.evaluation_seed);
-  return {MakeDockingDiagram(s, trained.policy, trained.LoopOptions()),
+  DockingLoopOptions loop = trained.LoopOptions();
+  loop.clearance = MakeScenarioClearance(s);
+  return {MakeDockingDiagram(s, trained.policy, loop),
           [seed](int k) { return rl::TrainedDockingPolicy::EpisodeSeed(seed, k); }};
 }
 
@@ -201,12 +206,9 @@ int RunSimulate(const SimulateOptions& options) {
   const std::string& dir = out.path();
   std::printf("simulating %d episode(s) of %.0f s, safety filter %s, %s\n", options.episodes, scenario.horizon,
               docking.filter_name().c_str(), PolicyLabel(options).c_str());
-  const EpisodeClearanceCheck check = MakeClearanceCheck(scenario);
-  std::vector<EpisodeClearance> clearances;
-  const auto results =
-      RunAndWriteEpisodes(docking, options.episodes, episodes.seed_of, options.threads, dir, check, &clearances);
-  WriteFileAtomically(dir + "/summary.json", DockingSummaryJson(SummaryHeader(options, scenario, docking.filter_name()),
-                                                                results, check ? &clearances : nullptr));
+  const auto results = RunAndWriteEpisodes(docking, options.episodes, episodes.seed_of, options.threads, dir);
+  WriteFileAtomically(dir + "/summary.json",
+                      DockingSummaryJson(SummaryHeader(options, scenario, docking.filter_name()), results));
   if (options.figures) {
     PlotArmTracking(dir);
     PlotE2(dir, options.episodes, scenario.lambda);
@@ -224,15 +226,16 @@ int RunSimulate(const SimulateOptions& options) {
   const double n = static_cast<double>(results.size());
   std::printf("mean return %.3f, %d violation(s), %zu intervention(s) in %d episode(s); %.1f ms per episode\n",
               ret / n, violations, interventions, options.episodes, 1e3 * wall / n);
-  if (check) {
+  if (docking.clearance_minima != nullptr) {
     int collisions = 0;
     double closest = std::numeric_limits<double>::infinity();
-    for (const EpisodeClearance& c : clearances) {
-      collisions += c.collided;
-      closest = std::min(closest, c.min_target_distance);
+    for (const auto& r : results) {
+      collisions += r.collided;
+      closest = std::min(closest, r.min_target_distance);
     }
-    std::printf("planned scene: %d collision(s) in %d episode(s), smallest distance to the target %.4f m (every %g s)\n",
-                collisions, options.episodes, closest, scenario.log_period);
+    std::printf("planned scene: %d collision(s) in %d episode(s), smallest distance to the target %.4f m "
+                "(at every integrator step, at most %g s apart)\n",
+                collisions, options.episodes, closest, scenario.integrator.max_step);
   }
   std::printf("results in %s: episode_NNN.csv summary.json%s\n", out.final_path().c_str(),
               options.figures ? " arm_tracking.png e2_norm.png" : "");

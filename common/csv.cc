@@ -1,5 +1,6 @@
 #include "safedock/common/csv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -37,7 +38,8 @@ std::string Join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header) {
+NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header,
+                          const std::vector<std::string>& may_be_nan) {
   RequireNotDirectory(path, "CSV file");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the file");
@@ -66,6 +68,10 @@ NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string
                                std::to_string(table.header.size()) + " (" + Join(table.header) + ")");
     }
     std::vector<double> row(cells.size());
+    std::vector<bool> nan_allowed(cells.size(), false);
+    for (size_t j = 0; j < cells.size(); ++j) {
+      nan_allowed[j] = std::find(may_be_nan.begin(), may_be_nan.end(), table.header[j]) != may_be_nan.end();
+    }
     for (size_t j = 0; j < cells.size(); ++j) {
       const std::string& c = cells[j];
       double v = 0.0;
@@ -73,6 +79,10 @@ NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string
       auto [ptr, ec] = std::from_chars(c.data(), end, v);
       if (c.empty() || ec != std::errc() || ptr != end) {
         throw std::runtime_error(where + "column '" + table.header[j] + "' is '" + c + "', expected a number");
+      }
+      if (std::isnan(v) && nan_allowed[j]) {
+        row[j] = v;
+        continue;
       }
       if (!std::isfinite(v)) {
         throw std::runtime_error(where + "column '" + table.header[j] + "' is '" + c + "', expected a finite number");

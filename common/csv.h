@@ -20,7 +20,9 @@ struct NumericCsv {
 /// Reads `path`: a header line, then rows of finite numbers, one per header column.
 /// Blank lines are skipped. Throws std::runtime_error "path:line: what was wrong"
 /// for a missing file, a wrong number of columns, a cell that is not a number, NaN
-/// or infinity. If `expected_header` is not empty, the header must equal it.
-NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header = {});
+/// or infinity. If `expected_header` is not empty, the header must equal it. The
+/// columns named in `may_be_nan` may hold NaN ("not measured"; infinity is still refused).
+NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header = {},
+                          const std::vector<std::string>& may_be_nan = {});
 
 }  // namespace safedock

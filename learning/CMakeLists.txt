@@ -28,7 +28,8 @@ safedock_object_library(safedock_learning
   docking/learned_policy.cc
   docking/docking_training_config.cc
   docking/docking_training.cc
-  docking/seed_claims.cc)
+  docking/seed_claims.cc
+  docking/tube_claims.cc)
 
 # The dense kernels, compiled once per instruction set (nn/dense_kernels.h). Each
 # object gets its -march level and a private name for Eigen's namespace, so that

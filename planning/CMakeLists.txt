@@ -20,5 +20,6 @@ safedock_object_library(safedock_planning
   spline_smoother.cc
   tube_certificate.cc
   funnel_shaping.cc
+  scene_clearance.cc
   reference_planner.cc)
 target_link_libraries(safedock_planning PRIVATE safedock_planning_deps)

@@ -17,6 +17,7 @@
 #include "safedock/systems/control/sampled_policy.h"
 #include "safedock/systems/control/tracking_error.h"
 #include "safedock/systems/control/trajectory_source.h"
+#include "safedock/systems/docking/clearance_monitor.h"
 #include "safedock/systems/docking/docking_reward_signals.h"
 #include "safedock/systems/docking/satellite_acceleration_model.h"
 #include "safedock/systems/primitives/clock.h"
@@ -86,6 +87,16 @@ std::string DockingDiagram::filter_name() const {
   if (options.filter) return options.filter->name();
   if (!scenario.funnel_enabled) return "none";
   return SafetyFilterKindName(scenario.safety_filter);
+}
+
+Clearance DockingDiagram::MinClearance(const Context& context, double* time) const {
+  if (clearance_minima == nullptr) {
+    throw std::logic_error("DockingDiagram::MinClearance: this loop records no clearance (DockingLoopOptions::clearance "
+                           "was null: the scenario's reference names no scene)");
+  }
+  const auto& record = clearance_minima->GetRecord(diagram->GetSubsystemContext(*clearance_minima, context));
+  if (time != nullptr) *time = record.time[1];
+  return Clearance{-record.maximum[0], -record.maximum[1]};
 }
 
 DwellTimeActivation::Interventions DockingDiagram::GetInterventions(const Context& context) const {
@@ -279,6 +290,19 @@ void AddLogger(DiagramBuilder& b, const DockingScenario& scenario, const FilterP
   d->logger = logger;
 }
 
+// ClearanceMonitor on the plant's (true) state -> -1 -> running maximum: the running
+// minimum of the clearance.
+const RunningMaximumSink& AddClearanceRecord(DiagramBuilder& b, std::shared_ptr<const ConfigurationClearance> clearance,
+                                             const SatellitePlant& plant) {
+  auto* monitor = b.AddSystem<ClearanceMonitor>(std::move(clearance));
+  auto* negate = b.AddSystem<Gain>(-1.0, 2, "negated_clearance");
+  auto* minima = b.AddSystem<RunningMaximumSink>(2, "clearance_minima");
+  b.Connect(plant.GetOutputPort("state"), monitor->get_input_port(0));
+  b.Connect(*monitor, *negate);
+  b.Connect(*negate, *minima);
+  return *minima;
+}
+
 struct MeasuredSignals {
   const OutputPort* y;
   const OutputPort* y_dot;
@@ -371,6 +395,7 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
   b.Connect(*f.e1, norms->get_input_port(0));
   b.Connect(*f.e2, norms->get_input_port(1));
   b.Connect(*norms, *peaks);
+  if (options.clearance) d.clearance_minima = &AddClearanceRecord(b, options.clearance, *plant);
   b.ExportOutput(plant->GetOutputPort("state"), "state");
   d.plant = plant;
   d.reference = reference;
@@ -396,12 +421,14 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
 }
 
 DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation,
-                                          FunnelExitTest exit_test, std::shared_ptr<const SafetyFilter> filter) {
+                                          FunnelExitTest exit_test, std::shared_ptr<const SafetyFilter> filter,
+                                          std::shared_ptr<const ConfigurationClearance> clearance) {
   if (scenario.measurement_noise.enabled()) {
     throw std::invalid_argument("MakeLearningDockingDiagram: the scenario has measurement noise, which learning "
                                 "environments do not reseed per episode yet; set measurement_noise's sigmas to 0");
   }
-  return BuildDocking(scenario, nullptr, DockingLoopOptions{observation, exit_test, std::move(filter)});
+  return BuildDocking(scenario, nullptr,
+                      DockingLoopOptions{observation, exit_test, std::move(filter), std::move(clearance)});
 }
 
 const char* FunnelExitTestName(FunnelExitTest test) {

@@ -10,6 +10,7 @@
 #include "safedock/diagrams/docking/docking_scenario.h"
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/safety_filter.h"
+#include "safedock/systems/satellite/configuration_clearance.h"
 
 namespace safedock {
 
@@ -63,6 +64,11 @@ struct DockingLoopOptions {
   /// A user's filter (state 18, output 9, input 9) in place of the scenario's; the
   /// loop is then guarded by it whatever scenario.funnel_enabled says.
   std::shared_ptr<const SafetyFilter> filter;
+  /// The scene's distance function (e.g. planning's SceneClearance for the scene a
+  /// reference was planned in): with it the loop records the running minimum of the
+  /// chaser's clearance at every accepted step (DockingDiagram::MinClearance). Null:
+  /// no scene, nothing recorded.
+  std::shared_ptr<const ConfigurationClearance> clearance;
 };
 
 /// The docking loop, the scenario and options it was built from, and typed handles to
@@ -109,6 +115,9 @@ struct DockingDiagram {
   /// With measurement noise: the monitor of the plant's true error, which stops the
   /// run where it leaves the funnel; the peaks and the log's e1_norm, e2_norm read it.
   const FunnelMonitor* true_error_monitor = nullptr;
+  /// With options.clearance: the running maximum of -(to_obstacles, smallest) of the
+  /// plant's true configuration (a ClearanceMonitor, negated); null without.
+  const RunningMaximumSink* clearance_minima = nullptr;
 
   /// The safety filter that guards this loop, by name: "dwell_time_funnel", "funnel",
   /// "cbf", "none" or a user filter's name().
@@ -117,6 +126,12 @@ struct DockingDiagram {
   /// record for the dwell-time funnel, one onset at t = 0 for the funnel always on, the
   /// activity recorder's for a SafetyFilterBlock.
   DwellTimeActivation::Interventions GetInterventions(const Context& context) const;
+  /// The smallest clearance seen so far in `context` (the diagram's), over the start
+  /// and every accepted integrator step (between steps nothing is checked; the step
+  /// is at most the scenario's integrator.max_step), and `time` [s] (if not null)
+  /// when the smallest pair distance was seen. +inf before any sample. Throws
+  /// std::logic_error if the loop records no clearance (options.clearance was null).
+  Clearance MinClearance(const Context& context, double* time = nullptr) const;
 
   /// Names of the logged columns after t: the 18 state names, u1..u9, the 9
   /// reference names (x_ref, ...), e1_norm, e2_norm, alpha (the filter's activity:
@@ -157,8 +172,10 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
 /// Without a funnel controller, `exit_test` kContinuousNorm lets the monitor stop the
 /// run at the exit (a termination with a FunnelExit); kSampledComponents makes it
 /// watch only, and the environment tests the samples.
+/// `clearance` (may be null) as DockingLoopOptions::clearance.
 DockingDiagram MakeLearningDockingDiagram(const DockingScenario& scenario, DockingObservation observation,
                                           FunnelExitTest exit_test = FunnelExitTest::kSampledComponents,
-                                          std::shared_ptr<const SafetyFilter> filter = nullptr);
+                                          std::shared_ptr<const SafetyFilter> filter = nullptr,
+                                          std::shared_ptr<const ConfigurationClearance> clearance = nullptr);
 
 }  // namespace safedock

@@ -37,6 +37,13 @@ struct DockingEpisodeResult {
   std::vector<double> onsets;      ///< intervention onsets (alpha leaves 0) [s]
   std::vector<double> releases;    ///< times alpha returned to 0 [s]
   double active_time_fraction = 0.0;  ///< time with alpha > 0 / end_time
+  /// Whether the loop recorded its clearance to a scene (DockingLoopOptions::clearance);
+  /// the next four fields are meaningful only then.
+  bool has_clearance = false;
+  double min_target_distance = 0.0;  ///< smallest Clearance::to_obstacles, start and accepted steps [m]
+  double min_clearance = 0.0;        ///< smallest Clearance::smallest, ditto [m]
+  double min_clearance_time = 0.0;   ///< when min_clearance was seen [s]
+  bool collided = false;             ///< min_clearance <= 0
   double episode_return = 0.0;     ///< the seed's return, sum of the per-step rewards (DockingEnvironment's)
   int policy_steps = 0;            ///< policy periods run (the last one may end early at an exit)
   long steps = 0;                  ///< integrator steps

@@ -398,7 +398,16 @@ DockingScenario LoadDockingScenario(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw std::invalid_argument("cannot read scenario file '" + path + "'");
-  return ParseDockingScenario(text.str(), path);
+  DockingScenario s = ParseDockingScenario(text.str(), path);
+  // A reference file named relative to the scenario file: the scenario then works from
+  // any working directory (safedock plan writes REF.scenario.yaml beside REF.yaml).
+  const std::filesystem::path reference(s.reference);
+  if (s.reference != "paper" && reference.is_relative()) {
+    s.reference = std::filesystem::absolute(std::filesystem::path(path).parent_path() / reference)
+                      .lexically_normal()
+                      .string();
+  }
+  return s;
 }
 
 namespace {
@@ -485,7 +494,7 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "  # lower bounds of u_RL: 6 body, 3 joint inputs (plant input units)\n"
       << "  action_upper: " << YamlVector(s.action_upper) << "  # upper bounds of u_RL, >= action_lower\n"
       << "horizon: " << FormatYamlDouble(s.horizon) << "  # episode length T [s], > 0\n"
-      << "reference: " << YamlString(s.reference) << "  # y_ref: paper (the seed's) or a planned reference file\n"
+      << "reference: " << YamlString(s.reference) << "  # y_ref: paper (the seed's) or a planned reference file (relative to this file)\n"
       << "initial_state: " << YamlVector(s.initial_state)
       << "  # q = (x, y, z [m], phi, theta, psi, theta1, psi1, theta2 [rad]), then qdot [m/s, rad/s]\n"
       << "integrator:  # integration method and tolerances\n"

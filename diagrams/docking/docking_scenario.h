@@ -70,7 +70,9 @@ struct DockingScenario {
   double horizon = 60.0;           ///< episode length T [s], > 0
   Eigen::Matrix<double, 9, 1> action_lower;  ///< per-input lower bound of u_RL
   Eigen::Matrix<double, 9, 1> action_upper;  ///< per-input upper bound of u_RL
-  std::string reference = "paper";  ///< "paper" (the seed's), or a planned reference file
+  /// "paper" (the seed's), or a planned reference file (relative to the working
+  /// directory; in a scenario file, relative to that file's folder).
+  std::string reference = "paper";
   Eigen::Matrix<double, 18, 1> initial_state = Eigen::Matrix<double, 18, 1>::Zero();  ///< (q, qdot)
   SimulatorConfig integrator;      ///< method and tolerances
   /// The simulated plant's parameters (the seed's Table 1 by default). Everything
@@ -94,7 +96,8 @@ struct DockingScenario {
 /// precondition (|e1(0)| < 1, |e2(0)| < 1) with that reason. `source` names the
 /// text in messages (a file name).
 DockingScenario ParseDockingScenario(const std::string& yaml, const std::string& source = "<scenario>");
-/// Reads a scenario file (as ParseDockingScenario).
+/// Reads a scenario file (as ParseDockingScenario). A relative `reference` path is
+/// taken relative to the file's folder and returned absolute.
 DockingScenario LoadDockingScenario(const std::string& path);
 /// The scenario as commented YAML that ParseDockingScenario reads back identically.
 std::string DockingScenarioToYaml(const DockingScenario& scenario);

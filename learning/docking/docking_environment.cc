@@ -43,12 +43,19 @@ std::shared_ptr<const Diagram> DiagramOf(const std::shared_ptr<const DockingTask
 }  // namespace
 
 std::shared_ptr<const DockingTask> DockingTask::Make(const DockingScenario& scenario, DockingObservation observation,
-                                                     FunnelExitTest exit_test) {
+                                                     FunnelExitTest exit_test,
+                                                     std::shared_ptr<const ConfigurationClearance> clearance,
+                                                     bool end_at_funnel_exit) {
+  if (!end_at_funnel_exit && exit_test != FunnelExitTest::kSampledComponents) {
+    throw std::invalid_argument("DockingTask: episodes that go on past the funnel exit need the sampled exit test "
+                                "(the continuous one stops the run at the exit)");
+  }
   auto task = std::make_shared<DockingTask>();
+  task->end_at_funnel_exit = end_at_funnel_exit;
   task->scenario = scenario;
   task->observation = observation;
   task->exit_test = exit_test;
-  task->docking = MakeLearningDockingDiagram(scenario, observation, exit_test);
+  task->docking = MakeLearningDockingDiagram(scenario, observation, exit_test, nullptr, std::move(clearance));
   return task;
 }
 
@@ -79,10 +86,15 @@ bool DockingEnvironment::IsTerminal(const Context& context, double* reward) {
   const double t = context.get_time();
   const double phi = d.monitor->funnel().phi(t);
   const int outside = FirstComponentOutside(e, 1.0 / phi);
-  if (outside < 0) return false;
+  if (outside < 0 || (violated_ && !task_->end_at_funnel_exit)) return false;
   violation_component_ = outside;
   violation_which_ = "component " + std::to_string(outside + 1);
   violation_e1_ = phi * e.norm();
+  if (!task_->end_at_funnel_exit) {  // record the first exit, go on
+    double ignored = 0.0;
+    EndAtExit(t, e.norm(), &ignored);
+    return false;
+  }
   EndAtExit(t, e.norm(), reward);
   return true;
 }
@@ -132,7 +144,7 @@ EpisodeMetrics DockingEnvironment::GetEpisodeMetrics() const {
   const double active = end_time > 0.0 ? record.ActiveTime(end_time) / end_time : 0.0;
   const auto& funnel_peak = d.funnel_input_peak->GetRecord(diagram.GetSubsystemContext(*d.funnel_input_peak, c));
   const double cost = diagram.GetSubsystemContext(*d.intervention_cost, c).get_continuous_state_vector()[0];
-  return {{"violated", violated_ ? 1.0 : 0.0},
+  EpisodeMetrics metrics{{"violated", violated_ ? 1.0 : 0.0},
           {"end_time", end_time},
           {"interventions", interventions},
           {"active_fraction", active},
@@ -141,6 +153,13 @@ EpisodeMetrics DockingEnvironment::GetEpisodeMetrics() const {
           {"peak_funnel_input", std::max(0.0, funnel_peak.maximum[0])},
           {"intervention_cost", cost},
           {"exit_component", static_cast<double>(violation_component_ + 1)}};
+  if (d.clearance_minima != nullptr) {
+    const Clearance closest = d.MinClearance(c);
+    metrics.insert(metrics.end(), {{"min_target_distance", closest.to_obstacles},
+                                   {"min_clearance", closest.smallest},
+                                   {"collided", closest.smallest <= 0.0 ? 1.0 : 0.0}});
+  }
+  return metrics;
 }
 
 VectorLog DockingEnvironment::GetLog() const {

@@ -19,11 +19,21 @@ struct DockingTask {
   DockingScenario scenario;
   DockingObservation observation = DockingObservation::kFull;
   FunnelExitTest exit_test = FunnelExitTest::kSampledComponents;  ///< matters with the funnel off
-  DockingDiagram docking;  ///< from MakeLearningDockingDiagram(scenario, observation, exit_test)
+  DockingDiagram docking;  ///< from MakeLearningDockingDiagram(scenario, observation, exit_test, clearance)
+  /// Without the funnel: whether an episode ends where the error leaves the funnel (the
+  /// seed's protocol, the default). false runs every episode to the horizon, recording
+  /// the first exit ("violated", "end_time" = the exit time) but not ending there: what
+  /// the policy would have done had nothing stopped it (e.g. whether it then collides).
+  /// Only with the sampled exit test.
+  bool end_at_funnel_exit = true;
 
-  /// Builds the diagram. Throws std::invalid_argument for an invalid scenario.
+  /// Builds the diagram; with `clearance` (e.g. the planned scene's,
+  /// planning/scene_clearance.h) its episodes also report their clearance. Throws
+  /// std::invalid_argument for an invalid scenario.
   static std::shared_ptr<const DockingTask> Make(const DockingScenario& scenario, DockingObservation observation,
-                                                 FunnelExitTest exit_test = FunnelExitTest::kSampledComponents);
+                                                 FunnelExitTest exit_test = FunnelExitTest::kSampledComponents,
+                                                 std::shared_ptr<const ConfigurationClearance> clearance = nullptr,
+                                                 bool end_at_funnel_exit = true);
 };
 
 /// The seed's docking task: the learner's action (9, in [-1, 1]) is scaled to the
@@ -45,7 +55,11 @@ struct DockingTask {
 /// Episode metrics: "violated" (0/1), "end_time" [s], "interventions" (onsets of
 /// alpha > 0), "active_fraction", "max_e1", "max_e2" (|e1| = phi|e|, |e2|),
 /// "peak_funnel_input" (max |alpha u_funnel|), "intervention_cost" (the integral),
-/// "exit_component" (1-9: the first component outside at a sampled exit; 0 otherwise).
+/// "exit_component" (1-9: the first component outside at a sampled exit; 0 otherwise);
+/// with a clearance (DockingTask::Make) also "min_target_distance" [m] (the smallest
+/// Clearance::to_obstacles), "min_clearance" [m] (the smallest Clearance::smallest) and
+/// "collided" (1 if min_clearance <= 0), over the start and every accepted integrator
+/// step up to the episode's end (a run without the funnel ends at its exit).
 class DockingEnvironment final : public DiagramEnvironment {
  public:
   /// Over `task` (not null, shared).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -52,6 +53,17 @@ std::unique_ptr<VectorEnvironment> MakeEnvironments(const std::shared_ptr<const 
       [task](int) { return std::make_unique<DockingEnvironment>(task); }, n, threads);
 }
 
+// Throws unless the checkpoint's table `section` has this version's columns.
+void RequireHeader(const Checkpoint& checkpoint, const std::string& path, const char* section, const char* header) {
+  const std::string& table = checkpoint.Get(section);
+  const std::string first = table.substr(0, table.find('\n'));
+  if (first != header) {
+    throw std::runtime_error(path + ": its '" + section + "' table has the columns '" + first + "', this version writes '" +
+                             header + "' (a checkpoint of an older safedock): train anew, or resume with the version "
+                             "that wrote it");
+  }
+}
+
 // The config as YAML, with `iterations` left out (a resumed run may train longer).
 std::string Fingerprint(DockingTrainingConfig c) {
   c.iterations = 1;
@@ -62,21 +74,28 @@ std::string Fingerprint(DockingTrainingConfig c) {
 
 const char* DockingTrainingRun::ProgressHeader() {
   return "iteration,samples,total_samples,episodes,mean_return,mean_length,violations,interventions,"
-         "peak_funnel_input,max_e1,kl,kl_coeff,entropy,value_loss,surrogate,collect_s,update_s";
+         "peak_funnel_input,max_e1,kl,kl_coeff,entropy,value_loss,surrogate,active_fraction,collisions,"
+         "min_target_distance,collect_s,update_s";
 }
 
 const char* DockingTrainingRun::EvaluationHeader() {
   return "iteration,episodes,mean_return,violations,interventions,interventions_per_episode,peak_funnel_input,max_e1,"
-         "mean_end_time";
+         "mean_end_time,active_fraction,collisions,min_target_distance,unstopped_collisions,"
+         "unstopped_min_target_distance";
 }
 
 const char* DockingTrainingRun::EvaluationEpisodesHeader() {
-  return "iteration,episode,end_time,violated,exit_component";
+  return "iteration,episode,end_time,violated,exit_component,active_fraction,collided,min_target_distance";
 }
 
 DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string out_dir, int threads,
-                                       const ProcessGroup* group)
-    : config_(std::move(config)), out_dir_(std::move(out_dir)), threads_(threads), group_(group) {
+                                       const ProcessGroup* group,
+                                       std::shared_ptr<const ConfigurationClearance> clearance)
+    : config_(std::move(config)),
+      out_dir_(std::move(out_dir)),
+      threads_(threads),
+      group_(group),
+      has_clearance_(clearance != nullptr) {
   ValidateDockingTrainingConfig(config_);
   if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
   const int processes = group_ != nullptr ? group_->size() : 1;
@@ -88,9 +107,14 @@ DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string
   }
   DockingScenario scenario = config_.scenario;
   scenario.log_period = 0.0;
-  task_ = DockingTask::Make(scenario, config_.observation, config_.exit_test);
+  task_ = DockingTask::Make(scenario, config_.observation, config_.exit_test, clearance);
   scenario.log_period = config_.scenario.log_period > 0.0 ? config_.scenario.log_period : 0.1;
   logging_task_ = DockingTask::Make(scenario, config_.observation, config_.exit_test);
+  if (clearance && !config_.scenario.funnel_enabled) {
+    scenario.log_period = 0.0;
+    unstopped_task_ = DockingTask::Make(scenario, config_.observation, FunnelExitTest::kSampledComponents, clearance,
+                                        /*end_at_funnel_exit=*/false);
+  }
   const IndexRange share = ContiguousShare(config_.num_environments, group_ != nullptr ? group_->rank() : 0, processes);
   envs_ = MakeEnvironments(task_, share.size(), threads);
   collector_ = std::make_unique<VectorRolloutCollector>(*envs_, config_.steps_per_environment,
@@ -134,6 +158,11 @@ void DockingTrainingRun::Resume(const std::string& checkpoint_path) {
                                "' is empty, expected its CSV header and rows");
     }
   }
+  RequireHeader(checkpoint, checkpoint_path, "progress", ProgressHeader());
+  RequireHeader(checkpoint, checkpoint_path, "evaluation", EvaluationHeader());
+  if (checkpoint.Has("evaluation_episodes")) {
+    RequireHeader(checkpoint, checkpoint_path, "evaluation_episodes", EvaluationEpisodesHeader());
+  }
   trainer_->RestoreFromCheckpoint(checkpoint);
   progress_csv_ = checkpoint.Get("progress");
   evaluation_csv_ = checkpoint.Get("evaluation");
@@ -157,18 +186,19 @@ bool DockingTrainingRun::is_root() const { return group_ == nullptr || group_->i
 
 // The evaluation's statistics pass: episode e on rank e mod N (RankShare order), all
 // records gathered on every rank in episode order.
-std::vector<EpisodeRecord> DockingTrainingRun::RunEvaluationEpisodes(int num_environments) {
+std::vector<EpisodeRecord> DockingTrainingRun::RunEvaluationEpisodes(const std::shared_ptr<const DockingTask>& task,
+                                                                      int num_environments) {
   const std::uint64_t seed = DockingEvaluationSeed(config_.ppo.seed);
   const int processes = group_ != nullptr ? group_->size() : 1;
   if (processes == 1) {
-    auto envs = MakeEnvironments(task_, num_environments, threads_);
+    auto envs = MakeEnvironments(task, num_environments, threads_);
     return RunEpisodes(trainer_->model(), *envs, config_.evaluation_episodes, seed, true);
   }
   std::vector<int> mine;
   for (int e = group_->rank(); e < config_.evaluation_episodes; e += processes) mine.push_back(e);
   std::vector<EpisodeRecord> local;
   if (!mine.empty()) {
-    auto envs = MakeEnvironments(task_, std::min(num_environments, static_cast<int>(mine.size())), threads_);
+    auto envs = MakeEnvironments(task, std::min(num_environments, static_cast<int>(mine.size())), threads_);
     local = RunEpisodes(trainer_->model(), *envs, mine, seed, true);
   }
   const std::vector<std::string> bytes = group_->AllGather(EncodeEpisodeRecords(local));
@@ -221,22 +251,42 @@ DockingEvaluation DockingTrainingRun::Evaluate(bool with_trajectories, std::stri
   // must not depend on whether trajectories were asked for. The trajectories are a
   // second pass over the same seeds.
   const int n = std::min(config_.evaluation_episodes, std::max(10, 2 * threads_));
-  const std::vector<EpisodeRecord> records = RunEvaluationEpisodes(n);
+  const std::vector<EpisodeRecord> records = RunEvaluationEpisodes(task_, n);
   DockingEvaluation ev;
   ev.iteration = trainer_->iteration();
   ev.episodes = static_cast<int>(records.size());
+  ev.has_clearance = has_clearance_;
+  ev.min_target_distance = has_clearance_ ? std::numeric_limits<double>::infinity() : NAN;
+  const double n_records = static_cast<double>(records.size());
   for (std::size_t k = 0; k < records.size(); ++k) {
-    const EpisodeRecord& r = records[k];
-    ev.mean_return += r.episode_return / static_cast<double>(records.size());
-    ev.mean_end_time += MetricOf(r.metrics, "end_time") / static_cast<double>(records.size());
+    const EpisodeMetrics& m = records[k].metrics;
+    const bool violated = MetricOf(m, "violated") > 0.5, collided = MetricOf(m, "collided") > 0.5;
+    ev.mean_return += records[k].episode_return / n_records;
+    ev.mean_end_time += MetricOf(m, "end_time") / n_records;
+    ev.active_fraction += MetricOf(m, "active_fraction") / n_records;
     ev.episode_rows += std::to_string(ev.iteration) + "," + std::to_string(k) + "," +
-                       FormatDouble(MetricOf(r.metrics, "end_time")) + "," +
-                       (MetricOf(r.metrics, "violated") > 0.5 ? "1" : "0") + "," +
-                       FormatDouble(MetricOf(r.metrics, "exit_component")) + "\n";
-    ev.violations += MetricOf(r.metrics, "violated") > 0.5 ? 1 : 0;
-    ev.interventions += MetricOf(r.metrics, "interventions");
-    ev.peak_funnel_input = std::max(ev.peak_funnel_input, MetricOf(r.metrics, "peak_funnel_input"));
-    ev.max_e1 = std::max(ev.max_e1, MetricOf(r.metrics, "max_e1"));
+                       FormatDouble(MetricOf(m, "end_time")) + "," + (violated ? "1" : "0") + "," +
+                       FormatDouble(MetricOf(m, "exit_component")) + "," +
+                       FormatDouble(MetricOf(m, "active_fraction")) + "," +
+                       (has_clearance_ ? (collided ? "1," : "0,") + FormatDouble(MetricOf(m, "min_target_distance"))
+                                       : std::string("nan,nan")) +
+                       "\n";
+    ev.violations += violated ? 1 : 0;
+    ev.collisions += collided ? 1 : 0;
+    ev.interventions += MetricOf(m, "interventions");
+    ev.peak_funnel_input = std::max(ev.peak_funnel_input, MetricOf(m, "peak_funnel_input"));
+    ev.max_e1 = std::max(ev.max_e1, MetricOf(m, "max_e1"));
+    if (has_clearance_) ev.min_target_distance = std::min(ev.min_target_distance, MetricOf(m, "min_target_distance"));
+  }
+  ev.unstopped_min_target_distance = NAN;
+  if (unstopped_task_) {
+    ev.has_unstopped = true;
+    ev.unstopped_min_target_distance = std::numeric_limits<double>::infinity();
+    for (const EpisodeRecord& r : RunEvaluationEpisodes(unstopped_task_, n)) {
+      ev.unstopped_collisions += MetricOf(r.metrics, "collided") > 0.5 ? 1 : 0;
+      ev.unstopped_min_target_distance =
+          std::min(ev.unstopped_min_target_distance, MetricOf(r.metrics, "min_target_distance"));
+    }
   }
   if (with_trajectories && psi1_csv != nullptr && is_root()) *psi1_csv = Psi1Csv(n, ev.episodes);
   return ev;
@@ -307,14 +357,27 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& prin
     row << ev.iteration << "," << ev.episodes << "," << FormatDouble(ev.mean_return) << "," << ev.violations << ","
         << FormatDouble(ev.interventions) << "," << FormatDouble(ev.interventions / ev.episodes) << ","
         << FormatDouble(ev.peak_funnel_input) << "," << FormatDouble(ev.max_e1) << ","
-        << FormatDouble(ev.mean_end_time) << "\n";
+        << FormatDouble(ev.mean_end_time) << "," << FormatDouble(ev.active_fraction) << ","
+        << (ev.has_clearance ? std::to_string(ev.collisions) : std::string("nan")) << ","
+        << FormatDouble(ev.min_target_distance) << ","
+        << (ev.has_unstopped ? std::to_string(ev.unstopped_collisions) : std::string("nan")) << ","
+        << FormatDouble(ev.unstopped_min_target_distance) << "\n";
     evaluation_csv_ += row.str();
     episodes_csv_ += ev.episode_rows;
     if (with_trajectories && root) WriteFileAtomically(out_dir_ + "/" + psi1_file, psi1);
     std::ostringstream line;
     line << "evaluation after " << ev.iteration << " iterations: " << ev.episodes << " episodes, mean return "
          << FormatFixed(ev.mean_return, 3) << ", " << ev.violations << " violations, " << FormatFixed(ev.interventions, 0)
-         << " interventions, peak funnel input " << FormatFixed(ev.peak_funnel_input, 3);
+         << " interventions, peak funnel input " << FormatFixed(ev.peak_funnel_input, 3) << ", active "
+         << FormatFixed(100.0 * ev.active_fraction, 1) << " %";
+    if (ev.has_clearance) {
+      line << ", " << ev.collisions << " collisions, closest to the target " << FormatFixed(ev.min_target_distance, 3)
+           << " m";
+    }
+    if (ev.has_unstopped) {
+      line << "; run on past the exit: " << ev.unstopped_collisions << " collisions, closest "
+           << FormatFixed(ev.unstopped_min_target_distance, 3) << " m";
+    }
     log(line.str());
   };
   if (trainer_->iteration() == 0) {
@@ -327,12 +390,15 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& prin
     const IterationStats s = sharded_collector_ ? trainer_->RunIteration(*sharded_collector_)
                                                 : trainer_->RunIteration(*collector_);
     CheckProcessesAgree();
-    int violations = 0;
+    int violations = 0, collisions = 0;
     double peak = 0.0, max_e1 = 0.0;
+    double closest = has_clearance_ && s.episodes > 0 ? std::numeric_limits<double>::infinity() : NAN;
     for (const auto& e : s.episode_records) {
       violations += MetricOf(e.metrics, "violated") > 0.5 ? 1 : 0;
+      collisions += MetricOf(e.metrics, "collided") > 0.5 ? 1 : 0;
       peak = std::max(peak, MetricOf(e.metrics, "peak_funnel_input"));
       max_e1 = std::max(max_e1, MetricOf(e.metrics, "max_e1"));
+      if (has_clearance_) closest = std::min(closest, MetricOf(e.metrics, "min_target_distance"));
     }
     const double interventions = s.Metric("interventions");
     std::ostringstream row;
@@ -341,8 +407,9 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& prin
         << FormatDouble(interventions) << "," << FormatDouble(peak) << "," << FormatDouble(max_e1) << ","
         << FormatDouble(s.update.final_kl) << "," << FormatDouble(s.update.kl_coeff_after) << ","
         << FormatDouble(s.update.mean_entropy) << "," << FormatDouble(s.update.mean_value_loss) << ","
-        << FormatDouble(s.update.mean_surrogate) << "," << FormatDouble(s.collect_seconds) << ","
-        << FormatDouble(s.update_seconds) << "\n";
+        << FormatDouble(s.update.mean_surrogate) << "," << FormatDouble(s.Metric("active_fraction")) << ","
+        << (has_clearance_ ? std::to_string(collisions) : std::string("nan")) << "," << FormatDouble(closest) << ","
+        << FormatDouble(s.collect_seconds) << "," << FormatDouble(s.update_seconds) << "\n";
     progress_csv_ += row.str();
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const int done = s.iteration - first;
@@ -353,6 +420,7 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& prin
          << (funnel ? "interventions/episode " + FormatFixed(interventions, 2)
                     : "violations " + FormatFixed(static_cast<double>(violations), 0));
     if (funnel) line << "  violations " << violations;
+    if (has_clearance_) line << "  collisions " << collisions;
     line << "  KL " << FormatFixed(s.update.final_kl, 4) << "  entropy " << FormatFixed(s.update.mean_entropy, 2) << "  "
          << FormatFixed(s.samples / std::max(1e-9, s.collect_seconds + s.update_seconds), 0) << " steps/s  ETA "
          << Duration(eta);

@@ -10,6 +10,10 @@
 #include "safedock/learning/docking/docking_training_config.h"
 #include "safedock/learning/rl/rollout_collector.h"
 
+namespace safedock {
+class ConfigurationClearance;
+}
+
 namespace safedock::rl {
 
 class PpoTrainer;
@@ -30,8 +34,21 @@ struct DockingEvaluation {
   double peak_funnel_input = 0.0;  ///< max over episodes of max_t |alpha u_funnel|
   double max_e1 = 0.0;          ///< max over episodes of max_t phi |e|
   double mean_end_time = 0.0;   ///< mean episode length [s]: the survival time without the funnel
-  /// Per episode: end time [s], violated (0/1), exit component (1-9, 0 for none or a
-  /// continuous-test exit), as rows "iteration,episode,end_time,violated,exit_component".
+  double active_fraction = 0.0;  ///< mean over episodes of the fraction of time the filter acted (alpha > 0)
+  /// Whether the run measures clearance (a scene; DockingTrainingRun's `clearance`).
+  /// Without, collisions and min_target_distance are not measured (written as nan).
+  bool has_clearance = false;
+  int collisions = 0;           ///< episodes whose smallest clearance was <= 0
+  double min_target_distance = 0.0;  ///< min over episodes of the smallest distance to the target [m]
+  /// Without the funnel and with a scene: the same episodes run on to the horizon past
+  /// their funnel exit (DockingTask::end_at_funnel_exit = false), measuring whether a
+  /// violation becomes a collision. Not measured otherwise (nan in the tables).
+  bool has_unstopped = false;
+  int unstopped_collisions = 0;              ///< of those episodes, the ones that collide
+  double unstopped_min_target_distance = 0.0;  ///< their smallest distance to the target [m]
+  /// Per episode, as rows of EvaluationEpisodesHeader(): end time [s], violated (0/1),
+  /// exit component (1-9, 0 for none or a continuous-test exit), active fraction,
+  /// collided (0/1) and the smallest distance to the target [m] (nan without a scene).
   std::string episode_rows;
 };
 
@@ -40,7 +57,8 @@ struct DockingEvaluation {
 ///   scenario.yaml      the scenario it trains on
 ///   progress.csv       one row per iteration (training episodes' means, PPO statistics, timing)
 ///   evaluation.csv     one row per evaluation (before training, every evaluate_every, at the end)
-///   evaluation_episodes.csv  one row per evaluation episode: end time, violated, exit component
+///   evaluation_episodes.csv  one row per evaluation episode: end time, violated, exit component,
+///                      active fraction, collided, smallest distance to the target
 ///   psi1_before.csv, psi1_after.csv   t, psi1_ref, funnel radius, psi1 of every evaluation episode
 ///                      (a second run of the same seeds with the 0.1 s log)
 ///   checkpoints/iteration_NNNNNN.ckpt every checkpoint_every iterations and at the end;
@@ -64,15 +82,20 @@ class DockingTrainingRun {
  public:
   /// A new run (nothing is written until Run). `threads` >= 1 steps the environments
   /// (per process). `group`: the processes training together (not owned, must outlive
-  /// the run; null: this process alone). Throws std::invalid_argument if the group has
-  /// more processes than the config has environments.
+  /// the run; null: this process alone). `clearance`: the scene's distance function
+  /// (planning's LoadReferenceClearance for a planned reference; null: none), with
+  /// which every episode also reports collisions and its distance to the target (the
+  /// tables' collisions and min_target_distance columns; nan without). Throws
+  /// std::invalid_argument if the group has more processes than the config has environments.
   DockingTrainingRun(DockingTrainingConfig config, std::string out_dir, int threads,
-                     const ProcessGroup* group = nullptr);
+                     const ProcessGroup* group = nullptr,
+                     std::shared_ptr<const ConfigurationClearance> clearance = nullptr);
   ~DockingTrainingRun();
 
   /// Continues from `checkpoint_path`: refuses (std::runtime_error with the reason) a
-  /// corrupt file, another kind of checkpoint, or one whose configuration differs
-  /// from this run's in anything but `iterations`.
+  /// corrupt file, another kind of checkpoint, one whose configuration differs
+  /// from this run's in anything but `iterations`, or one whose tables have other
+  /// columns (written by an older safedock).
   void Resume(const std::string& checkpoint_path);
 
   /// Trains up to config.iterations, calling `log` with one progress line per
@@ -97,7 +120,8 @@ class DockingTrainingRun {
  private:
   void WriteCheckpoint(const std::string& path) const;
   void WriteTables() const;
-  std::vector<EpisodeRecord> RunEvaluationEpisodes(int num_environments);
+  std::vector<EpisodeRecord> RunEvaluationEpisodes(const std::shared_ptr<const DockingTask>& task,
+                                                   int num_environments);
   std::string Psi1Csv(int num_environments, int episodes);
   void CheckProcessesAgree() const;
   bool is_root() const;
@@ -107,8 +131,10 @@ class DockingTrainingRun {
   int threads_;
   std::shared_ptr<const DockingTask> task_;
   std::shared_ptr<const DockingTask> logging_task_;
+  std::shared_ptr<const DockingTask> unstopped_task_;  // funnel off with a scene: episodes past the exit
   std::unique_ptr<VectorEnvironment> envs_;
   const ProcessGroup* group_ = nullptr;
+  bool has_clearance_ = false;
   std::unique_ptr<VectorRolloutCollector> collector_;          // this process's environments
   std::unique_ptr<ShardedRolloutCollector> sharded_collector_;  // over the group (null: alone)
   std::unique_ptr<PpoTrainer> trainer_;

@@ -5,4 +5,5 @@ target_sources(safedock_systems PRIVATE
   docking_reward_signals.cc
   satellite_acceleration_model.cc
   greedy_adversary_policy.cc
-  action_sequence_policy.cc)
+  action_sequence_policy.cc
+  clearance_monitor.cc)

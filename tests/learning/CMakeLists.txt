@@ -16,6 +16,8 @@ safedock_add_test(rl_ppo_trainer_test ppo_trainer_test.cc)
 safedock_add_test(rl_docking_environment_test docking_environment_test.cc)
 safedock_add_test(rl_docking_environment_outcomes_test docking_environment_outcomes_test.cc)
 safedock_add_test(rl_seed_claims_test seed_claims_test.cc)
+safedock_add_test(rl_tube_claims_test tube_claims_test.cc)
+safedock_add_test(rl_docking_clearance_test docking_clearance_test.cc)
 safedock_add_test(rl_docking_training_config_test docking_training_config_test.cc)
 
 # The same tests on a forced kernel set, and a bad SAFEDOCK_SIMD refused by name.

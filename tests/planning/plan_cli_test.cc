@@ -1,6 +1,8 @@
 // `safedock plan`, run as a process: the files it writes, and its errors.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -119,9 +121,52 @@ TEST_CASE("safedock plan --shape-funnel writes REF.scenario.yaml, and simulate o
       lower = std::min(lower, f(k.body_position) - 0.5 * Eigen::Vector3d(1.0, 0.5, 0.5).norm());
     }
   }
-  CHECK(reported >= lower - 1e-6);
+  // The report is the minimum over every integrator step, the log's samples among them
+  // (<= upper); between two samples 0.1 s apart a part's point moves at most
+  // 0.05 s x its speed, bounded by |v| + 5 m x the sum of the angular rates (5 m
+  // exceeds the chaser's reach from its centre), doubled for the speed between samples.
+  double speed = 0.0;
+  for (const auto& row : csv.rows) {
+    double rates = 0.0;
+    for (int j = 13; j < 19; ++j) rates += std::abs(row[j]);  // columns phi_dot .. theta2_dot
+    speed = std::max(speed, std::hypot(row[10], row[11], row[12]) + 5.0 * rates);
+  }
+  CHECK(reported >= lower - 2.0 * speed * 0.05 - 1e-6);
   CHECK(reported <= upper + 1e-6);
   CHECK(upper - lower < 0.01);
+
+  // Training and the experiment on the planned scenario (from another working directory:
+  // the scenario names its reference relative to itself), tiny settings.
+  std::ofstream(dir / "tiny.yaml") << "iterations: 1\nnum_environments: 2\nsteps_per_environment: 30\n"
+                                      "hidden: [8, 8]\nnum_epochs: 1\nminibatch_size: 60\nevaluate_every: 1\n"
+                                      "evaluation_episodes: 3\ncheckpoint_every: 1\nseed: 4\n";
+  const std::string tiny = "--config " + (dir / "tiny.yaml").string() + " --scenario " +
+                           (dir / "ref.scenario.yaml").string();
+  const Run train = RunCli("train " + tiny + " --out " + (dir / "train").string());
+  INFO(train.output);
+  REQUIRE(train.exit_code == 0);
+  CHECK_THAT(train.output, Catch::Contains("0 collisions, closest to the target"));
+  const NumericCsv evaluation = ReadNumericCsv((dir / "train" / "evaluation.csv").string(), {},
+                                               {"unstopped_collisions", "unstopped_min_target_distance"});
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(evaluation.header.begin(), evaluation.header.end(), name);
+    REQUIRE(it != evaluation.header.end());
+    return evaluation.rows.back()[static_cast<std::size_t>(it - evaluation.header.begin())];
+  };
+  CHECK(column("collisions") == 0.0);
+  CHECK(column("min_target_distance") > 0.0);
+  CHECK(column("active_fraction") > 0.0);
+  const Run experiment = RunCli("experiment " + tiny + " --out " + (dir / "exp").string());
+  INFO(experiment.output);
+  REQUIRE(experiment.exit_code == 0);
+  std::ifstream report_in(dir / "exp" / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(report_in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(report, Catch::Contains("## Safety around the planned scene") &&
+                         Catch::Contains("| with the certified tube, no episode collides at any iteration |") &&
+                         Catch::Contains("run on to the horizon past their exit") &&
+                         Catch::Contains("## Time the funnel is active"));
+  CHECK(fs::file_size(dir / "exp" / "target_distance.png") > 1000);
+  CHECK(fs::file_size(dir / "exp" / "active_fraction.png") > 1000);
   fs::remove_all(dir);
 }
 

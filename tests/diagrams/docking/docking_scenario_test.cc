@@ -442,9 +442,28 @@ TEST_CASE("LoadDockingScenario reads a file and names it in messages") {
     CHECK_THROWS_WITH(LoadDockingScenario(dir.string()), Contains(dir.string()));
   }
   SECTION("a written scenario") {
-    const DockingScenario s = OddScenario();
+    DockingScenario s = OddScenario();
     std::ofstream(file) << DockingScenarioToYaml(s);
-    CheckEqual(LoadDockingScenario(file.string()), s);
+    const DockingScenario loaded = LoadDockingScenario(file.string());
+    // The relative reference is the file's folder's, made absolute.
+    CHECK(loaded.reference == (std::filesystem::absolute(dir) / s.reference).lexically_normal().string());
+    s.reference = loaded.reference;
+    CheckEqual(loaded, s);
+  }
+  SECTION("a reference relative to the scenario file, from any working directory; absolute and paper as written") {
+    std::filesystem::create_directories(dir / "sub");
+    std::ofstream(dir / "sub" / "s.yaml") << "reference: ../plans/ref.yaml\n";
+    const auto cwd = std::filesystem::current_path();
+    std::filesystem::current_path(dir / "sub");
+    const DockingScenario relative = LoadDockingScenario("s.yaml");
+    std::filesystem::current_path(cwd);
+    CHECK(relative.reference == (std::filesystem::absolute(dir) / "plans" / "ref.yaml").lexically_normal().string());
+    std::ofstream(file) << "reference: /elsewhere/ref.yaml\n";
+    CHECK(LoadDockingScenario(file.string()).reference == "/elsewhere/ref.yaml");
+    std::ofstream(file) << "reference: paper\n";
+    CHECK(LoadDockingScenario(file.string()).reference == "paper");
+    // A string has no folder: its relative path stays the working directory's.
+    CHECK(ParseDockingScenario("reference: plans/ref.yaml\n").reference == "plans/ref.yaml");
   }
   SECTION("an error names the file and line") {
     std::ofstream(file) << "horizon: 60\nactivation:\n  lambda: 2\n";
