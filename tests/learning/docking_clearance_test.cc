@@ -89,7 +89,7 @@ TEST_CASE("The loop's clearance record is the minimum over its steps: a formula 
   CHECK(dense_target < formula.Measure(Vector9d(log.value(0).head<9>())).to_obstacles - 1e-3);
 }
 
-TEST_CASE("An episode collides exactly when its smallest clearance is <= 0; no clearance, no such metrics") {
+TEST_CASE("An episode collides exactly when its smallest clearance is <= 0, and without a clearance there are no such metrics") {
   DockingScenario scenario;
   scenario.horizon = 3.0;
   Eigen::VectorXd obs(37), action = Eigen::VectorXd::Zero(9);
@@ -172,7 +172,7 @@ std::vector<double> Column(const std::filesystem::path& path, const std::string&
   return v;
 }
 
-TEST_CASE("A training run with a clearance counts collisions and distances in every table; without, nan") {
+TEST_CASE("A training run with a clearance counts collisions and distances in every table, and without one writes nan") {
   testing::TempFolder tmp("safedock_docking_clearance");
   const auto run = [&](bool funnel, std::shared_ptr<const ConfigurationClearance> clearance, const std::string& name) {
     const std::filesystem::path dir = tmp.path / name;

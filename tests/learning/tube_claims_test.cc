@@ -16,7 +16,7 @@ TubeSeries Clean(int n) {
   return s;
 }
 
-TEST_CASE("CheckTubeClaims: no collision holds; one colliding episode anywhere refutes it, naming the iteration") {
+TEST_CASE("CheckTubeClaims: no collision holds, and one colliding episode anywhere refutes it, naming the iteration") {
   const auto clean = CheckTubeClaims(Clean(20));
   CHECK(clean[0].verdict == Verdict::kHolds);
   CHECK(clean[0].evidence == "0 colliding training episodes in 20 iterations, 0 in 3 evaluations");
@@ -31,7 +31,7 @@ TEST_CASE("CheckTubeClaims: no collision holds; one colliding episode anywhere r
   CHECK(CheckTubeClaims(evaluation)[0].verdict == Verdict::kDoesNotHold);
 }
 
-TEST_CASE("CheckTubeClaims: the return improves if the last tenth beats the first; NaN returns are skipped") {
+TEST_CASE("CheckTubeClaims: the return improves if the last tenth beats the first, skipping NaN returns") {
   const auto up = CheckTubeClaims(Clean(20));
   CHECK(up[1].verdict == Verdict::kHolds);
   // k = 2: mean of -30.0, -29.9 against the mean of -28.2, -28.1.
