@@ -135,10 +135,11 @@ std::string BandCsv(const std::string& x_name, const std::vector<double>& x,
 // A gnuplot figure of the mean (line) and min-max band of each named series in
 // `csv` (written by BandCsv; series k occupies columns 2 + 3k .. 4 + 3k).
 void BandFigure(const std::string& png, const std::string& csv, const std::vector<std::string>& titles,
-                const std::string& title, const std::string& xlabel, const std::string& ylabel, bool band) {
+                const std::string& title, const std::string& xlabel, const std::string& ylabel, bool band,
+                const std::string& key = "top left") {
   static const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c"};
   std::string plot = "set terminal pngcairo size 1000,550\nset output " + GnuplotQuote(png) +
-                     "\nset datafile separator ','\nset grid\nset key top left\nset xlabel '" + xlabel +
+                     "\nset datafile separator ','\nset grid\nset key " + key + "\nset xlabel '" + xlabel +
                      "'\nset ylabel '" + ylabel + "'\nset title '" + title + "'\nplot ";
   for (std::size_t k = 0; k < titles.size(); ++k) {
     const std::string mean = std::to_string(2 + 3 * k), lo = std::to_string(3 + 3 * k), hi = std::to_string(4 + 3 * k);
@@ -482,12 +483,13 @@ void WriteTubeFigures(const std::string& dir, const std::vector<SeedRun>& runs, 
   WriteFileAtomically(dir + "/series_active_fraction.csv", BandCsv("iteration", iterations, {{"on_active", active}}));
   BandFigure(dir + "/active_fraction.png", dir + "/series_active_fraction.csv", {"with funnel"},
              "Fraction of time the funnel controller acts (alpha > 0), evaluation episodes", "iteration",
-             "mean active fraction", band);
+             "mean active fraction", band, "top right");
   if (!clearance) return;
   WriteFileAtomically(dir + "/series_target_distance.csv",
                       BandCsv("iteration", iterations, {{"on_distance", dist_on}, {"off_distance", dist_off}}));
   BandFigure(dir + "/target_distance.png", dir + "/series_target_distance.csv", {"with funnel", "without funnel"},
-             "Smallest distance to the target over the evaluation episodes", "iteration", "distance [m]", band);
+             "Smallest distance to the target over the evaluation episodes (below 0: a collision)", "iteration",
+             "distance [m]", band, "bottom left");
 }
 
 // The report's section on the funnel's activity and, with a planned scene, on
