@@ -169,35 +169,97 @@ struct CollisionWorld::Impl {
     result->nearest_points[0] = result->nearest_points[1] = deepest;
   }
 
+  // Pair p's FCL distance (and the signed depth if it overlaps) at the chaser poses
+  // tb, t1, t2 (ChaserPoses).
+  fcl::DistanceResultd PairDistanceAt(size_t p, const fcl::Transform3d& tb, const fcl::Transform3d& t1,
+                                      const fcl::Transform3d& t2, bool nearest) const {
+    fcl::DistanceRequestd request(nearest, false);
+    request.gjk_solver_type = fcl::GST_LIBCCD;
+    request.distance_tolerance = 1e-9;
+    const CollisionPair& pair = pairs[p];
+    const fcl::CollisionGeometryd* a = nullptr;
+    const fcl::Transform3d* ta = nullptr;
+    switch (pair.part) {
+      case ChaserPart::kBody: a = body.get(); ta = &tb; break;
+      case ChaserPart::kLink1: a = link1.get(); ta = &t1; break;
+      case ChaserPart::kLink2: a = link2.get(); ta = &t2; break;
+    }
+    const fcl::CollisionGeometryd* b;
+    const fcl::Transform3d* tob;
+    if (pair.obstacle < 0) {  // body/link2: the part is the body, the other is link 2
+      b = link2.get();
+      tob = &t2;
+    } else {
+      b = obstacles[static_cast<size_t>(pair.obstacle)].get();
+      tob = &obstacle_poses[static_cast<size_t>(pair.obstacle)];
+    }
+    fcl::DistanceResultd result;
+    fcl::distance(a, *ta, b, *tob, request, result);
+    if (!(result.min_distance > 0.0)) Penetration(pair, *ta, b, *tob, &result);
+    return result;
+  }
+
   template <typename Visit>
   void ForEachPair(const Vector9d& q, bool nearest, Visit&& visit) const {
     fcl::Transform3d tb, t1, t2;
     ChaserPoses(q, &tb, &t1, &t2);
-    fcl::DistanceRequestd request(nearest, false);
-    request.gjk_solver_type = fcl::GST_LIBCCD;
-    request.distance_tolerance = 1e-9;
+    for (size_t p = 0; p < pairs.size(); ++p) visit(p, PairDistanceAt(p, tb, t1, t2, nearest));
+  }
+
+  // The radius of a sphere about obstacle i's centre that holds it.
+  double ObstacleRadius(int i) const {
+    const SceneObstacle& o = scene.obstacles[static_cast<size_t>(i)];
+    if (o.shape == SceneObstacle::Shape::kBox) return 0.5 * o.size.norm();
+    return std::hypot(o.radius, 0.5 * o.length);
+  }
+
+  // A lower bound on the distance between `part` (at its pose `tp`) and the sphere of
+  // radius `radius` about `centre`: the part's exact distance to the centre (the box's,
+  // or the capsule axis's minus its radius) minus the sphere's radius.
+  double PartSphereGap(ChaserPart part, const fcl::Transform3d& tp, const Eigen::Vector3d& centre,
+                       double radius) const {
+    const SatelliteParameters& c = scene.chaser;
+    const Eigen::Vector3d local = tp.linear().transpose() * (centre - tp.translation());
+    if (part == ChaserPart::kBody) {
+      const Eigen::Vector3d half(0.5 * c.body_length, 0.5 * c.body_width, 0.5 * c.body_height);
+      return (local.cwiseAbs() - half).cwiseMax(0.0).norm() - radius;
+    }
+    const double half = 0.5 * (part == ChaserPart::kLink1 ? c.link1_length : c.link2_length);
+    const Eigen::Vector3d on_axis(0.0, 0.0, std::clamp(local.z(), -half, half));
+    return (local - on_axis).norm() - c.link_radius - radius;
+  }
+
+  // The smallest obstacle-pair distance, and the smallest over every pair. Branch and
+  // bound: the obstacle pairs in the order of a lower bound on their distance
+  // (PartSphereGap to the obstacle's bounding sphere), each exact pair tightening the
+  // best so far, stopping where the bound reaches it. The minimum is the one over all
+  // pairs (no bound exceeds its pair's distance); only pairs that cannot be it are skipped.
+  void Smallest(const Vector9d& q, double* to_obstacles, double* smallest) const {
+    fcl::Transform3d tb, t1, t2;
+    ChaserPoses(q, &tb, &t1, &t2);
+    thread_local std::vector<std::pair<double, size_t>> order;
+    order.clear();
     for (size_t p = 0; p < pairs.size(); ++p) {
       const CollisionPair& pair = pairs[p];
-      const fcl::CollisionGeometryd* a = nullptr;
-      const fcl::Transform3d* ta = nullptr;
-      switch (pair.part) {
-        case ChaserPart::kBody: a = body.get(); ta = &tb; break;
-        case ChaserPart::kLink1: a = link1.get(); ta = &t1; break;
-        case ChaserPart::kLink2: a = link2.get(); ta = &t2; break;
-      }
-      const fcl::CollisionGeometryd* b;
-      const fcl::Transform3d* tob;
-      if (pair.obstacle < 0) {  // body/link2: the part is the body, the other is link 2
-        b = link2.get();
-        tob = &t2;
-      } else {
-        b = obstacles[static_cast<size_t>(pair.obstacle)].get();
-        tob = &obstacle_poses[static_cast<size_t>(pair.obstacle)];
-      }
-      fcl::DistanceResultd result;
-      fcl::distance(a, *ta, b, *tob, request, result);
-      if (!(result.min_distance > 0.0)) Penetration(pair, *ta, b, *tob, &result);
-      visit(p, result);
+      if (pair.obstacle < 0) continue;
+      const fcl::Transform3d& tp = pair.part == ChaserPart::kBody ? tb : pair.part == ChaserPart::kLink1 ? t1 : t2;
+      order.emplace_back(PartSphereGap(pair.part, tp, obstacle_poses[static_cast<size_t>(pair.obstacle)].translation(),
+                                       ObstacleRadius(pair.obstacle)),
+                         p);
+    }
+    std::sort(order.begin(), order.end());
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [bound, p] : order) {
+      if (bound >= best) break;
+      best = std::min(best, PairDistanceAt(p, tb, t1, t2, false).min_distance);
+    }
+    *to_obstacles = best;
+    *smallest = best;
+    // body/link2 (pair 0): computed unless the body is farther from link 2's bounding
+    // sphere than the best obstacle pair.
+    const double link2_sphere = 0.5 * scene.chaser.link2_length + scene.chaser.link_radius;
+    if (PartSphereGap(ChaserPart::kBody, tb, t2.translation(), link2_sphere) < best) {
+      *smallest = std::min(best, PairDistanceAt(0, tb, t1, t2, false).min_distance);
     }
   }
 };
@@ -220,6 +282,16 @@ void CollisionWorld::Distances(const Vector9d& q, std::vector<PairDistance>* out
     (*out)[p].point_on_part = r.nearest_points[0];
     (*out)[p].point_on_other = r.nearest_points[1];
   });
+}
+
+void CollisionWorld::SmallestDistances(const Vector9d& q, double* to_obstacles, double* smallest) const {
+  impl_->Smallest(q, to_obstacles, smallest);
+}
+
+void CollisionWorld::Distances(const Vector9d& q, Eigen::VectorXd* out) const {
+  out->resize(static_cast<Eigen::Index>(impl_->pairs.size()));
+  impl_->ForEachPair(q, false,
+                     [&](size_t p, const fcl::DistanceResultd& r) { (*out)[static_cast<Eigen::Index>(p)] = r.min_distance; });
 }
 
 void CollisionWorld::Distances(const Eigen::Vector3d& q2, Eigen::VectorXd* out) const {

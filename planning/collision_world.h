@@ -68,6 +68,14 @@ class CollisionWorld {
   /// Signed distances and nearest points of every pair at the full configuration
   /// q (9, as SatelliteDynamics); `out` is resized to pairs().size().
   void Distances(const Vector9d& q, std::vector<PairDistance>* out) const;
+  /// At the full configuration q (9): the smallest distance over the pairs with an
+  /// obstacle (`to_obstacles`) and over every pair (`smallest`) [m], the minima of
+  /// Distances(q), computing only the pairs that bounding spheres cannot rule out
+  /// (near a target: one to three of them instead of all).
+  void SmallestDistances(const Vector9d& q, double* to_obstacles, double* smallest) const;
+  /// The distances only (no nearest points) at the full configuration q (9); `out` is
+  /// resized to pairs().size() [m].
+  void Distances(const Vector9d& q, Eigen::VectorXd* out) const;
   /// The distances only (no nearest points), at joint angles q2 with the body at
   /// the scene's body pose; `out` is resized to pairs().size() [m].
   void Distances(const Eigen::Vector3d& q2, Eigen::VectorXd* out) const;

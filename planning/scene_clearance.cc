@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <vector>
 
 #include "safedock/planning/reference_planner.h"
 
@@ -11,14 +10,8 @@ namespace safedock {
 SceneClearance::SceneClearance(const Scene& scene) : world_(scene) {}
 
 Clearance SceneClearance::Measure(const Vector9d& q) const {
-  thread_local std::vector<PairDistance> distances;
-  world_.Distances(q, &distances);
-  Clearance c{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  const std::vector<CollisionPair>& pairs = world_.pairs();
-  for (std::size_t p = 0; p < distances.size(); ++p) {
-    if (pairs[p].obstacle >= 0) c.to_obstacles = std::min(c.to_obstacles, distances[p].distance);
-    c.smallest = std::min(c.smallest, distances[p].distance);
-  }
+  Clearance c;
+  world_.SmallestDistances(q, &c.to_obstacles, &c.smallest);
   return c;
 }
 

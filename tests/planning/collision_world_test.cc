@@ -160,5 +160,47 @@ TEST_CASE("CollisionWorld: analytic distance gradients match central differences
   CHECK(checked > 500);
 }
 
+TEST_CASE("CollisionWorld: SmallestDistances is the minimum over every pair, bit for bit, colliding or not") {
+  // Brute force: every pair's distance (Distances, the same FCL calls), then the two minima.
+  // The configurations sweep the whole joint space and move the body, so some of them
+  // collide with the target and some fold link 2 into the body.
+  for (const Scene& scene : {DefaultDockingScene(), RotatedScene(), test::WallScene()}) {
+    const CollisionWorld world(scene);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-3.14159, 3.14159);
+    int colliding = 0, skipped_some = 0;
+    Eigen::VectorXd d;
+    std::vector<PairDistance> nearest;
+    for (int trial = 0; trial < 400; ++trial) {
+      Vector9d q = Vector9d::Zero();
+      for (int j = 0; j < 3; ++j) q[j] = 0.3 * u(rng);
+      for (int j = 3; j < 6; ++j) q[j] = 0.1 * u(rng);
+      for (int j = 6; j < 9; ++j) q[j] = u(rng);
+      world.Distances(q, &d);
+      double to_obstacles = INFINITY, smallest = INFINITY;
+      int far = 0;
+      for (size_t p = 0; p < world.pairs().size(); ++p) {
+        if (world.pairs()[p].obstacle >= 0) to_obstacles = std::min(to_obstacles, d[static_cast<Eigen::Index>(p)]);
+        smallest = std::min(smallest, d[static_cast<Eigen::Index>(p)]);
+        if (d[static_cast<Eigen::Index>(p)] > to_obstacles + 1.0) ++far;
+      }
+      double a = 0.0, b = 0.0;
+      world.SmallestDistances(q, &a, &b);
+      CHECK(a == to_obstacles);
+      CHECK(b == smallest);
+      // And against the distances with nearest points (another GJK output), to FCL's accuracy.
+      world.Distances(q, &nearest);
+      double with_points = INFINITY;
+      for (const PairDistance& p : nearest) with_points = std::min(with_points, p.distance);
+      CHECK(b == Approx(with_points).margin(2e-6));
+      colliding += smallest <= 0.0;
+      skipped_some += far > 0;
+    }
+    INFO("colliding " << colliding << ", with far pairs " << skipped_some);
+    CHECK(colliding > 10);  // the penetrating branch is covered
+    CHECK(skipped_some > 10);
+  }
+}
+
 }  // namespace
 }  // namespace safedock
