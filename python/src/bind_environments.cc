@@ -14,6 +14,7 @@
 
 #include "bindings.h"
 #include "numpy_conversions.h"
+#include "scenario_clearance.h"
 #include "safedock/learning/docking/docking_environment.h"
 #include "safedock/learning/docking/docking_training_config.h"
 #include "safedock/learning/environments/vector_environment.h"
@@ -29,7 +30,8 @@ using rl::DockingTrainingConfig;
 std::shared_ptr<const rl::DockingTask> MakeTask(DockingTrainingConfig config, std::optional<bool> funnel) {
   if (funnel) config.scenario.funnel_enabled = *funnel;
   rl::ValidateDockingTrainingConfig(config);
-  return rl::DockingTask::Make(config.scenario, config.observation, config.exit_test);
+  return rl::DockingTask::Make(config.scenario, config.observation, config.exit_test,
+                               ScenarioClearance(config.scenario));
 }
 
 // Holds `busy` for one reset or step: the GIL is released inside, so two Python threads

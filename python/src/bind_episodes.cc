@@ -11,6 +11,7 @@
 #include "bindings.h"
 #include "numpy_conversions.h"
 #include "policies.h"
+#include "scenario_clearance.h"
 #include "safedock/diagrams/docking/docking_episode.h"
 #include "safedock/learning/docking/learned_policy.h"
 
@@ -70,6 +71,12 @@ py::dict SummaryDict(const DockingEpisodeResult& r) {
   s["integrator_steps"] = r.steps;
   s["derivative_evaluations"] = r.derivative_evaluations;
   s["wall_time_s"] = r.wall_time_s;
+  if (r.has_clearance) {  // a planned scene (ScenarioClearance)
+    s["min_target_distance"] = r.min_target_distance;
+    s["min_clearance"] = r.min_clearance;
+    s["min_clearance_time"] = r.min_clearance_time;
+    s["collided"] = r.collided;
+  }
   return s;
 }
 
@@ -86,6 +93,7 @@ py::dict RunEpisode(std::optional<DockingScenario> scenario, py::handle policy, 
     cpp_policy = PolicyFromPython(policy, DockingDiagram::ObservationSize(options.observation), 9);
   }
   if (!scenario) scenario = DockingScenario();
+  options.clearance = ScenarioClearance(*scenario);
   DockingEpisodeResult result;
   {
     py::gil_scoped_release release;  // a Python policy takes it back for each action
@@ -111,7 +119,8 @@ void BindEpisodes(py::module_& m) {
         "seed: the policy's (and measurement noise's) random generator.\n"
         "observation: what a policy observes, 'seed' (18) or 'full' (37); exit_test: 'continuous' or 'sampled'.\n"
         "Returns {'trajectory': {'t': (n,), <column>: (n,) ...} every scenario.log_period s, "
-        "'summary': {...}} (DockingEpisodeResult's fields).");
+        "'summary': {...}} (DockingEpisodeResult's fields; on a planned scenario also min_target_distance, "
+        "min_clearance [m], min_clearance_time [s] and collided, at every integrator step).");
   m.def("log_columns", &DockingDiagram::LogColumns, "The trajectory's column names after t.");
 }
 

@@ -1,6 +1,7 @@
 """plan(): the same reference as `safedock plan` for the same settings, usable as a
 scenario's reference, and clear errors."""
 
+import json
 import os
 import unittest
 
@@ -51,6 +52,33 @@ class PlanTest(unittest.TestCase):
             scenario.horizon = 30.0
             summary = safedock.run_episode(scenario)["summary"]
             self.assertFalse(summary["violated"])
+
+    def test_a_planned_scenario_reports_its_clearance_as_the_command_line_does(self):
+        with TempFolder() as folder:
+            path = os.path.join(folder, "ref.yaml")
+            run([program("SAFEDOCK_CLI"), "plan", "--iterations", "2000", "--seed", "3", "--out", path], cwd=folder)
+            scenario_path = os.path.join(folder, "ref.scenario.yaml")
+            run([program("SAFEDOCK_CLI"), "simulate", "--config", scenario_path, "--policy", "zero", "--episodes", "1",
+                 "--out", os.path.join(folder, "sim")])
+            with open(os.path.join(folder, "sim", "summary.json")) as f:
+                cli = json.load(f)["episodes"][0]
+            summary = safedock.run_episode(safedock.DockingScenario.load(scenario_path))["summary"]
+            self.assertEqual(summary["min_target_distance"], cli["min_target_distance"])
+            self.assertEqual(summary["min_clearance"], cli["min_clearance"])
+            self.assertEqual(summary["collided"], cli["collided"])
+            self.assertGreater(summary["min_target_distance"], 0.0)
+            # The environment on the planned training config reports them among its episode metrics.
+            env = safedock.DockingEnv(os.path.join(folder, "ref.train.yaml"))
+            env.reset(seed=0)
+            info = {}
+            done = False
+            while not done:
+                _, _, terminated, truncated, info = env.step(np.zeros(9))
+                done = terminated or truncated
+            self.assertEqual(info["episode"]["collided"], 0.0)
+            self.assertGreater(info["episode"]["min_target_distance"], 0.0)
+        # The paper reference has no scene: nothing is reported.
+        self.assertNotIn("collided", safedock.run_episode()["summary"])
 
     def test_errors(self):
         with self.assertRaisesRegex(ValueError, r"goal \(theta1, psi1, theta2\) \[rad\] has shape \(2,\); expected \(3,\)"):
