@@ -1,7 +1,12 @@
 // Plan + smooth + certify a reference for the built-in docking scene (issue 6), with
-// each stage's wall time as counters; and the cost of one clearance query.
+// each stage's wall time as counters; the cost of one clearance query; and the
+// docking loop's clearance minima, by all pairs and by branch and bound.
 // Run: build/bench/planning_bench
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
 
 #include "safedock/planning/reference_planner.h"
 
@@ -64,6 +69,51 @@ void BM_ClearanceQuery(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(d.size());
 }
 BENCHMARK(BM_ClearanceQuery);
+
+// 64 configurations from the start (q = 0) to the built-in goal, the body still: the
+// docking loop's clearance queries along an approach, near the target at the end.
+std::vector<Vector9d> Approach() {
+  std::vector<Vector9d> qs;
+  for (int k = 0; k < 64; ++k) {
+    Vector9d q = Vector9d::Zero();
+    q.tail<3>() = (k / 63.0) * Eigen::Vector3d(1.0750, 0.9630, -1.4643);
+    qs.push_back(q);
+  }
+  return qs;
+}
+
+// The loop's clearance (smallest target distance, smallest over all pairs) by every
+// pair's FCL distance, then the minima: the brute force SmallestDistances replaces.
+void BM_SceneMinimaAllPairs(benchmark::State& state) {
+  const CollisionWorld world(DefaultDockingScene());
+  const std::vector<Vector9d> qs = Approach();
+  Eigen::VectorXd d;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    world.Distances(qs[k++ % qs.size()], &d);
+    double to_obstacles = INFINITY;
+    for (std::size_t p = 0; p < world.pairs().size(); ++p) {
+      if (world.pairs()[p].obstacle >= 0) to_obstacles = std::min(to_obstacles, d[static_cast<Eigen::Index>(p)]);
+    }
+    benchmark::DoNotOptimize(to_obstacles);
+    benchmark::DoNotOptimize(d.minCoeff());
+  }
+}
+BENCHMARK(BM_SceneMinimaAllPairs);
+
+// The same minima by CollisionWorld::SmallestDistances (branch and bound over the pairs).
+void BM_SceneMinimaBranchAndBound(benchmark::State& state) {
+  const CollisionWorld world(DefaultDockingScene());
+  const std::vector<Vector9d> qs = Approach();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    double to_obstacles = 0.0, smallest = 0.0;
+    world.SmallestDistances(qs[k++ % qs.size()], &to_obstacles, &smallest);
+    benchmark::DoNotOptimize(to_obstacles);
+    benchmark::DoNotOptimize(smallest);
+  }
+}
+BENCHMARK(BM_SceneMinimaBranchAndBound);
 
 }  // namespace
 }  // namespace safedock
