@@ -47,6 +47,7 @@ if(TARGET safedock_cli AND MPI_C_FOUND)
   safedock_add_test(mpi_cli_test mpi_cli_test.cc)
   # The launcher up to the number of ranks: "<mpiexec> [flags] -n".
   target_compile_definitions(mpi_cli_test PRIVATE SAFEDOCK_CLI="$<TARGET_FILE:safedock_cli>"
-                                                  SAFEDOCK_MPIRUN="${_safedock_mpirun} ${MPIEXEC_NUMPROC_FLAG}")
+                                                  SAFEDOCK_MPIRUN="${_safedock_mpirun} ${MPIEXEC_NUMPROC_FLAG}"
+                                                  $<$<BOOL:${SAFEDOCK_BUILD_PLANNING}>:SAFEDOCK_TEST_PLANNING>)
   add_dependencies(mpi_cli_test safedock_cli)
 endif()

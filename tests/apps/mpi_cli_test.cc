@@ -186,6 +186,27 @@ TEST_CASE("mpirun -np 2 and -np 3 safedock train equal one process over the same
   }
 }
 
+#ifdef SAFEDOCK_TEST_PLANNING
+TEST_CASE("mpirun -np 2 safedock train on a planned scene equals one process, collisions and the run-on pass too") {
+  TempFolder tmp("mpi_planned");
+  const CliRun plan = RunCli("plan --shape-funnel --iterations 2000 --out " + (tmp.path / "ref.yaml").string());
+  INFO(plan.output);
+  REQUIRE(plan.exit_code == 0);
+  std::ofstream(tmp.path / "train.yaml") << kTrainConfig;
+  // Without the funnel: every evaluation also runs its episodes on past the exit (collective).
+  const std::string args = "train --threads 1 --funnel off --config " + (tmp.path / "train.yaml").string() +
+                           " --scenario " + (tmp.path / "ref.scenario.yaml").string() + " --out ";
+  const CliRun one = RunCli(args + (tmp.path / "one").string());
+  INFO(one.output);
+  REQUIRE(one.exit_code == 0);
+  CHECK(one.output.find("run on past the exit: ") != std::string::npos);
+  const CliRun two = RunOnRanks(2, args + (tmp.path / "two").string());
+  INFO(two.output);
+  REQUIRE(two.exit_code == 0);
+  RequireSameTraining(tmp.path / "one", tmp.path / "two");
+}
+#endif
+
 TEST_CASE("a data-parallel run resumes on another number of ranks and continues as one process would") {
   TempFolder tmp("mpi_resume");
   std::ofstream(tmp.path / "train.yaml") << kTrainConfig;
