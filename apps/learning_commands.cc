@@ -62,10 +62,40 @@ using detail::Print;
 
 }  // namespace
 
+namespace {
+
+// Whether the YAML file at `path` has a top-level key `key` (a line "key:" at column 0).
+bool HasTopLevelKey(const std::string& path, const std::string& key) {
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(key + ":", 0) == 0) return true;
+  }
+  return false;
+}
+
+// Runs `load`; if it fails on a file that looks like the other kind (a scenario given
+// to --config, a training config given to --scenario), adds which option takes it.
+template <typename Load>
+auto WithFileKindHint(const std::string& path, const char* other_key, const std::string& hint, Load&& load) {
+  try {
+    return load();
+  } catch (const std::invalid_argument& e) {
+    if (!HasTopLevelKey(path, other_key)) throw;
+    throw std::invalid_argument(std::string(e.what()) + " (" + path + " looks like " + hint + ")");
+  }
+}
+
+}  // namespace
+
 DockingTrainingConfig detail::ConfigFrom(const TrainOptions& o) {
-  DockingTrainingConfig c = o.config.empty() ? DockingTrainingConfig() : rl::LoadDockingTrainingConfig(o.config);
+  DockingTrainingConfig c;
+  if (!o.config.empty()) {
+    c = WithFileKindHint(o.config, "reference", "a docking scenario: pass it with --scenario",
+                         [&] { return rl::LoadDockingTrainingConfig(o.config); });
+  }
   if (!o.scenario.empty()) {
-    c.scenario = LoadDockingScenario(o.scenario);
+    c.scenario = WithFileKindHint(o.scenario, "scenario", "a training config: pass it with --config",
+                                  [&] { return LoadDockingScenario(o.scenario); });
     c.scenario_file = o.scenario;
   }
   ApplyGuardOptions(o.funnel, "", &c.scenario);

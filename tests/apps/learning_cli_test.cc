@@ -160,6 +160,31 @@ TEST_CASE("train: a bad config names the file, line and key") {
   fs::remove_all(dir);
 }
 
+TEST_CASE("train: a scenario given to --config, or a config to --scenario, is refused with the option that takes it") {
+  const fs::path dir = Scratch();
+  Write(dir / "scenario.yaml", "reference: paper\nactivation:\n  lambda: 0.7\n");
+  Write(dir / "train.yaml", std::string(kTinyConfig) + "scenario: scenario.yaml\n");
+  const std::string out = " --out " + (dir / "out").string();
+  const Run as_config = RunCli("train --config " + (dir / "scenario.yaml").string() + out);
+  CHECK(as_config.exit_code == 1);
+  CHECK(as_config.output.find("scenario.yaml:2: activation is a map") != std::string::npos);
+  CHECK(as_config.output.find("looks like a docking scenario: pass it with --scenario") != std::string::npos);
+  const Run as_scenario = RunCli("train --scenario " + (dir / "train.yaml").string() + out);
+  CHECK(as_scenario.exit_code == 1);
+  CHECK(as_scenario.output.find("train.yaml:1: unknown key 'iterations'") != std::string::npos);
+  CHECK(as_scenario.output.find("looks like a training config: pass it with --config") != std::string::npos);
+  const Run missing = RunCli("experiment --scenario " + (dir / "none.yaml").string() + out);
+  CHECK(missing.exit_code == 1);
+  CHECK(missing.output.find("cannot open scenario file '" + (dir / "none.yaml").string() + "'") != std::string::npos);
+  // A real scenario with a real config trains on it: its activation threshold is used.
+  const Run both = RunCli("train --iterations 1 --config " + (dir / "train.yaml").string() + " --scenario " +
+                          (dir / "scenario.yaml").string() + out);
+  INFO(both.output);
+  CHECK(both.exit_code == 0);
+  CHECK(Read(dir / "out" / "scenario.yaml").find("lambda: 0.7") != std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("experiment: both runs and a report with the seed's figures") {
   const fs::path dir = Scratch();
   Write(dir / "tiny.yaml", kTinyConfig);
