@@ -226,7 +226,7 @@ int RunSimulate(const SimulateOptions& options) {
   const double n = static_cast<double>(results.size());
   std::printf("mean return %.3f, %d violation(s), %zu intervention(s) in %d episode(s); %.1f ms per episode\n",
               ret / n, violations, interventions, options.episodes, 1e3 * wall / n);
-  if (docking.clearance_minima != nullptr) {
+  if (docking.clearance_monitor != nullptr) {
     int collisions = 0;
     double closest = std::numeric_limits<double>::infinity();
     for (const auto& r : results) {

@@ -107,7 +107,7 @@ void BM_SceneMinimaBranchAndBound(benchmark::State& state) {
   const std::vector<Vector9d> qs = Approach();
   std::size_t k = 0;
   for (auto _ : state) {
-    double to_obstacles = 0.0, smallest = 0.0;
+    double to_obstacles = INFINITY, smallest = INFINITY;
     world.SmallestDistances(qs[k++ % qs.size()], &to_obstacles, &smallest);
     benchmark::DoNotOptimize(to_obstacles);
     benchmark::DoNotOptimize(smallest);

@@ -234,6 +234,7 @@ struct CollisionWorld::Impl {
   // (PartSphereGap to the obstacle's bounding sphere), each exact pair tightening the
   // best so far, stopping where the bound reaches it. The minimum is the one over all
   // pairs (no bound exceeds its pair's distance); only pairs that cannot be it are skipped.
+  // *to_obstacles and *smallest enter as upper bounds (the minima are taken with them).
   void Smallest(const Vector9d& q, double* to_obstacles, double* smallest) const {
     fcl::Transform3d tb, t1, t2;
     ChaserPoses(q, &tb, &t1, &t2);
@@ -248,18 +249,18 @@ struct CollisionWorld::Impl {
                          p);
     }
     std::sort(order.begin(), order.end());
-    double best = std::numeric_limits<double>::infinity();
+    double best = *to_obstacles;  // the caller's upper bound (+inf: the exact minimum)
     for (const auto& [bound, p] : order) {
       if (bound >= best) break;
       best = std::min(best, PairDistanceAt(p, tb, t1, t2, false).min_distance);
     }
     *to_obstacles = best;
-    *smallest = best;
+    *smallest = std::min(*smallest, best);
     // body/link2 (pair 0): computed unless the body is farther from link 2's bounding
-    // sphere than the best obstacle pair.
+    // sphere than the smallest so far.
     const double link2_sphere = 0.5 * scene.chaser.link2_length + scene.chaser.link_radius;
-    if (PartSphereGap(ChaserPart::kBody, tb, t2.translation(), link2_sphere) < best) {
-      *smallest = std::min(best, PairDistanceAt(0, tb, t1, t2, false).min_distance);
+    if (PartSphereGap(ChaserPart::kBody, tb, t2.translation(), link2_sphere) < *smallest) {
+      *smallest = std::min(*smallest, PairDistanceAt(0, tb, t1, t2, false).min_distance);
     }
   }
 };

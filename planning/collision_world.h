@@ -71,7 +71,10 @@ class CollisionWorld {
   /// At the full configuration q (9): the smallest distance over the pairs with an
   /// obstacle (`to_obstacles`) and over every pair (`smallest`) [m], the minima of
   /// Distances(q), computing only the pairs that bounding spheres cannot rule out
-  /// (near a target: one to three of them instead of all).
+  /// (near a target: one to three of them instead of all). Both enter as upper bounds
+  /// and leave as the minima of those and the pairs' distances, exactly: +inf asks for
+  /// the minima themselves, a running minimum lets every pair that cannot go below it be
+  /// skipped. Requires *smallest <= *to_obstacles on entry.
   void SmallestDistances(const Vector9d& q, double* to_obstacles, double* smallest) const;
   /// The distances only (no nearest points) at the full configuration q (9); `out` is
   /// resized to pairs().size() [m].

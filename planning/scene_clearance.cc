@@ -10,7 +10,11 @@ namespace safedock {
 SceneClearance::SceneClearance(const Scene& scene) : world_(scene) {}
 
 Clearance SceneClearance::Measure(const Vector9d& q) const {
-  Clearance c;
+  return MinWith(q, Clearance{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()});
+}
+
+Clearance SceneClearance::MinWith(const Vector9d& q, const Clearance& bound) const {
+  Clearance c = bound;
   world_.SmallestDistances(q, &c.to_obstacles, &c.smallest);
   return c;
 }

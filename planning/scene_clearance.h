@@ -18,6 +18,9 @@ class SceneClearance final : public ConfigurationClearance {
   /// Builds the scene's geometry (validated; throws std::invalid_argument).
   explicit SceneClearance(const Scene& scene);
   Clearance Measure(const Vector9d& q) const override;
+  /// Exact as the default, but only the pairs that could go below `bound` are computed
+  /// (CollisionWorld::SmallestDistances with the bound).
+  Clearance MinWith(const Vector9d& q, const Clearance& bound) const override;
   /// The geometry and its pairs.
   const CollisionWorld& world() const { return world_; }
 

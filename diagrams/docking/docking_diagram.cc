@@ -90,13 +90,13 @@ std::string DockingDiagram::filter_name() const {
 }
 
 Clearance DockingDiagram::MinClearance(const Context& context, double* time) const {
-  if (clearance_minima == nullptr) {
+  if (clearance_monitor == nullptr) {
     throw std::logic_error("DockingDiagram::MinClearance: this loop records no clearance (DockingLoopOptions::clearance "
                            "was null: the scenario's reference names no scene)");
   }
-  const auto& record = clearance_minima->GetRecord(diagram->GetSubsystemContext(*clearance_minima, context));
-  if (time != nullptr) *time = record.time[1];
-  return Clearance{-record.maximum[0], -record.maximum[1]};
+  const auto& record = clearance_monitor->GetRecord(diagram->GetSubsystemContext(*clearance_monitor, context));
+  if (time != nullptr) *time = record.smallest_time;
+  return record.minimum;
 }
 
 DwellTimeActivation::Interventions DockingDiagram::GetInterventions(const Context& context) const {
@@ -290,17 +290,12 @@ void AddLogger(DiagramBuilder& b, const DockingScenario& scenario, const FilterP
   d->logger = logger;
 }
 
-// ClearanceMonitor on the plant's (true) state -> -1 -> running maximum: the running
-// minimum of the clearance.
-const RunningMaximumSink& AddClearanceRecord(DiagramBuilder& b, std::shared_ptr<const ConfigurationClearance> clearance,
-                                             const SatellitePlant& plant) {
+// The ClearanceMonitor on the plant's (true) state: it records its running minimum.
+const ClearanceMonitor& AddClearanceRecord(DiagramBuilder& b, std::shared_ptr<const ConfigurationClearance> clearance,
+                                           const SatellitePlant& plant) {
   auto* monitor = b.AddSystem<ClearanceMonitor>(std::move(clearance));
-  auto* negate = b.AddSystem<Gain>(-1.0, 2, "negated_clearance");
-  auto* minima = b.AddSystem<RunningMaximumSink>(2, "clearance_minima");
   b.Connect(plant.GetOutputPort("state"), monitor->get_input_port(0));
-  b.Connect(*monitor, *negate);
-  b.Connect(*negate, *minima);
-  return *minima;
+  return *monitor;
 }
 
 struct MeasuredSignals {
@@ -395,7 +390,7 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
   b.Connect(*f.e1, norms->get_input_port(0));
   b.Connect(*f.e2, norms->get_input_port(1));
   b.Connect(*norms, *peaks);
-  if (options.clearance) d.clearance_minima = &AddClearanceRecord(b, options.clearance, *plant);
+  if (options.clearance) d.clearance_monitor = &AddClearanceRecord(b, options.clearance, *plant);
   b.ExportOutput(plant->GetOutputPort("state"), "state");
   d.plant = plant;
   d.reference = reference;

@@ -26,6 +26,7 @@ class Policy;
 class Trajectory;
 class VectorLogSink;
 class RunningMaximumSink;
+class ClearanceMonitor;
 class Integrator;
 class SampledGaussianNoise;
 
@@ -115,9 +116,9 @@ struct DockingDiagram {
   /// With measurement noise: the monitor of the plant's true error, which stops the
   /// run where it leaves the funnel; the peaks and the log's e1_norm, e2_norm read it.
   const FunnelMonitor* true_error_monitor = nullptr;
-  /// With options.clearance: the running maximum of -(to_obstacles, smallest) of the
-  /// plant's true configuration (a ClearanceMonitor, negated); null without.
-  const RunningMaximumSink* clearance_minima = nullptr;
+  /// With options.clearance: the ClearanceMonitor on the plant's true state, which
+  /// records the running minimum of the clearance; null without.
+  const ClearanceMonitor* clearance_monitor = nullptr;
 
   /// The safety filter that guards this loop, by name: "dwell_time_funnel", "funnel",
   /// "cbf", "none" or a user filter's name().

@@ -164,7 +164,7 @@ void ReadRecords(const DockingDiagram& docking, const Context& context, DockingE
       diagram.GetSubsystemContext(*docking.intervention_cost, context).get_continuous_state_vector()[0];
   const auto& peak = docking.funnel_input_peak->GetRecord(diagram.GetSubsystemContext(*docking.funnel_input_peak, context));
   r->peak_correction = std::max(0.0, peak.maximum[0]);
-  if (docking.clearance_minima != nullptr) {
+  if (docking.clearance_monitor != nullptr) {
     const Clearance closest = docking.MinClearance(context, &r->min_clearance_time);
     r->has_clearance = true;
     r->min_target_distance = closest.to_obstacles;

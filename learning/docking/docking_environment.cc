@@ -153,7 +153,7 @@ EpisodeMetrics DockingEnvironment::GetEpisodeMetrics() const {
           {"peak_funnel_input", std::max(0.0, funnel_peak.maximum[0])},
           {"intervention_cost", cost},
           {"exit_component", static_cast<double>(violation_component_ + 1)}};
-  if (d.clearance_minima != nullptr) {
+  if (d.clearance_monitor != nullptr) {
     const Clearance closest = d.MinClearance(c);
     metrics.insert(metrics.end(), {{"min_target_distance", closest.to_obstacles},
                                    {"min_clearance", closest.smallest},

@@ -26,6 +26,17 @@ class ConfigurationClearance {
   virtual ~ConfigurationClearance() = default;
   /// The clearance at configuration `q`.
   virtual Clearance Measure(const Vector9d& q) const = 0;
+  /// The componentwise minimum of Measure(q) and `bound`, exact: a running minimum's
+  /// next value. An implementation may skip the work that cannot go below `bound`
+  /// (SceneClearance skips the pairs its bounding spheres rule out). Requires
+  /// bound.smallest <= bound.to_obstacles (as every Clearance has). Default: Measure.
+  virtual Clearance MinWith(const Vector9d& q, const Clearance& bound) const;
 };
+
+inline Clearance ConfigurationClearance::MinWith(const Vector9d& q, const Clearance& bound) const {
+  const Clearance c = Measure(q);
+  return {c.to_obstacles < bound.to_obstacles ? c.to_obstacles : bound.to_obstacles,
+          c.smallest < bound.smallest ? c.smallest : bound.smallest};
+}
 
 }  // namespace safedock

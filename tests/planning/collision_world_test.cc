@@ -160,7 +160,7 @@ TEST_CASE("CollisionWorld: analytic distance gradients match central differences
   CHECK(checked > 500);
 }
 
-TEST_CASE("CollisionWorld: SmallestDistances is the minimum over every pair, bit for bit, colliding or not") {
+TEST_CASE("CollisionWorld: SmallestDistances is the minimum over every pair (and over upper bounds), bit for bit") {
   // Brute force: every pair's distance (Distances, the same FCL calls), then the two minima.
   // The configurations sweep the whole joint space and move the body, so some of them
   // collide with the target and some fold link 2 into the body.
@@ -184,10 +184,19 @@ TEST_CASE("CollisionWorld: SmallestDistances is the minimum over every pair, bit
         smallest = std::min(smallest, d[static_cast<Eigen::Index>(p)]);
         if (d[static_cast<Eigen::Index>(p)] > to_obstacles + 1.0) ++far;
       }
-      double a = 0.0, b = 0.0;
+      double a = INFINITY, b = INFINITY;
       world.SmallestDistances(q, &a, &b);
       CHECK(a == to_obstacles);
       CHECK(b == smallest);
+      // With upper bounds (a running minimum): the minima with them, exactly, whether the
+      // bound is above, between or below the pairs' minima.
+      for (const double offset : {-0.3, -1e-9, 0.0, 0.05, 1.0}) {
+        double bound_to = to_obstacles + offset, bound_smallest = std::min(bound_to, smallest + 0.5 * offset);
+        const double expect_to = std::min(bound_to, to_obstacles), expect_smallest = std::min(bound_smallest, smallest);
+        world.SmallestDistances(q, &bound_to, &bound_smallest);
+        CHECK(bound_to == expect_to);
+        CHECK(bound_smallest == expect_smallest);
+      }
       // And against the distances with nearest points (another GJK output), to FCL's accuracy.
       world.Distances(q, &nearest);
       double with_points = INFINITY;
