@@ -3,6 +3,8 @@
 // independent distance checks on the logged states).
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -13,6 +15,7 @@
 #include "safedock/common/atomic_file.h"
 #include "safedock/diagrams/docking/docking_episode.h"
 #include "safedock/planning/reference_planner.h"
+#include "safedock/planning/scene_clearance.h"
 #include "safedock/systems/control/uniform_random_policy.h"
 #include "tests/planning/independent_geometry.h"
 
@@ -67,6 +70,59 @@ TEST_CASE("Closed loop: the planned reference with the random policy stays in th
   CHECK(worst_error < 1.0 / phi);
   // Independent lower bound on the distance (100 axis points: at most 5 mm low).
   CHECK(worst_clearance > 0.0);
+}
+
+// The clearance by every pair's distance, with the default MinWith (no pruning).
+class AllPairsClearance final : public ConfigurationClearance {
+ public:
+  explicit AllPairsClearance(const Scene& scene) : world_(scene) {}
+  Clearance Measure(const Vector9d& q) const override {
+    Eigen::VectorXd d;
+    world_.Distances(q, &d);
+    Clearance c{INFINITY, d.minCoeff()};
+    for (std::size_t p = 0; p < world_.pairs().size(); ++p) {
+      if (world_.pairs()[p].obstacle >= 0) c.to_obstacles = std::min(c.to_obstacles, d[static_cast<Eigen::Index>(p)]);
+    }
+    return c;
+  }
+
+ private:
+  CollisionWorld world_;
+};
+
+TEST_CASE("Closed loop: the pruned clearance record equals the all-pairs one, time included, 10 seeds") {
+  const CollisionWorld world(DefaultDockingScene());
+  ReferencePlanOptions options;
+  options.funnel = FunnelFunction::Constant(30.0);
+  options.smoother.duration = 30.0;
+  const ReferencePlan plan = PlanReference(world, options);
+  REQUIRE(plan.certificate.certified);
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("safedock_closed_loop_record_" + std::to_string(::getpid()) + ".yaml")).string();
+  WriteFileAtomically(path, ReferencePlanYaml(plan, world, options));
+  DockingScenario scenario;
+  scenario.reference = path;
+  scenario.funnel.kind = FunnelSpec::Kind::kConstant;
+  scenario.funnel.phi = 30.0;
+  scenario.horizon = 30.0;
+  const auto policy = std::make_shared<UniformRandomPolicy>(18, scenario.action_lower, scenario.action_upper);
+  DockingLoopOptions pruned, all;
+  pruned.clearance = LoadReferenceClearance(path);
+  REQUIRE(pruned.clearance);
+  all.clearance = std::make_shared<AllPairsClearance>(DefaultDockingScene());
+  const DockingDiagram a = MakeDockingDiagram(scenario, policy, pruned), b = MakeDockingDiagram(scenario, policy, all);
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    const DockingEpisodeResult ra = RunDockingEpisode(a, seed), rb = RunDockingEpisode(b, seed);
+    INFO("seed " << seed);
+    REQUIRE(ra.has_clearance);
+    CHECK(ra.steps == rb.steps);
+    CHECK(ra.min_target_distance == rb.min_target_distance);
+    CHECK(ra.min_clearance == rb.min_clearance);
+    CHECK(ra.min_clearance_time == rb.min_clearance_time);
+    CHECK(ra.collided == rb.collided);
+    CHECK(ra.min_target_distance > 0.0);
+  }
+  std::remove(path.c_str());
 }
 
 }  // namespace
