@@ -296,7 +296,9 @@ int RunPlan(const PlanOptions& o) {
     PlotWorkspace(plan, world, options.bound, stem);
   }
   const std::string scenario_name = Stem(name) + ".scenario.yaml";
-  WriteFileAtomically(out.File(scenario_name), PlannedScenarioYaml(plan, out.final_path()));
+  // The scenario names the reference by its file name: a scenario file's reference is
+  // read relative to the scenario's folder, and the two lie side by side.
+  WriteFileAtomically(out.File(scenario_name), PlannedScenarioYaml(plan, name));
   // A training config on that scenario, for `safedock train --config` and `experiment --config`.
   WriteFileAtomically(out.File(Stem(name) + ".train.yaml"),
                       "# Written by `safedock plan`: a training config (docs/learning.md) on the planned scenario.\n"

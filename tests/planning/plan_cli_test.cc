@@ -170,6 +170,24 @@ TEST_CASE("safedock plan --shape-funnel writes REF.scenario.yaml, and simulate o
   fs::remove_all(dir);
 }
 
+TEST_CASE("safedock plan with a relative --out: its scenario runs from any other folder") {
+  safedock::testing::TempFolder tmp("safedock_plan_relative");
+  fs::create_directories(tmp.path / "work");
+  fs::create_directories(tmp.path / "elsewhere");
+  const auto plan = safedock::testing::RunCliWith("cd " + (tmp.path / "work").string() + " &&",
+                                                  "plan --iterations 2000 --out plans/ref.yaml");
+  INFO(plan.output);
+  REQUIRE(plan.exit_code == 0);
+  const DockingScenario scenario = LoadDockingScenario((tmp.path / "work" / "plans" / "ref.scenario.yaml").string());
+  CHECK(scenario.reference == (fs::absolute(tmp.path) / "work" / "plans" / "ref.yaml").lexically_normal().string());
+  const auto sim = safedock::testing::RunCliWith(
+      "cd " + (tmp.path / "elsewhere").string() + " &&",
+      "simulate --config ../work/plans/ref.scenario.yaml --policy zero --episodes 1 --out sim");
+  INFO(sim.output);
+  CHECK(sim.exit_code == 0);
+  CHECK_THAT(sim.output, Catch::Contains("planned scene: 0 collision(s) in 1 episode(s)"));
+}
+
 TEST_CASE("safedock plan: bad shaping and bound options are refused before planning, naming the option") {
   const fs::path dir = fs::temp_directory_path() / ("safedock_plan_cli_shaping_" + std::to_string(::getpid()));
   fs::remove_all(dir);
