@@ -445,7 +445,8 @@ std::string FiguresSection(int evaluation_episodes) {
   return md.str();
 }
 
-// Sum and minimum of column `name` of table `t` over every seed's run of one arm.
+// Sum and minimum of the finite values of column `name` (of evaluation.csv or
+// progress.csv) over every seed's run of one arm.
 struct Pooled {
   double sum = 0.0, min = INFINITY;
 };

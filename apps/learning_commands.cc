@@ -59,11 +59,6 @@ using detail::CheckThreads;
 using detail::Fixed;
 using detail::Print;
 
-
-}  // namespace
-
-namespace {
-
 // Whether the YAML file at `path` has a top-level key `key` (a line "key:" at column 0).
 bool HasTopLevelKey(const std::string& path, const std::string& key) {
   std::ifstream in(path);

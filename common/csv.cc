@@ -48,6 +48,7 @@ NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string
   std::string line;
   int line_number = 0;
   bool have_header = false;
+  std::vector<bool> nan_allowed;  // per column, from the header
   while (std::getline(in, line)) {
     ++line_number;
     if (Trim(line).empty()) continue;
@@ -57,6 +58,9 @@ NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string
     if (!have_header) {
       table.header = cells;
       have_header = true;
+      for (const std::string& name : table.header) {
+        nan_allowed.push_back(std::find(may_be_nan.begin(), may_be_nan.end(), name) != may_be_nan.end());
+      }
       if (!expected_header.empty() && table.header != expected_header) {
         throw std::runtime_error(where + "header is '" + Join(table.header) + "', expected '" +
                                  Join(expected_header) + "'");
@@ -68,10 +72,6 @@ NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string
                                std::to_string(table.header.size()) + " (" + Join(table.header) + ")");
     }
     std::vector<double> row(cells.size());
-    std::vector<bool> nan_allowed(cells.size(), false);
-    for (size_t j = 0; j < cells.size(); ++j) {
-      nan_allowed[j] = std::find(may_be_nan.begin(), may_be_nan.end(), table.header[j]) != may_be_nan.end();
-    }
     for (size_t j = 0; j < cells.size(); ++j) {
       const std::string& c = cells[j];
       double v = 0.0;

@@ -94,8 +94,7 @@ DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string
     : config_(std::move(config)),
       out_dir_(std::move(out_dir)),
       threads_(threads),
-      group_(group),
-      has_clearance_(clearance != nullptr) {
+      group_(group) {
   ValidateDockingTrainingConfig(config_);
   if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
   const int processes = group_ != nullptr ? group_->size() : 1;
@@ -255,8 +254,8 @@ DockingEvaluation DockingTrainingRun::Evaluate(bool with_trajectories, std::stri
   DockingEvaluation ev;
   ev.iteration = trainer_->iteration();
   ev.episodes = static_cast<int>(records.size());
-  ev.has_clearance = has_clearance_;
-  ev.min_target_distance = has_clearance_ ? std::numeric_limits<double>::infinity() : NAN;
+  ev.has_clearance = has_clearance();
+  ev.min_target_distance = has_clearance() ? std::numeric_limits<double>::infinity() : NAN;
   const double n_records = static_cast<double>(records.size());
   for (std::size_t k = 0; k < records.size(); ++k) {
     const EpisodeMetrics& m = records[k].metrics;
@@ -268,7 +267,7 @@ DockingEvaluation DockingTrainingRun::Evaluate(bool with_trajectories, std::stri
                        FormatDouble(MetricOf(m, "end_time")) + "," + (violated ? "1" : "0") + "," +
                        FormatDouble(MetricOf(m, "exit_component")) + "," +
                        FormatDouble(MetricOf(m, "active_fraction")) + "," +
-                       (has_clearance_ ? (collided ? "1," : "0,") + FormatDouble(MetricOf(m, "min_target_distance"))
+                       (has_clearance() ? (collided ? "1," : "0,") + FormatDouble(MetricOf(m, "min_target_distance"))
                                        : std::string("nan,nan")) +
                        "\n";
     ev.violations += violated ? 1 : 0;
@@ -276,7 +275,7 @@ DockingEvaluation DockingTrainingRun::Evaluate(bool with_trajectories, std::stri
     ev.interventions += MetricOf(m, "interventions");
     ev.peak_funnel_input = std::max(ev.peak_funnel_input, MetricOf(m, "peak_funnel_input"));
     ev.max_e1 = std::max(ev.max_e1, MetricOf(m, "max_e1"));
-    if (has_clearance_) ev.min_target_distance = std::min(ev.min_target_distance, MetricOf(m, "min_target_distance"));
+    if (has_clearance()) ev.min_target_distance = std::min(ev.min_target_distance, MetricOf(m, "min_target_distance"));
   }
   ev.unstopped_min_target_distance = NAN;
   if (unstopped_task_) {
@@ -338,6 +337,106 @@ void DockingTrainingRun::WriteTables() const {
   WriteFileAtomically(out_dir_ + "/evaluation_episodes.csv", episodes_csv_);
 }
 
+namespace {
+
+// evaluation.csv's row for `ev`.
+std::string EvaluationRow(const DockingEvaluation& ev) {
+  std::ostringstream row;
+  row << ev.iteration << "," << ev.episodes << "," << FormatDouble(ev.mean_return) << "," << ev.violations << ","
+      << FormatDouble(ev.interventions) << "," << FormatDouble(ev.interventions / ev.episodes) << ","
+      << FormatDouble(ev.peak_funnel_input) << "," << FormatDouble(ev.max_e1) << ","
+      << FormatDouble(ev.mean_end_time) << "," << FormatDouble(ev.active_fraction) << ","
+      << (ev.has_clearance ? std::to_string(ev.collisions) : std::string("nan")) << ","
+      << FormatDouble(ev.min_target_distance) << ","
+      << (ev.has_unstopped ? std::to_string(ev.unstopped_collisions) : std::string("nan")) << ","
+      << FormatDouble(ev.unstopped_min_target_distance) << "\n";
+  return row.str();
+}
+
+// The progress line for `ev`.
+std::string EvaluationLine(const DockingEvaluation& ev) {
+  std::ostringstream line;
+  line << "evaluation after " << ev.iteration << " iterations: " << ev.episodes << " episodes, mean return "
+       << FormatFixed(ev.mean_return, 3) << ", " << ev.violations << " violations, " << FormatFixed(ev.interventions, 0)
+       << " interventions, peak funnel input " << FormatFixed(ev.peak_funnel_input, 3) << ", active "
+       << FormatFixed(100.0 * ev.active_fraction, 1) << " %";
+  if (ev.has_clearance) {
+    line << ", " << ev.collisions << " collisions, closest to the target " << FormatFixed(ev.min_target_distance, 3)
+         << " m";
+  }
+  if (ev.has_unstopped) {
+    line << "; run on past the exit: " << ev.unstopped_collisions << " collisions, closest "
+         << FormatFixed(ev.unstopped_min_target_distance, 3) << " m";
+  }
+  return line.str();
+}
+
+// What an iteration's finished training episodes add up to.
+struct EpisodeTally {
+  int violations = 0, collisions = 0;
+  double peak = 0.0, max_e1 = 0.0;
+  double closest = NAN;  // the smallest distance to the target (NaN: not measured, or no episode)
+};
+
+EpisodeTally Tally(const IterationStats& s, bool clearance) {
+  EpisodeTally t;
+  if (clearance && s.episodes > 0) t.closest = std::numeric_limits<double>::infinity();
+  for (const auto& e : s.episode_records) {
+    t.violations += MetricOf(e.metrics, "violated") > 0.5 ? 1 : 0;
+    t.collisions += MetricOf(e.metrics, "collided") > 0.5 ? 1 : 0;
+    t.peak = std::max(t.peak, MetricOf(e.metrics, "peak_funnel_input"));
+    t.max_e1 = std::max(t.max_e1, MetricOf(e.metrics, "max_e1"));
+    if (clearance) t.closest = std::min(t.closest, MetricOf(e.metrics, "min_target_distance"));
+  }
+  return t;
+}
+
+// progress.csv's row for iteration `s`.
+std::string ProgressRow(const IterationStats& s, const EpisodeTally& t, bool clearance) {
+  std::ostringstream row;
+  row << s.iteration << "," << s.samples << "," << s.total_samples << "," << s.episodes << ","
+      << FormatDouble(s.mean_return) << "," << FormatDouble(s.mean_length) << "," << t.violations << ","
+      << FormatDouble(s.Metric("interventions")) << "," << FormatDouble(t.peak) << "," << FormatDouble(t.max_e1) << ","
+      << FormatDouble(s.update.final_kl) << "," << FormatDouble(s.update.kl_coeff_after) << ","
+      << FormatDouble(s.update.mean_entropy) << "," << FormatDouble(s.update.mean_value_loss) << ","
+      << FormatDouble(s.update.mean_surrogate) << "," << FormatDouble(s.Metric("active_fraction")) << ","
+      << (clearance ? std::to_string(t.collisions) : std::string("nan")) << "," << FormatDouble(t.closest) << ","
+      << FormatDouble(s.collect_seconds) << "," << FormatDouble(s.update_seconds) << "\n";
+  return row.str();
+}
+
+// The progress line for iteration `s` of `iterations` (`eta` in seconds).
+std::string ProgressLine(const IterationStats& s, const EpisodeTally& t, int iterations, bool funnel, bool clearance,
+                         double eta) {
+  const double interventions = s.Metric("interventions");
+  std::ostringstream line;
+  line << "iteration " << s.iteration << "/" << iterations << "  return " << FormatFixed(s.mean_return, 3)
+       << "  episodes " << s.episodes << "  "
+       << (funnel ? "interventions/episode " + FormatFixed(interventions, 2)
+                  : "violations " + FormatFixed(static_cast<double>(t.violations), 0));
+  if (funnel) line << "  violations " << t.violations;
+  if (clearance) line << "  collisions " << t.collisions;
+  line << "  KL " << FormatFixed(s.update.final_kl, 4) << "  entropy " << FormatFixed(s.update.mean_entropy, 2) << "  "
+       << FormatFixed(s.samples / std::max(1e-9, s.collect_seconds + s.update_seconds), 0) << " steps/s  ETA "
+       << Duration(eta);
+  return line.str();
+}
+
+}  // namespace
+
+bool DockingTrainingRun::has_clearance() const { return task_->docking.clearance_monitor != nullptr; }
+
+void DockingTrainingRun::AddEvaluation(bool with_trajectories, const char* psi1_file,
+                                       const std::function<void(const std::string&)>& log) {
+  std::string psi1;
+  const DockingEvaluation ev = Evaluate(with_trajectories, &psi1);
+  evaluations_.push_back(ev);
+  evaluation_csv_ += EvaluationRow(ev);
+  episodes_csv_ += ev.episode_rows;
+  if (with_trajectories && is_root()) WriteFileAtomically(out_dir_ + "/" + psi1_file, psi1);
+  log(EvaluationLine(ev));
+}
+
 void DockingTrainingRun::Run(const std::function<void(const std::string&)>& print) {
   const bool root = is_root();
   auto log = [&](const std::string& line) {
@@ -348,40 +447,8 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& prin
     WriteFileAtomically(out_dir_ + "/config.yaml", DockingTrainingConfigToYaml(config_));
     WriteFileAtomically(out_dir_ + "/scenario.yaml", DockingScenarioToYaml(config_.scenario));
   }
-  const bool funnel = config_.scenario.funnel_enabled;
-  auto add_evaluation = [&](bool with_trajectories, const char* psi1_file) {
-    std::string psi1;
-    const DockingEvaluation ev = Evaluate(with_trajectories, &psi1);
-    evaluations_.push_back(ev);
-    std::ostringstream row;
-    row << ev.iteration << "," << ev.episodes << "," << FormatDouble(ev.mean_return) << "," << ev.violations << ","
-        << FormatDouble(ev.interventions) << "," << FormatDouble(ev.interventions / ev.episodes) << ","
-        << FormatDouble(ev.peak_funnel_input) << "," << FormatDouble(ev.max_e1) << ","
-        << FormatDouble(ev.mean_end_time) << "," << FormatDouble(ev.active_fraction) << ","
-        << (ev.has_clearance ? std::to_string(ev.collisions) : std::string("nan")) << ","
-        << FormatDouble(ev.min_target_distance) << ","
-        << (ev.has_unstopped ? std::to_string(ev.unstopped_collisions) : std::string("nan")) << ","
-        << FormatDouble(ev.unstopped_min_target_distance) << "\n";
-    evaluation_csv_ += row.str();
-    episodes_csv_ += ev.episode_rows;
-    if (with_trajectories && root) WriteFileAtomically(out_dir_ + "/" + psi1_file, psi1);
-    std::ostringstream line;
-    line << "evaluation after " << ev.iteration << " iterations: " << ev.episodes << " episodes, mean return "
-         << FormatFixed(ev.mean_return, 3) << ", " << ev.violations << " violations, " << FormatFixed(ev.interventions, 0)
-         << " interventions, peak funnel input " << FormatFixed(ev.peak_funnel_input, 3) << ", active "
-         << FormatFixed(100.0 * ev.active_fraction, 1) << " %";
-    if (ev.has_clearance) {
-      line << ", " << ev.collisions << " collisions, closest to the target " << FormatFixed(ev.min_target_distance, 3)
-           << " m";
-    }
-    if (ev.has_unstopped) {
-      line << "; run on past the exit: " << ev.unstopped_collisions << " collisions, closest "
-           << FormatFixed(ev.unstopped_min_target_distance, 3) << " m";
-    }
-    log(line.str());
-  };
   if (trainer_->iteration() == 0) {
-    add_evaluation(true, "psi1_before.csv");
+    AddEvaluation(true, "psi1_before.csv", log);
     if (root) WriteTables();
   }
   const auto start = std::chrono::steady_clock::now();
@@ -390,46 +457,16 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& prin
     const IterationStats s = sharded_collector_ ? trainer_->RunIteration(*sharded_collector_)
                                                 : trainer_->RunIteration(*collector_);
     CheckProcessesAgree();
-    int violations = 0, collisions = 0;
-    double peak = 0.0, max_e1 = 0.0;
-    double closest = has_clearance_ && s.episodes > 0 ? std::numeric_limits<double>::infinity() : NAN;
-    for (const auto& e : s.episode_records) {
-      violations += MetricOf(e.metrics, "violated") > 0.5 ? 1 : 0;
-      collisions += MetricOf(e.metrics, "collided") > 0.5 ? 1 : 0;
-      peak = std::max(peak, MetricOf(e.metrics, "peak_funnel_input"));
-      max_e1 = std::max(max_e1, MetricOf(e.metrics, "max_e1"));
-      if (has_clearance_) closest = std::min(closest, MetricOf(e.metrics, "min_target_distance"));
-    }
-    const double interventions = s.Metric("interventions");
-    std::ostringstream row;
-    row << s.iteration << "," << s.samples << "," << s.total_samples << "," << s.episodes << ","
-        << FormatDouble(s.mean_return) << "," << FormatDouble(s.mean_length) << "," << violations << ","
-        << FormatDouble(interventions) << "," << FormatDouble(peak) << "," << FormatDouble(max_e1) << ","
-        << FormatDouble(s.update.final_kl) << "," << FormatDouble(s.update.kl_coeff_after) << ","
-        << FormatDouble(s.update.mean_entropy) << "," << FormatDouble(s.update.mean_value_loss) << ","
-        << FormatDouble(s.update.mean_surrogate) << "," << FormatDouble(s.Metric("active_fraction")) << ","
-        << (has_clearance_ ? std::to_string(collisions) : std::string("nan")) << "," << FormatDouble(closest) << ","
-        << FormatDouble(s.collect_seconds) << "," << FormatDouble(s.update_seconds) << "\n";
-    progress_csv_ += row.str();
+    const EpisodeTally tally = Tally(s, has_clearance());
+    progress_csv_ += ProgressRow(s, tally, has_clearance());
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const int done = s.iteration - first;
-    const double eta = elapsed / done * (config_.iterations - s.iteration);
-    std::ostringstream line;
-    line << "iteration " << s.iteration << "/" << config_.iterations << "  return " << FormatFixed(s.mean_return, 3)
-         << "  episodes " << s.episodes << "  "
-         << (funnel ? "interventions/episode " + FormatFixed(interventions, 2)
-                    : "violations " + FormatFixed(static_cast<double>(violations), 0));
-    if (funnel) line << "  violations " << violations;
-    if (has_clearance_) line << "  collisions " << collisions;
-    line << "  KL " << FormatFixed(s.update.final_kl, 4) << "  entropy " << FormatFixed(s.update.mean_entropy, 2) << "  "
-         << FormatFixed(s.samples / std::max(1e-9, s.collect_seconds + s.update_seconds), 0) << " steps/s  ETA "
-         << Duration(eta);
-    log(line.str());
+    const double eta = elapsed / (s.iteration - first) * (config_.iterations - s.iteration);
+    log(ProgressLine(s, tally, config_.iterations, config_.scenario.funnel_enabled, has_clearance(), eta));
     const bool last = s.iteration == config_.iterations;
     if (last) {
-      add_evaluation(true, "psi1_after.csv");
+      AddEvaluation(true, "psi1_after.csv", log);
     } else if (config_.evaluate_every > 0 && s.iteration % config_.evaluate_every == 0) {
-      add_evaluation(false, nullptr);
+      AddEvaluation(false, nullptr, log);
     }
     if (!root) continue;
     WriteTables();

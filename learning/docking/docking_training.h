@@ -124,6 +124,8 @@ class DockingTrainingRun {
                                                    int num_environments);
   std::string Psi1Csv(int num_environments, int episodes);
   void CheckProcessesAgree() const;
+  void AddEvaluation(bool with_trajectories, const char* psi1_file, const std::function<void(const std::string&)>& log);
+  bool has_clearance() const;  // the task records the clearance to a scene
   bool is_root() const;
 
   DockingTrainingConfig config_;
@@ -134,7 +136,6 @@ class DockingTrainingRun {
   std::shared_ptr<const DockingTask> unstopped_task_;  // funnel off with a scene: episodes past the exit
   std::unique_ptr<VectorEnvironment> envs_;
   const ProcessGroup* group_ = nullptr;
-  bool has_clearance_ = false;
   std::unique_ptr<VectorRolloutCollector> collector_;          // this process's environments
   std::unique_ptr<ShardedRolloutCollector> sharded_collector_;  // over the group (null: alone)
   std::unique_ptr<PpoTrainer> trainer_;

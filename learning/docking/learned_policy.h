@@ -63,7 +63,7 @@ struct TrainedDockingPolicy {
   static std::uint64_t EpisodeSeed(std::uint64_t seed, int episode);
 
   /// The options a docking diagram running this policy needs.
-  DockingLoopOptions LoopOptions() const { return DockingLoopOptions{observation, exit_test, nullptr}; }
+  DockingLoopOptions LoopOptions() const { return DockingLoopOptions{observation, exit_test, nullptr, nullptr}; }
 };
 
 /// Reads the checkpoint at `path` (kind safedock-docking-training). Throws

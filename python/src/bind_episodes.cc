@@ -82,7 +82,7 @@ py::dict SummaryDict(const DockingEpisodeResult& r) {
 
 py::dict RunEpisode(std::optional<DockingScenario> scenario, py::handle policy, std::uint64_t seed,
                     const std::string& observation, const std::string& exit_test, bool deterministic) {
-  DockingLoopOptions options{ObservationNamed(observation), ExitTestNamed(exit_test), nullptr};
+  DockingLoopOptions options{ObservationNamed(observation), ExitTestNamed(exit_test), nullptr, nullptr};
   std::shared_ptr<const Policy> cpp_policy;
   if (py::isinstance<py::str>(policy)) {  // a checkpoint: its scenario and options unless a scenario is given
     rl::TrainedDockingPolicy trained = rl::LoadTrainedDockingPolicy(policy.cast<std::string>(), deterministic);

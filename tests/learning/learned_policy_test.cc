@@ -52,7 +52,7 @@ void CheckSameEpisode(const DockingScenario& scenario, DockingObservation observ
   const auto model = RandomModel(d_obs, scale, 11);
   const EnvironmentEpisode env = RunInEnvironment(scenario, observation, exit_test, *model, explore);
   auto policy = std::make_shared<LearnedPolicy>(model, scenario.action_lower, scenario.action_upper, !explore);
-  const DockingDiagram docking = MakeDockingDiagram(scenario, policy, DockingLoopOptions{observation, exit_test, nullptr});
+  const DockingDiagram docking = MakeDockingDiagram(scenario, policy, DockingLoopOptions{observation, exit_test, nullptr, nullptr});
   // Exploring, the policy block's generator draws what RunEpisodes' episode 0 draws.
   const DockingEpisodeResult diagram = RunDockingEpisode(docking, TrainedDockingPolicy::EpisodeSeed(7, 0));
   INFO("filter " << docking.filter_name() << ", exit test " << FunnelExitTestName(exit_test));
