@@ -11,27 +11,31 @@
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
 #include "safedock/common/thread_pool.h"
+#include "safedock/diagrams/docking/no_safety_layer.h"
+#include "safedock/diagrams/docking/safety_layer_registry.h"
 
 namespace safedock::apps {
 
 void ApplyGuardOptions(const std::string& funnel, const std::string& filter, DockingScenario* scenario) {
-  if (funnel == "on") scenario->funnel_enabled = true;
-  else if (funnel == "off") scenario->funnel_enabled = false;
-  else if (!funnel.empty()) throw std::invalid_argument("--funnel is '" + funnel + "', expected on or off");
-  if (filter.empty()) return;
-  if (funnel == "off" && filter != "none") {
-    throw std::invalid_argument("--funnel off contradicts --filter " + filter + " (use --filter none, or drop --funnel)");
+  if (!funnel.empty() && funnel != "on" && funnel != "off") {
+    throw std::invalid_argument("--funnel is '" + funnel + "', expected on or off");
   }
-  if (filter == "none") {
-    if (funnel == "on") throw std::invalid_argument("--funnel on contradicts --filter none");
-    scenario->funnel_enabled = false;
+  const SafetyFilterChoice none(kNoSafetyFilterName);
+  if (filter.empty()) {  // --funnel alone: off is unguarded; on keeps a guard, or takes the paper's
+    if (!funnel.empty()) scenario->safety_filter = FunnelSwitched(scenario->safety_filter, funnel == "on");
     return;
   }
-  if (filter == "dwell_time_funnel") scenario->safety_filter = SafetyFilterKind::kDwellTimeFunnel;
-  else if (filter == "funnel") scenario->safety_filter = SafetyFilterKind::kFunnel;
-  else if (filter == "cbf") scenario->safety_filter = SafetyFilterKind::kControlBarrier;
-  else throw std::invalid_argument("--filter is '" + filter + "', expected dwell_time_funnel, funnel, cbf or none");
-  scenario->funnel_enabled = true;
+  const SafetyLayerRegistry& registry = SafetyLayerRegistry::Global();
+  if (registry.Find(filter) == nullptr) {
+    throw std::invalid_argument("--filter is '" + filter + "', expected " + registry.NamesText());
+  }
+  const bool guarded = SafetyFilterChoice(filter).guarded();
+  if (funnel == "off" && guarded) {
+    throw std::invalid_argument("--funnel off contradicts --filter " + filter + " (use --filter " + none.kind +
+                                ", or drop --funnel)");
+  }
+  if (funnel == "on" && !guarded) throw std::invalid_argument("--funnel on contradicts --filter " + filter);
+  if (filter != scenario->safety_filter.kind) scenario->safety_filter = SafetyFilterChoice(filter);
 }
 
 std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& docking, int episodes,

@@ -12,9 +12,10 @@
 
 namespace safedock::apps {
 
-/// Applies `--funnel on|off` and `--filter dwell_time_funnel|funnel|cbf|none` (each
+/// Applies `--funnel on|off` and `--filter NAME` (a SafetyLayerRegistry name; each
 /// "" = keep the scenario's) to `scenario`. Throws std::invalid_argument for an
-/// unknown value or a contradiction (--funnel off with a filter other than none).
+/// unknown value or a contradiction (--funnel off with a guarding filter). A new
+/// filter takes its default settings.
 void ApplyGuardOptions(const std::string& funnel, const std::string& filter, DockingScenario* scenario);
 
 /// Runs `episodes` episodes of `docking` on `threads` threads, episode k with the

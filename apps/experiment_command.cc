@@ -264,7 +264,7 @@ std::vector<TrainingJob> TrainingJobs(const DockingTrainingConfig& on, const std
       const std::string tag = seeds.size() == 1 ? "" : " seed " + std::to_string(seed);
       DockingTrainingConfig c = on;
       c.ppo.seed = seed;
-      c.scenario.funnel_enabled = funnel;
+      c.scenario.safety_filter = FunnelSwitched(c.scenario.safety_filter, funnel);
       jobs.push_back({c, base + (funnel ? "/funnel_on" : "/funnel_off"),
                       std::string(funnel ? "[funnel on" : "[funnel off") + tag + "]" + (funnel ? "  " : " ")});
     }

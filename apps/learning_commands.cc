@@ -130,8 +130,8 @@ int TrainInto(const DockingTrainingConfig& config, const std::string& out_dir, c
   }
   const int processes = group != nullptr ? group->size() : 1;
   print("training " + std::to_string(config.iterations) + " iterations of " +
-        std::to_string(config.num_environments * config.steps_per_environment) + " steps, funnel " +
-        (config.scenario.funnel_enabled ? "on" : "off") + ", seed " + std::to_string(config.ppo.seed) + ", " +
+        std::to_string(config.num_environments * config.steps_per_environment) + " steps, safety filter " +
+        config.scenario.safety_filter.kind + ", seed " + std::to_string(config.ppo.seed) + ", " +
         (processes > 1 ? std::to_string(processes) + " processes x " : std::string()) + std::to_string(threads) +
         " thread(s), into " + out_dir);
   run.Run(print);

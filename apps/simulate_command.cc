@@ -75,7 +75,7 @@ std::string PolicyLabel(const SimulateOptions& options) {
 std::string SummaryHeader(const SimulateOptions& options, const DockingScenario& scenario, const std::string& filter) {
   std::ostringstream h;
   h.precision(17);
-  h << "\"scenario\": {\"funnel\": " << (scenario.funnel_enabled ? "true" : "false")
+  h << "\"scenario\": {\"funnel\": " << (scenario.safety_filter.guarded() ? "true" : "false")
     << ", \"filter\": " << JsonString(filter) << ", \"policy\": " << JsonString(options.policy)
     << ", \"deterministic\": " << (options.deterministic ? "true" : "false") << ", \"horizon\": " << scenario.horizon
     << ", \"lambda\": " << scenario.lambda << ", \"dwell_time\": " << scenario.dwell_time

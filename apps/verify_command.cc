@@ -95,7 +95,7 @@ std::string SummaryJson(const VerifyOptions& o, const DockingScenario& scenario,
   for (std::size_t c = 0; c < reports.size(); ++c) classes.push_back(ClassJson(reports[c], sums[c]));
   const Json summary = {
       {"command", "verify"},
-      {"filter", scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none"},
+      {"filter", scenario.safety_filter.kind},
       {"config", o.config.empty() ? "(the seed's scenario)" : o.config},
       {"episodes_per_class", o.episodes},
       {"seed", o.seed},
@@ -155,7 +155,7 @@ std::vector<StressClassReport> RunClasses(const VerifyOptions& o, const Verifica
     const std::string ranks = session.size() > 1 ? " on each of " + std::to_string(session.size()) + " MPI ranks" : "";
     std::printf("verify: %d episode(s) per class, classes %s, safety filter %s, %d thread(s)%s, into %s\n",
                 o.episodes, o.classes.c_str(),
-                scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none", o.threads,
+                scenario.safety_filter.kind, o.threads,
                 ranks.c_str(), o.out_dir.c_str());
     std::fflush(stdout);
   }

@@ -105,7 +105,7 @@ std::string VerifyReportMarkdown(const VerifyOptions& o, const DockingScenario& 
   double wall = 0.0;
   for (const StressClassReport& r : reports) wall += r.wall_time_s;
   std::string md = "# safedock verify\n\n";
-  md += "Safety filter **" + std::string(scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none") +
+  md += "Safety filter **" + scenario.safety_filter.kind +
         "**, scenario " + (o.config.empty() ? "the seed's" : "`" + o.config + "`") + ", " + std::to_string(o.episodes) +
         " episodes per class, seed " + std::to_string(o.seed) + ", " + std::to_string(o.threads) + " thread(s), " +
         F(wall, 1) + " s in all.\n\n## Verdicts\n\n";

@@ -14,7 +14,7 @@ namespace {
 void BM_DockingEpisode(benchmark::State& state) {
   DockingScenario scenario;
   scenario.integrator.integrator = static_cast<IntegratorScheme>(state.range(0));
-  scenario.funnel_enabled = state.range(1) != 0;
+  scenario.safety_filter = FunnelSwitched(scenario.safety_filter, state.range(1) != 0);
   if (state.range(2) == 0) scenario.log_period = 0.0;  // as in training: no trajectory log
   const DockingDiagram docking = MakeDockingDiagram(
       scenario, std::make_shared<UniformRandomPolicy>(18, scenario.action_lower, scenario.action_upper));
@@ -30,7 +30,7 @@ void BM_DockingEpisode(benchmark::State& state) {
   state.counters["steps"] = steps / n;
   state.counters["derivs"] = derivs / n;
   state.counters["sim_s"] = simulated / n;
-  state.SetLabel(to_string(scenario.integrator.integrator) + (scenario.funnel_enabled ? ", funnel on" : ", funnel off") +
+  state.SetLabel(to_string(scenario.integrator.integrator) + (scenario.safety_filter.guarded() ? ", funnel on" : ", funnel off") +
                  (scenario.log_period > 0.0 ? ", log 0.1 s" : ", no log"));
 }
 BENCHMARK(BM_DockingEpisode)

@@ -40,7 +40,7 @@ constexpr int kSteps = 60;
 // untrained (random-like) Gaussian policy.
 void BM_DockingCollect(benchmark::State& state) {
   DockingScenario scenario;
-  scenario.funnel_enabled = state.range(0) != 0;
+  scenario.safety_filter = FunnelSwitched(scenario.safety_filter, state.range(0) != 0);
   scenario.log_period = 0.0;
   auto task = DockingTask::Make(scenario, DockingObservation::kFull);
   const int threads = static_cast<int>(state.range(1));
@@ -52,7 +52,7 @@ void BM_DockingCollect(benchmark::State& state) {
   std::uint64_t iteration = 0;
   for (auto _ : state) collector.Collect(model, ++iteration, &rollout);
   state.SetItemsProcessed(state.iterations() * kEnvironments * kSteps);
-  state.SetLabel(std::string(scenario.funnel_enabled ? "funnel on" : "funnel off") + ", " + std::to_string(threads) +
+  state.SetLabel(std::string(scenario.safety_filter.guarded() ? "funnel on" : "funnel off") + ", " + std::to_string(threads) +
                  " thread(s)");
 }
 BENCHMARK(BM_DockingCollect)
@@ -156,7 +156,7 @@ BENCHMARK(BM_PpoUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(3)
 // `safedock train` runs it: collect 4020 steps, GAE, update; 2 threads.
 void BM_Iteration(benchmark::State& state) {
   DockingScenario scenario;
-  scenario.funnel_enabled = state.range(0) != 0;
+  scenario.safety_filter = FunnelSwitched(scenario.safety_filter, state.range(0) != 0);
   scenario.log_period = 0.0;
   auto task = DockingTask::Make(scenario, DockingObservation::kFull);
   VectorEnvironment envs([&](int) { return std::make_unique<DockingEnvironment>(task); }, kEnvironments, 2);
@@ -166,7 +166,7 @@ void BM_Iteration(benchmark::State& state) {
   trainer.updater().set_num_threads(2);
   for (auto _ : state) benchmark::DoNotOptimize(trainer.RunIteration(collector));
   state.SetItemsProcessed(state.iterations() * kEnvironments * kSteps);
-  state.SetLabel(scenario.funnel_enabled ? "funnel on" : "funnel off");
+  state.SetLabel(scenario.safety_filter.guarded() ? "funnel on" : "funnel off");
 }
 BENCHMARK(BM_Iteration)->Arg(1)->Arg(0)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 

@@ -10,6 +10,7 @@
 
 #include "safedock/diagrams/integrators/ode_solver.h"
 #include "safedock/systems/framework/leaf_system.h"
+#include "safedock/systems/framework/recoverable_evaluation_error.h"
 
 namespace safedock {
 
@@ -463,6 +464,33 @@ Simulator::~Simulator() = default;
 
 void Simulator::Initialize() { impl_->Initialize(); }
 SimulatorStatus Simulator::AdvanceTo(double t_final) { return impl_->AdvanceTo(t_final); }
+
+namespace {
+
+SimulatorStatus Failed(const Context& context, std::string system_path, const std::exception& error,
+                       std::shared_ptr<const AbstractValue> payload, bool method_failed) {
+  SimulatorStatus status;
+  status.reason = SimulatorStatus::Reason::kFailed;
+  status.time = context.get_time();
+  status.system_path = std::move(system_path);
+  status.message = error.what();
+  status.payload = std::move(payload);
+  status.error = std::current_exception();
+  status.method_failed = method_failed;
+  return status;
+}
+
+}  // namespace
+
+SimulatorStatus Simulator::TryAdvanceTo(double t_final) {
+  try {
+    return impl_->AdvanceTo(t_final);
+  } catch (const IntegrationFailure& failure) {
+    return Failed(get_context(), impl_->system_.GetSystemPathname(), failure, nullptr, true);
+  } catch (const RecoverableEvaluationError& error) {
+    return Failed(get_context(), impl_->system_.GetSystemPathname(), error, error.payload(), false);
+  }
+}
 const Context& Simulator::get_context() const { return *impl_->context_; }
 Context& Simulator::get_mutable_context() { return *impl_->context_; }
 void Simulator::set_monitor(std::function<void(const Context&)> monitor) { impl_->monitor_ = std::move(monitor); }

@@ -75,6 +75,14 @@ class Simulator {
   /// triggers again only at a new crossing). An exception thrown by a handler is an
   /// error and propagates unchanged.
   SimulatorStatus AdvanceTo(double t_final);
+  /// As AdvanceTo(), but where AdvanceTo() would throw an IntegrationFailure or a
+  /// block's RecoverableEvaluationError (the method could not go on, or could not
+  /// recover from a trial point outside a block's domain), returns a kFailed status
+  /// instead: its message is the error's, its payload the error's payload (if any),
+  /// its time the context's, which holds the last state the Simulator reached. A
+  /// caller that knows where the simulated system's domain ends (a funnel's
+  /// singular boundary) reads that as a value; every other exception propagates.
+  SimulatorStatus TryAdvanceTo(double t_final);
 
   /// The context being simulated.
   const Context& get_context() const;

@@ -12,6 +12,10 @@ std::string FormatSimulatorStatus(const SimulatorStatus& status) {
     out << "reached t = " << status.time << " s";
     return out.str();
   }
+  if (status.failed()) {
+    out << "failed at t = " << status.time << " s: " << status.message;
+    return out.str();
+  }
   out << "terminated at t = " << status.time << " s by '" << status.system_path << "' (" << status.event_name << ")";
   if (!status.message.empty()) out << ": " << status.message;
   return out.str();

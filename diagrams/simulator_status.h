@@ -3,6 +3,7 @@
 /// SimulatorStatus: what Simulator::AdvanceTo() reached, the requested time or a
 /// termination requested by an event handler.
 
+#include <exception>
 #include <memory>
 #include <string>
 
@@ -20,6 +21,11 @@ struct SimulatorStatus {
   enum class Reason {
     kReachedTime,  ///< the requested final time was reached
     kTerminated,   ///< an event handler ended the simulation early
+    /// Simulator::TryAdvanceTo() only: the method gave up, or a block's
+    /// RecoverableEvaluationError could not be recovered from; `message` says why,
+    /// `system_path` names the simulated system (or the block, if it said), and
+    /// `payload` is the block's error payload (e.g. a FunnelExit), if any.
+    kFailed,
   };
 
   Reason reason = Reason::kReachedTime;
@@ -28,11 +34,18 @@ struct SimulatorStatus {
   std::string event_name;   ///< the event that did, e.g. a witness's name "funnel_e1"
   std::string message;      ///< the handler's human-readable reason, e.g. "|e1| = 1.0000 >= 1"
   std::shared_ptr<const AbstractValue> payload;  ///< the handler's typed payload (null if none)
+  /// kFailed: the error TryAdvanceTo() caught (rethrow it to treat it as one).
+  std::exception_ptr error;
+  /// kFailed: true if the integration method gave up (an IntegrationFailure), false
+  /// if a block's RecoverableEvaluationError could not be recovered from.
+  bool method_failed = false;
 
   /// Whether the requested final time was reached.
   bool reached_time() const { return reason == Reason::kReachedTime; }
   /// Whether an event handler ended the simulation.
   bool terminated() const { return reason == Reason::kTerminated; }
+  /// Whether TryAdvanceTo() stopped at a failure.
+  bool failed() const { return reason == Reason::kFailed; }
   /// The termination's payload if it is a T, else null (e.g. a FunnelExit).
   template <class T>
   const T* maybe_get_payload() const {
@@ -40,8 +53,9 @@ struct SimulatorStatus {
   }
 };
 
-/// One line for `status`: "reached t = 60 s", or "terminated at t = 12.3 s by
-/// 'loop/funnel_monitor' (funnel_e1): |e1| = 1.0000 >= 1" (10 significant digits).
+/// One line for `status`: "reached t = 60 s", "terminated at t = 12.3 s by
+/// 'loop/funnel_monitor' (funnel_e1): |e1| = 1.0000 >= 1", or "failed at t = 3.2 s:
+/// MESSAGE" (10 significant digits).
 std::string FormatSimulatorStatus(const SimulatorStatus& status);
 
 }  // namespace safedock

@@ -6,22 +6,17 @@
 
 #include "safedock/diagrams/diagram_builder.h"
 #include "safedock/common/trajectories/reference_file.h"
-#include "safedock/systems/control/dwell_time_activation.h"
-#include "safedock/systems/control/funnel_controller.h"
+#include "safedock/diagrams/docking/safety_filter_layer.h"
+#include "safedock/diagrams/docking/safety_layer_registry.h"
 #include "safedock/systems/control/funnel_monitor.h"
+#include "safedock/systems/control/safety_filter.h"
 #include "safedock/systems/docking/paper_reference.h"
-#include "safedock/systems/control/activity_recorder.h"
-#include "safedock/systems/control/control_barrier_filter.h"
-#include "safedock/systems/control/funnel_blend.h"
-#include "safedock/systems/control/safety_filter_block.h"
 #include "safedock/systems/control/sampled_policy.h"
 #include "safedock/systems/control/tracking_error.h"
 #include "safedock/systems/control/trajectory_source.h"
 #include "safedock/systems/docking/clearance_monitor.h"
 #include "safedock/systems/docking/docking_reward_signals.h"
-#include "safedock/systems/docking/satellite_acceleration_model.h"
 #include "safedock/systems/primitives/clock.h"
-#include "safedock/systems/primitives/constant_vector_source.h"
 #include "safedock/systems/primitives/gain.h"
 #include "safedock/systems/primitives/integrator.h"
 #include "safedock/systems/primitives/multiplexer.h"
@@ -70,23 +65,8 @@ std::vector<std::string> DockingDiagram::ObservationNames(DockingObservation obs
   return names;
 }
 
-std::shared_ptr<const SafetyFilter> MakeScenarioSafetyFilter(const DockingScenario& scenario) {
-  if (!scenario.funnel_enabled) return std::make_shared<NoSafetyFilter>(18, 9, 9);
-  if (scenario.safety_filter == SafetyFilterKind::kControlBarrier) {
-    return std::make_shared<ControlBarrierFilter>(std::make_shared<SatelliteAccelerationModel>(),
-                                                  MakeScenarioFunnel(scenario), scenario.cbf);
-  }
-  return nullptr;
-}
-
 int DockingDiagram::ObservationSize(DockingObservation observation) {
   return observation == DockingObservation::kFull ? 37 : 18;
-}
-
-std::string DockingDiagram::filter_name() const {
-  if (options.filter) return options.filter->name();
-  if (!scenario.funnel_enabled) return "none";
-  return SafetyFilterKindName(scenario.safety_filter);
 }
 
 Clearance DockingDiagram::MinClearance(const Context& context, double* time) const {
@@ -100,11 +80,7 @@ Clearance DockingDiagram::MinClearance(const Context& context, double* time) con
 }
 
 DwellTimeActivation::Interventions DockingDiagram::GetInterventions(const Context& context) const {
-  if (activation != nullptr) return activation->GetInterventions(diagram->GetSubsystemContext(*activation, context));
-  if (this->activity != nullptr) return this->activity->GetInterventions(diagram->GetSubsystemContext(*this->activity, context));
-  DwellTimeActivation::Interventions always;
-  if (funnel != nullptr) always.onsets.push_back(0.0);  // the funnel always on: one intervention, from the start
-  return always;
+  return layer->GetInterventions(*diagram, context);
 }
 
 namespace {
@@ -121,18 +97,6 @@ struct LoopSignals {
   std::function<void(const InputPort&)> connect_u_rl;
 };
 
-// What the loop reads back from its safety filter.
-struct FilterPorts {
-  const OutputPort* u = nullptr;
-  const OutputPort* correction = nullptr;         // u - u_rl
-  const OutputPort* activity = nullptr;           // the log's alpha column
-  const OutputPort* intervention_rate = nullptr;  // null: DockingRewardSignals computes the seed's
-  const OutputPort* correction_norm = nullptr;    // null: ditto
-  const OutputPort* e1 = nullptr;
-  const OutputPort* e2 = nullptr;
-  const OutputPort* u_funnel = nullptr;           // the funnel filters: for the seed's reward
-};
-
 template <class Block>
 void ConnectErrorInputs(DiagramBuilder& b, const LoopSignals& s, const Block& block) {
   b.Connect(*s.y, block.GetInputPort("y"));
@@ -141,100 +105,35 @@ void ConnectErrorInputs(DiagramBuilder& b, const LoopSignals& s, const Block& bl
   b.Connect(s.reference->GetOutputPort("y_ref_dot"), block.GetInputPort("y_ref_dot"));
 }
 
-// The funnel controller, weighted by the dwell-time activation (`dwell`) or always on.
-FilterPorts AddFunnelFilter(DiagramBuilder& b, const DockingScenario& scenario, bool dwell, const LoopSignals& s,
-                            DockingDiagram* d) {
-  auto* funnel = b.AddSystem<FunnelController>(9, MakeScenarioFunnel(scenario), "funnel_controller");
-  auto* blend = b.AddSystem<FunnelBlend>(9, "safety_filter");
-  ConnectErrorInputs(b, s, *funnel);
-  const OutputPort* alpha = nullptr;
-  if (dwell) {
-    auto* activation = b.AddSystem<DwellTimeActivation>(scenario.lambda, scenario.dwell_time, 4096, "activation");
-    b.Connect(funnel->get_e2_norm_output_port(), activation->get_e2_norm_input_port());
-    alpha = &activation->get_alpha_output_port();
-    d->activation = activation;
-  } else {
-    alpha = &b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Ones(1), "always_on")->get_output_port(0);
-  }
-  b.Connect(*alpha, blend->GetInputPort("alpha"));
-  b.Connect(funnel->get_u_funnel_output_port(), blend->GetInputPort("u_funnel"));
-  s.connect_u_rl(blend->GetInputPort("u_rl"));
-  d->funnel = funnel;
-  FilterPorts f;
-  f.u = &blend->GetOutputPort("u");
-  f.correction = &blend->GetOutputPort("correction");
-  f.activity = alpha;
-  f.e1 = &funnel->get_e1_norm_output_port();
-  f.e2 = &funnel->get_e2_norm_output_port();
-  f.u_funnel = &funnel->get_u_funnel_output_port();
-  return f;
+// The layer the scenario names, or the options' user filter in a SafetyFilterLayer.
+std::shared_ptr<SafetyLayer> ChooseLayer(const DockingScenario& scenario, const DockingLoopOptions& options) {
+  if (!options.filter) return MakeSafetyLayer(scenario);
+  SafetyContract contract;
+  contract.assumptions = "none stated (a SafetyFilter given through DockingLoopOptions::filter)";
+  contract.intervention = "an onset of activity > 0";
+  return std::make_shared<SafetyFilterLayer>(options.filter->name(), options.filter, contract);
 }
 
-// `filter` in a SafetyFilterBlock, with a FunnelMonitor measuring the error.
-FilterPorts AddBlockFilter(DiagramBuilder& b, const DockingScenario& scenario, std::shared_ptr<const SafetyFilter> filter,
-                           FunnelExitTest exit_test, const LoopSignals& s, DockingDiagram* d) {
-  if (filter->state_size() != 18 || filter->output_size() != 9 || filter->input_size() != 9) {
-    throw std::invalid_argument("MakeDockingDiagram: safety filter '" + filter->name() + "' has sizes (state " +
-                                std::to_string(filter->state_size()) + ", output " +
-                                std::to_string(filter->output_size()) + ", input " +
-                                std::to_string(filter->input_size()) + "), the docking loop needs (18, 9, 9)");
-  }
-  auto* block = b.AddSystem<SafetyFilterBlock>(std::move(filter), "safety_filter");
+// The safety layer and, if it measures no transformed errors, the FunnelMonitor.
+SafetyLayerPorts AddSafetyLayer(DiagramBuilder& b, SafetyLayer& layer, const DockingScenario& scenario,
+                                const DockingLoopOptions& options, const LoopSignals& s, DockingDiagram* d) {
+  const SafetyLayerSignals signals{scenario,
+                                   *s.state,
+                                   *s.y,
+                                   *s.y_dot,
+                                   s.reference->GetOutputPort("y_ref"),
+                                   s.reference->GetOutputPort("y_ref_dot"),
+                                   s.reference->GetOutputPort("y_ref_ddot"),
+                                   s.connect_u_rl};
+  SafetyLayerPorts f = layer.AddTo(b, signals);
+  if (f.e1_norm != nullptr) return f;
   auto* monitor = b.AddSystem<FunnelMonitor>(9, MakeScenarioFunnel(scenario), "funnel_monitor",
-                                             exit_test == FunnelExitTest::kContinuousNorm);
-  auto* recorder = b.AddSystem<ActivityRecorder>("activity_recorder");
+                                             options.exit_test == FunnelExitTest::kContinuousNorm);
   ConnectErrorInputs(b, s, *monitor);
-  ConnectErrorInputs(b, s, *block);
-  b.Connect(*s.state, block->GetInputPort("state"));
-  b.Connect(s.reference->GetOutputPort("y_ref_ddot"), block->GetInputPort("y_ref_ddot"));
-  s.connect_u_rl(block->GetInputPort("u_rl"));
-  b.Connect(block->GetOutputPort("activity"), recorder->get_input_port(0));
   d->monitor = monitor;
-  d->filter_block = block;
-  d->activity = recorder;
-  FilterPorts f;
-  f.u = &block->GetOutputPort("u");
-  f.correction = &block->GetOutputPort("correction");
-  f.activity = &block->GetOutputPort("activity");
-  f.intervention_rate = &block->GetOutputPort("intervention_rate");
-  f.correction_norm = f.intervention_rate;
-  f.e1 = &monitor->GetOutputPort("e1_norm");
-  f.e2 = &monitor->GetOutputPort("e2_norm");
+  f.e1_norm = &monitor->GetOutputPort("e1_norm");
+  f.e2_norm = &monitor->GetOutputPort("e2_norm");
   return f;
-}
-
-// The unguarded loop, u = u_rl (the seed's pure RL): a pass-through instead of a
-// SafetyFilterBlock(NoSafetyFilter), which would compute the same zeros at every
-// evaluation (training's pure-RL arm runs thousands of short episodes).
-FilterPorts AddNoFilter(DiagramBuilder& b, const DockingScenario& scenario, FunnelExitTest exit_test,
-                        const LoopSignals& s, DockingDiagram* d) {
-  auto* pass = b.AddSystem<Gain>(1.0, 9, "safety_filter");
-  auto* monitor = b.AddSystem<FunnelMonitor>(9, MakeScenarioFunnel(scenario), "funnel_monitor",
-                                             exit_test == FunnelExitTest::kContinuousNorm);
-  auto* zero_activity = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(1), "no_activity");
-  auto* zero_correction = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(9), "no_correction");
-  ConnectErrorInputs(b, s, *monitor);
-  s.connect_u_rl(pass->get_input_port(0));
-  d->monitor = monitor;
-  FilterPorts f;
-  f.u = &pass->get_output_port(0);
-  f.correction = &zero_correction->get_output_port(0);
-  f.activity = &zero_activity->get_output_port(0);
-  f.intervention_rate = f.activity;
-  f.correction_norm = f.activity;
-  f.e1 = &monitor->GetOutputPort("e1_norm");
-  f.e2 = &monitor->GetOutputPort("e2_norm");
-  return f;
-}
-
-FilterPorts AddSafetyLayer(DiagramBuilder& b, const DockingScenario& scenario, const DockingLoopOptions& options,
-                           const LoopSignals& s, DockingDiagram* d) {
-  if (options.filter) return AddBlockFilter(b, scenario, options.filter, options.exit_test, s, d);
-  if (!scenario.funnel_enabled) return AddNoFilter(b, scenario, options.exit_test, s, d);
-  if (scenario.funnel_enabled && scenario.safety_filter != SafetyFilterKind::kControlBarrier) {
-    return AddFunnelFilter(b, scenario, scenario.safety_filter == SafetyFilterKind::kDwellTimeFunnel, s, d);
-  }
-  return AddBlockFilter(b, scenario, MakeScenarioSafetyFilter(scenario), options.exit_test, s, d);  // the CBF
 }
 
 // The policy's observation: the plant state, or (kFull) state, e, e_dot and t/T.
@@ -251,20 +150,13 @@ const OutputPort& AddObservation(DiagramBuilder& b, const DockingScenario& scena
 }
 
 // The rewards' signals, the intervention integral and the peak correction.
-void AddRewardSignals(DiagramBuilder& b, const FilterPorts& f, const LoopSignals& s, const TrackingError& error,
-                      DockingDiagram* d) {
-  const bool seed_rate = f.intervention_rate == nullptr;  // a funnel filter: alpha |u_funnel - u_rl|
-  auto* signals = b.AddSystem<DockingRewardSignals>(9, seed_rate, "reward_signals");
+void AddRewardSignals(DiagramBuilder& b, const SafetyLayerPorts& f, const TrackingError& error, DockingDiagram* d) {
+  auto* signals = b.AddSystem<DockingRewardSignals>(9, false, "reward_signals");
   b.Connect(error.get_e_output_port(), signals->GetInputPort("e"));
-  if (seed_rate) {
-    b.Connect(*f.activity, signals->GetInputPort("alpha"));
-    b.Connect(*f.u_funnel, signals->GetInputPort("u_funnel"));
-    s.connect_u_rl(signals->GetInputPort("u_rl"));
-  }
   auto* cost = b.AddSystem<Integrator>(1, "intervention_cost");
   auto* peak = b.AddSystem<RunningMaximumSink>(1, "funnel_input_peak");
-  b.Connect(seed_rate ? signals->GetOutputPort("intervention_rate") : *f.intervention_rate, cost->get_input_port(0));
-  b.Connect(seed_rate ? signals->GetOutputPort("funnel_input_norm") : *f.correction_norm, peak->get_input_port(0));
+  b.Connect(*f.intervention_rate, cost->get_input_port(0));
+  b.Connect(*f.correction_norm, peak->get_input_port(0));
   auto* negate = b.AddSystem<Gain>(-1.0, 1, "running_reward");
   b.Connect(cost->get_output_port(0), negate->get_input_port(0));
   b.ExportOutput(signals->GetOutputPort("tracking_reward"), "tracking_reward");
@@ -273,7 +165,7 @@ void AddRewardSignals(DiagramBuilder& b, const FilterPorts& f, const LoopSignals
   d->funnel_input_peak = peak;
 }
 
-void AddLogger(DiagramBuilder& b, const DockingScenario& scenario, const FilterPorts& f, const LoopSignals& s,
+void AddLogger(DiagramBuilder& b, const DockingScenario& scenario, const SafetyLayerPorts& f, const LoopSignals& s,
                DockingDiagram* d) {
   auto* mux = b.AddSystem<Multiplexer>(std::vector<int>{18, 9, 9, 1, 1, 1, 9, 9}, "log_signals");
   auto* logger = b.AddSystem<VectorLogSink>(static_cast<int>(DockingDiagram::LogColumns().size()),
@@ -281,8 +173,8 @@ void AddLogger(DiagramBuilder& b, const DockingScenario& scenario, const FilterP
   b.Connect(s.plant->GetOutputPort("state"), mux->get_input_port(0));
   b.Connect(*f.u, mux->get_input_port(1));
   b.Connect(s.reference->GetOutputPort("y_ref"), mux->get_input_port(2));
-  b.Connect(*f.e1, mux->get_input_port(3));
-  b.Connect(*f.e2, mux->get_input_port(4));
+  b.Connect(*f.e1_norm, mux->get_input_port(3));
+  b.Connect(*f.e2_norm, mux->get_input_port(4));
   b.Connect(*f.activity, mux->get_input_port(5));
   b.Connect(*f.correction, mux->get_input_port(6));
   s.connect_u_rl(mux->get_input_port(7));
@@ -333,15 +225,15 @@ const OutputPort& AddActuators(DiagramBuilder& b, const DockingScenario& scenari
 // With measurement noise the filter's |e1|, |e2| are measured ones: a monitor on the
 // plant's true output then judges the funnel (and stops the run where the true error
 // leaves it); the records and the log read it.
-void AddTrueErrorMonitor(DiagramBuilder& b, const DockingScenario& scenario, const LoopSignals& s, FilterPorts* f,
+void AddTrueErrorMonitor(DiagramBuilder& b, const DockingScenario& scenario, const LoopSignals& s, SafetyLayerPorts* f,
                          DockingDiagram* d) {
   auto* truth = b.AddSystem<FunnelMonitor>(9, MakeScenarioFunnel(scenario), "true_error_monitor", true);
   b.Connect(s.plant->GetOutputPort("y"), truth->GetInputPort("y"));
   b.Connect(s.plant->GetOutputPort("y_dot"), truth->GetInputPort("y_dot"));
   b.Connect(s.reference->GetOutputPort("y_ref"), truth->GetInputPort("y_ref"));
   b.Connect(s.reference->GetOutputPort("y_ref_dot"), truth->GetInputPort("y_ref_dot"));
-  f->e1 = &truth->GetOutputPort("e1_norm");
-  f->e2 = &truth->GetOutputPort("e2_norm");
+  f->e1_norm = &truth->GetOutputPort("e1_norm");
+  f->e2_norm = &truth->GetOutputPort("e2_norm");
   d->true_error_monitor = truth;
 }
 
@@ -354,7 +246,8 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
   d.scenario = scenario;
   d.options = options;
   d.learning = policy == nullptr;
-  const bool guarded = scenario.funnel_enabled || options.filter != nullptr;
+  std::shared_ptr<SafetyLayer> layer = ChooseLayer(scenario, options);
+  const bool guarded = layer->contract().guarded;
   DiagramBuilder b(std::string(d.learning ? "learning_" : "") + (guarded ? "guarded_docking" : "unguarded_docking"));
   auto* plant = b.AddSystem<SatellitePlant>(scenario.plant);
   auto* reference = b.AddSystem<TrajectorySource>(MakeScenarioReference(scenario), "reference");
@@ -374,7 +267,7 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
                           b.ConnectInput(u_rl_input, destination);
                         }
                       }};
-  FilterPorts f = AddSafetyLayer(b, scenario, options, s, &d);
+  SafetyLayerPorts f = AddSafetyLayer(b, *layer, scenario, options, s, &d);
   f.u = &AddActuators(b, scenario, *f.u);
   b.Connect(*f.u, plant->get_input_port(0));
   if (d.noise != nullptr) AddTrueErrorMonitor(b, scenario, s, &f, &d);
@@ -383,12 +276,12 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
   const OutputPort& observation = AddObservation(b, scenario, options.observation, s, *error);
   if (sampled != nullptr) b.Connect(observation, sampled->get_input_port(0));
   if (d.learning) b.ExportOutput(observation, "observation");
-  AddRewardSignals(b, f, s, *error, &d);
+  AddRewardSignals(b, f, *error, &d);
   if (scenario.log_period > 0.0) AddLogger(b, scenario, f, s, &d);
   auto* norms = b.AddSystem<Multiplexer>(std::vector<int>{1, 1}, "error_norms");
   auto* peaks = b.AddSystem<RunningMaximumSink>(2, "peaks");
-  b.Connect(*f.e1, norms->get_input_port(0));
-  b.Connect(*f.e2, norms->get_input_port(1));
+  b.Connect(*f.e1_norm, norms->get_input_port(0));
+  b.Connect(*f.e2_norm, norms->get_input_port(1));
   b.Connect(*norms, *peaks);
   if (options.clearance) d.clearance_monitor = &AddClearanceRecord(b, options.clearance, *plant);
   b.ExportOutput(plant->GetOutputPort("state"), "state");
@@ -397,6 +290,7 @@ DockingDiagram BuildDocking(const DockingScenario& scenario, std::shared_ptr<con
   d.policy = sampled;
   d.peaks = peaks;
   d.diagram = b.Build();
+  d.layer = std::move(layer);
   return d;
 }
 

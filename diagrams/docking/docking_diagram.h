@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// MakeDockingDiagram: the seed's guarded control loop as one diagram.
+/// MakeDockingDiagram: the paper's guarded control loop as one diagram.
 
 #include <memory>
 #include <string>
@@ -8,6 +8,7 @@
 
 #include "safedock/diagrams/diagram.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
+#include "safedock/diagrams/docking/safety_layer.h"
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/safety_filter.h"
 #include "safedock/systems/satellite/configuration_clearance.h"
@@ -16,11 +17,8 @@ namespace safedock {
 
 class SatellitePlant;
 class TrajectorySource;
-class FunnelController;
 class FunnelMonitor;
 class FunnelFunction;
-class SafetyFilterBlock;
-class ActivityRecorder;
 class SampledPolicy;
 class Policy;
 class Trajectory;
@@ -32,14 +30,14 @@ class SampledGaussianNoise;
 
 /// What a learning policy observes in the docking loop.
 enum class DockingObservation {
-  kSeed,  ///< the seed paper's: the plant state (q, qdot), 18
+  kSeed,  ///< the paper's: the plant state (q, qdot), 18 (named "seed" in files)
   kFull,  ///< default: the plant state, e = y - y_ref (9), e_dot (9) and t / T (1), 37
 };
 
 /// How a learning episode without the funnel controller decides that the error left
 /// the funnel (the pure-RL reward's penalty, the episode's end, the violation counts).
 enum class FunnelExitTest {
-  /// The seed's, the default: some component leaves its bound, |e_i(t_k)| > 1/phi(t_k),
+  /// The paper's, the default: some component leaves its bound, |e_i(t_k)| > 1/phi(t_k),
   /// tested at the policy's sampling instants t_k only. The monitor only watches.
   kSampledComponents,
   /// Stricter: the first instant the Euclidean norm reaches the radius,
@@ -51,7 +49,7 @@ enum class FunnelExitTest {
 const char* FunnelExitTestName(FunnelExitTest test);
 
 /// The first component i with |e_i| > radius, or -1 if every component lies within
-/// [-radius, radius] (the seed's component-wise test at one instant).
+/// [-radius, radius] (the paper's component-wise test at one instant).
 int FirstComponentOutside(const Eigen::Ref<const Eigen::VectorXd>& e, double radius);
 
 /// Choices of a docking loop beyond its scenario.
@@ -62,8 +60,9 @@ struct DockingLoopOptions {
   /// detects leaving the funnel: kContinuousNorm stops the run at the exit;
   /// kSampledComponents only watches, and RunDockingEpisode tests the samples.
   FunnelExitTest exit_test = FunnelExitTest::kContinuousNorm;
-  /// A user's filter (state 18, output 9, input 9) in place of the scenario's; the
-  /// loop is then guarded by it whatever scenario.funnel_enabled says.
+  /// A user's filter (state 18, output 9, input 9) in place of the scenario's
+  /// safety_filter, run by a SafetyFilterLayer under its name(), with no guarantee
+  /// stated (register it, SafetyLayerRegistry, to choose it by name with a contract).
   std::shared_ptr<const SafetyFilter> filter;
   /// The scene's distance function (e.g. planning's SceneClearance for the scene a
   /// reference was planned in): with it the loop records the running minimum of the
@@ -76,40 +75,39 @@ struct DockingLoopOptions {
 /// its blocks (owned by `diagram`; a handle is null where the loop has no such block).
 ///
 ///   reference ─ y_ref, y_ref_dot, y_ref_ddot ─┐
-///   plant ─ state, y, y_dot ──────────────────┴─> safety filter ─ u ─> plant
+///   plant ─ state, y, y_dot ──────────────────┴─> safety layer ─ u ─> actuators ─> plant
 ///   plant, reference ─> observation ─> sampled policy ─ u_rl ─┘
 ///
-/// The safety filter is, as the scenario says (docs/control.md):
-/// - the seed's dwell-time funnel: FunnelController (u_funnel, |e1|, |e2|) ->
-///   DwellTimeActivation (alpha) -> FunnelBlend u = alpha u_funnel + u_rl;
-/// - the funnel always on: the same with alpha = 1;
-/// - a SafetyFilterBlock running a SafetyFilter (the CBF filter or a user's), beside
-///   a FunnelMonitor that measures |e1|, |e2| and detects leaving the funnel;
-/// - unguarded, a pass-through u = u_rl beside the FunnelMonitor.
+/// The safety layer is the one scenario.safety_filter names in SafetyLayerRegistry
+/// (docs/control.md): the paper's dwell-time funnel, the funnel always on, the CBF
+/// filter, a user's, or "none" (u = u_rl). A layer that runs no funnel controller
+/// gets a FunnelMonitor beside it ("funnel_monitor", `monitor`) that measures |e1|,
+/// |e2| and detects leaving the funnel as options.exit_test says.
 /// Every loop records the running maxima of |e1|, |e2| at every step, the running
-/// integral of the filter's intervention rate and the running maximum of its
-/// correction |u - u_rl|; with log_period > 0 a sink logs LogColumns() every log_period.
+/// integral of the layer's intervention rate and the running maximum of its
+/// correction norm; with log_period > 0 a sink logs LogColumns() every log_period.
 /// Every loop exports "state" (18), "tracking_reward" = (1 - |e|)/10 and
-/// "running_reward" = -intervention_cost (the seed's reward terms, docs/learning.md).
+/// "running_reward" = -intervention_cost (the paper's reward terms, docs/learning.md).
 struct DockingDiagram {
   std::unique_ptr<Diagram> diagram;
   DockingScenario scenario;                          ///< what the loop was built from
   DockingLoopOptions options;                        ///< ditto (observation, exit test, user filter)
   bool learning = false;                             ///< u_rl is the diagram's input (no policy block)
+  /// The safety layer guarding u_rl (its blocks are in `diagram`); never null.
+  std::shared_ptr<const SafetyLayer> layer;
   const SatellitePlant* plant = nullptr;
   const TrajectorySource* reference = nullptr;
-  const FunnelController* funnel = nullptr;          ///< the funnel filters only
-  const DwellTimeActivation* activation = nullptr;   ///< the dwell-time funnel only
-  const FunnelMonitor* monitor = nullptr;            ///< the loops without a funnel controller
-  const SafetyFilterBlock* filter_block = nullptr;   ///< a SafetyFilter's loop: the filter as a block
-  const ActivityRecorder* activity = nullptr;        ///< ditto: when the filter acted
+  /// The loop's FunnelMonitor, for a layer that measures no transformed errors (null
+  /// for the funnel controller's layers, whose controller measures them).
+  const FunnelMonitor* monitor = nullptr;
   const SampledPolicy* policy = nullptr;             ///< null in a learning diagram
   const VectorLogSink* logger = nullptr;             ///< columns LogColumns() (without t); null if log_period is 0
   const RunningMaximumSink* peaks = nullptr;         ///< (|e1|, |e2|)
-  /// The running integral of the filter's intervention rate [input units x s]: the
-  /// seed's alpha |u_funnel - u_rl| for the funnel filters, |u - u_rl| otherwise.
+  /// The running integral of the layer's intervention rate [input units x s]: the
+  /// paper's alpha |u_funnel - u_rl| for the funnel filters, |u - u_rl| otherwise.
   const Integrator* intervention_cost = nullptr;
-  /// The running maximum of the filter's correction |u - u_rl| (|alpha u_funnel| for the funnel filters).
+  /// The running maximum of the layer's correction norm (|alpha u_funnel| for the
+  /// funnel filters, |u - u_rl| otherwise).
   const RunningMaximumSink* funnel_input_peak = nullptr;
   /// The measurement noise on (y, y_dot) (scenario.measurement_noise; null without).
   const SampledGaussianNoise* noise = nullptr;
@@ -120,12 +118,13 @@ struct DockingDiagram {
   /// records the running minimum of the clearance; null without.
   const ClearanceMonitor* clearance_monitor = nullptr;
 
-  /// The safety filter that guards this loop, by name: "dwell_time_funnel", "funnel",
-  /// "cbf", "none" or a user filter's name().
-  std::string filter_name() const;
-  /// The interventions so far in `context` (the diagram's): the activation's exact
-  /// record for the dwell-time funnel, one onset at t = 0 for the funnel always on, the
-  /// activity recorder's for a SafetyFilterBlock.
+  /// The safety layer's registered name (a user filter's name()).
+  const std::string& filter_name() const { return layer->name(); }
+  /// What the safety layer promises.
+  SafetyContract contract() const { return layer->contract(); }
+  /// The interventions so far in `context` (the diagram's), as the layer defines
+  /// them: the activation's exact record for the dwell-time funnel, one onset at
+  /// t = 0 for the funnel always on, the activity recorder's for a SafetyFilter.
   DwellTimeActivation::Interventions GetInterventions(const Context& context) const;
   /// The smallest clearance seen so far in `context` (the diagram's), over the start
   /// and every accepted integrator step (between steps nothing is checked; the step
@@ -136,7 +135,7 @@ struct DockingDiagram {
 
   /// Names of the logged columns after t: the 18 state names, u1..u9, the 9
   /// reference names (x_ref, ...), e1_norm, e2_norm, alpha (the filter's activity:
-  /// the seed's alpha, 1 for the funnel always on, 1 while the CBF binds),
+  /// the paper's alpha, 1 for the funnel always on, 1 while the CBF binds),
   /// u_filter1..9 (the filter's correction u - u_rl), u_rl1..9.
   static const std::vector<std::string>& LogColumns();
   /// Names of the observation entries.
@@ -145,18 +144,12 @@ struct DockingDiagram {
   static int ObservationSize(DockingObservation observation);
 };
 
-/// The reference a scenario names ("paper": the seed's PaperReference; otherwise the path of a
+/// The reference a scenario names ("paper": the paper's PaperReference; otherwise the path of a
 /// planned reference file, read by LoadReferenceFile, relative to the working directory). Throws
 /// std::invalid_argument if the initial state breaks the funnel precondition against it.
 std::shared_ptr<const Trajectory> MakeScenarioReference(const DockingScenario& scenario);
 /// The funnel function a scenario names.
 FunnelFunction MakeScenarioFunnel(const DockingScenario& scenario);
-/// The SafetyFilter a loop of `scenario` runs in a SafetyFilterBlock: the CBF filter
-/// for kControlBarrier, NoSafetyFilter when unguarded (the loop itself then uses a
-/// pass-through, u = u_rl, which computes no zeros); null for the funnel filters
-/// (they are blocks with events, not a SafetyFilter).
-std::shared_ptr<const SafetyFilter> MakeScenarioSafetyFilter(const DockingScenario& scenario);
-
 /// Wires plant, reference, safety filter, sampled `policy` (it observes what
 /// options.observation says) and recorders as `scenario` and `options` say. Throws
 /// std::invalid_argument naming the sizes for an invalid scenario, a null policy, a
@@ -168,7 +161,7 @@ DockingDiagram MakeDockingDiagram(const DockingScenario& scenario, std::shared_p
 /// The same loop for a learner that acts from outside: no policy block; the
 /// diagram's input "u_rl" (9, the plant-input units of the action bounds) feeds the
 /// safety filter directly, and it also exports "observation" (as `observation` says).
-/// The seed's per-step reward is
+/// The paper's per-step reward is
 /// tracking_reward(t_{k+1}) + running_reward(t_{k+1}) - running_reward(t_k).
 /// Without a funnel controller, `exit_test` kContinuousNorm lets the monitor stop the
 /// run at the exit (a termination with a FunnelExit); kSampledComponents makes it

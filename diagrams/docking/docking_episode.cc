@@ -8,14 +8,11 @@
 
 #include "safedock/common/format.h"
 #include "safedock/common/random_numbers.h"
+#include "safedock/diagrams/docking/docking_episode_driver.h"
 #include "safedock/diagrams/simulator.h"
 #include "safedock/diagrams/simulator_status.h"
-#include "safedock/systems/control/activity_recorder.h"
-#include "safedock/systems/control/dwell_time_activation.h"
-#include "safedock/systems/control/funnel_exit.h"
 #include "safedock/systems/control/funnel_function.h"
 #include "safedock/systems/control/funnel_monitor.h"
-#include "safedock/systems/control/funnel_violation.h"
 #include "safedock/systems/control/sampled_policy.h"
 #include "safedock/systems/primitives/integrator.h"
 #include "safedock/systems/primitives/running_maximum_sink.h"
@@ -35,110 +32,25 @@ void CheckRunnable(const DockingDiagram& docking) {
   }
 }
 
-// The first component of e outside the funnel at the current time (the seed's sampled
-// test, DockingEnvironment::IsTerminal); records the exit and |e| there and returns true.
-bool SampledExit(const DockingDiagram& docking, const Context& root, DockingEpisodeResult* r, double* e_norm) {
-  const Context& c = docking.diagram->GetSubsystemContext(*docking.monitor, root);
-  const Eigen::VectorXd& e = docking.monitor->GetOutputPort("e").Eval(c);
-  const double phi = docking.monitor->funnel().phi(c.get_time());
-  const int outside = FirstComponentOutside(e, 1.0 / phi);
-  if (outside < 0) return false;
-  *e_norm = e.norm();
+void RecordExit(const DockingExit& exit, DockingEpisodeResult* r) {
   r->violated = true;
-  r->violation_time = c.get_time();
-  r->violation_which = "e1";
-  r->violation_value = phi * e.norm();
-  r->violation_component = outside;
-  r->violation_message = "component " + std::to_string(outside + 1) + " of e left the funnel at the sample t = " +
-                         FormatDouble(c.get_time()) + " s";
-  return true;
+  r->violation_time = exit.time;
+  r->violation_which = exit.which;
+  r->violation_value = exit.value;
+  r->violation_component = exit.component;
+  r->violation_message = exit.message;
+  r->violation_source = exit.source;
+  r->violation_singular = exit.kind == DockingExit::Kind::kSingular;
 }
 
-// Records a funnel exit (a witness's termination or the controller's FunnelViolation)
-// and returns the step's reward, as DockingEnvironment charges it: |e| at the exit is
-// |e1| / phi; an exit through |e2| = 1 is charged as |e| at the radius.
-double RecordFunnelExit(const DockingScenario& s, double time, const std::string& which, double value,
-                        std::string message, std::string source, DockingEpisodeResult* r) {
-  r->violated = true;
-  r->violation_source = std::move(source);
-  r->violation_time = time;
-  r->violation_which = which;
-  r->violation_value = value;
-  r->violation_message = std::move(message);
-  const double phi = MakeScenarioFunnel(s).phi(time);
-  return DockingExitReward(s, time, which == "e1" ? value / phi : 1.0 / phi);
-}
-
-// Where an integration failure counts as reaching the funnel's boundary: |e1| or |e2|
-// within this of 1 at the last accepted step.
-constexpr double kBoundaryTolerance = 1.0 - 1e-3;
-
-// The larger of the recorded max |e1|, max |e2| so far.
-double BoundaryReached(const DockingDiagram& docking, const Context& root) {
-  const auto& peaks = docking.peaks->GetRecord(docking.diagram->GetSubsystemContext(*docking.peaks, root));
-  return std::max(peaks.maximum[0], peaks.maximum[1]);
-}
-
-// Runs the policy periods to the horizon, summing the seed's per-step rewards in the
-// order DiagramEnvironment does: r_k = tracking(t_{k+1}) + running(t_{k+1}) - running(t_k).
-void RunPolicySteps(const DockingDiagram& docking, Simulator* sim, DockingEpisodeResult* r) {
-  const DockingScenario& s = docking.scenario;
-  const Diagram& diagram = *docking.diagram;
-  const OutputPort& tracking = diagram.GetOutputPort("tracking_reward");
-  const OutputPort& running = diagram.GetOutputPort("running_reward");
-  const bool sampled_test = docking.monitor != nullptr && !docking.monitor->stop_at_exit();
-  const int steps = static_cast<int>(std::round(s.horizon / s.policy_period));
-  for (int k = 0; k < steps; ++k) {
-    const double running_before = running.Eval(sim->get_context())[0];
-    SimulatorStatus status;
-    try {
-      // The last period ends at the horizon exactly: an accumulated 0.1 + 599 * 0.1 would
-      // pass it by an ulp, where a reference may end (its velocity jumping to 0).
-      status = sim->AdvanceTo(k + 1 == steps ? s.horizon : s.policy_period + static_cast<double>(k) * s.policy_period);
-    } catch (const IntegrationFailure& failure) {
-      // Driven to the boundary (e.g. with saturated actuators) the funnel law is
-      // singular: steps shrink without end before the witness sees the exit.
-      // With measurement noise it is the filter's measured error that nears the
-      // boundary: a measured exit unless the true error is there too.
-      const double boundary = BoundaryReached(docking, sim->get_context());
-      const bool at_boundary = boundary >= kBoundaryTolerance;
-      if (!at_boundary && docking.noise == nullptr) throw;
-      const std::string source = !at_boundary                  ? "the filter's measured error"
-                                 : docking.true_error_monitor ? docking.true_error_monitor->GetSystemPathname()
-                                                              : "";
-      r->episode_return += RecordFunnelExit(s, sim->get_context().get_time(), "e2", std::max(boundary, 0.0),
-                                            "the integrator could not go on at max |e2| = " + FormatDouble(boundary) +
-                                                " (the funnel law is singular at the boundary): " + failure.what(),
-                                            source, r);
-      r->violation_singular = true;
-      r->policy_steps = k + 1;
-      return;
-    } catch (const FunnelViolation& v) {
-      // With the funnel controller in the loop an exit is a singularity (u_funnel is
-      // unbounded there): a method that cannot step across fails at it instead of
-      // letting the witness terminate. Count it as the exit all the same.
-      r->episode_return += RecordFunnelExit(s, v.time(), std::string(v.which()), v.value(), v.what(), "", r);
-      r->policy_steps = k + 1;
-      return;
-    }
-    if (const FunnelExit* exit = status.maybe_get_payload<FunnelExit>()) {
-      r->episode_return += RecordFunnelExit(s, exit->time, exit->which, exit->value, FormatSimulatorStatus(status),
-                                          status.system_path, r);
-      r->policy_steps = k + 1;
-      return;
-    }
-    if (status.terminated()) {
-      throw std::runtime_error("RunDockingEpisode: the episode ended by an unexpected termination: " +
-                               FormatSimulatorStatus(status));
-    }
-    const Context& c = sim->get_context();
-    double reward = tracking.Eval(c)[0];
-    reward += running.Eval(c)[0] - running_before;
-    double e_norm = 0.0;
-    if (sampled_test && SampledExit(docking, c, r, &e_norm)) reward = DockingExitReward(s, c.get_time(), e_norm);
-    r->episode_return += reward;
+// Runs the policy periods to the horizon or the exit, summing the paper's rewards.
+void RunPolicySteps(const DockingEpisodeDriver& driver, Simulator* sim, DockingEpisodeResult* r) {
+  for (int k = 0; k < driver.num_steps(); ++k) {
+    const DockingPolicyStep step = driver.Advance(sim, k);
+    r->episode_return += step.reward;
     r->policy_steps = k + 1;
-    if (r->violated) return;
+    if (step.exit) RecordExit(*step.exit, r);
+    if (step.ends_episode) return;
   }
 }
 
@@ -194,17 +106,12 @@ DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, std::uint6
   const DockingScenario& scenario = docking.scenario;
   const Diagram& diagram = *docking.diagram;
   Simulator sim(diagram, nullptr, scenario.integrator);
-  Context& context = sim.get_mutable_context();
-  diagram.GetMutableSubsystemContext(*docking.plant, &context).SetContinuousState(scenario.initial_state);
-  docking.policy->SetSeed(&diagram.GetMutableSubsystemContext(*docking.policy, &context), seed);
-  if (docking.noise != nullptr) {
-    docking.noise->SetSeed(&diagram.GetMutableSubsystemContext(*docking.noise, &context), DockingNoiseSeed(seed));
-  }
-  ReserveDockingLog(docking, &context);
+  const DockingEpisodeDriver driver(docking);
+  driver.Initialize(&sim.get_mutable_context(), seed);
   DockingEpisodeResult r;
   r.seed = seed;
   r.filter = docking.filter_name();
-  RunPolicySteps(docking, &sim, &r);
+  RunPolicySteps(driver, &sim, &r);
   const Context& final_context = sim.get_context();
   r.end_time = r.violated ? r.violation_time : final_context.get_time();
   ReadRecords(docking, final_context, &r);

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// RunDockingEpisode: one episode of the docking loop, with what the seed reports.
+/// RunDockingEpisode: one episode of the docking loop, with what the paper reports.
 
 #include <cstdint>
 #include <string>
@@ -20,7 +20,7 @@ struct DockingEpisodeResult {
   std::string violation_which;     ///< "e1" or "e2", if violated
   double violation_value = 0.0;    ///< |e1| or |e2| there, if violated
   int violation_component = -1;    ///< the sampled exit test: the first component outside (0-8), else -1
-  std::string violation_message;   ///< the termination (FormatSimulatorStatus), FunnelViolation or sampled-test text
+  std::string violation_message;   ///< DockingExit::message: the termination, the failure or the sampled test's text
   std::string violation_source;    ///< the pathname of the block that stopped the run (empty if none named)
   /// With measurement noise: the exit was the filter's measured error's (where its law
   /// is undefined), not the true error's (DockingDiagram::true_error_monitor).
@@ -44,7 +44,7 @@ struct DockingEpisodeResult {
   double min_clearance = 0.0;        ///< smallest Clearance::smallest, ditto [m]
   double min_clearance_time = 0.0;   ///< when min_clearance was seen [s]
   bool collided = false;             ///< min_clearance <= 0
-  double episode_return = 0.0;     ///< the seed's return, sum of the per-step rewards (DockingEnvironment's)
+  double episode_return = 0.0;     ///< the paper's return, sum of the per-step rewards (DockingEnvironment's)
   int policy_steps = 0;            ///< policy periods run (the last one may end early at an exit)
   long steps = 0;                  ///< integrator steps
   long derivative_evaluations = 0;
@@ -52,22 +52,21 @@ struct DockingEpisodeResult {
   VectorLog log;                   ///< DockingDiagram::LogColumns() every log_period (empty if 0)
 };
 
-/// Runs one episode of `docking` under the scenario it was built from, with the
-/// policy's random generator seeded with `seed` (the measurement noise's, if any, with
-/// DockingNoiseSeed(seed)), from scenario.initial_state at
-/// t = 0 to the horizon, stopping early where the error leaves the funnel: at the
-/// exact exit for the funnel controller and the continuous test, at the first
-/// sampling instant with a component outside for the sampled test (as
-/// DockingEnvironment does). An IntegrationFailure with |e1| or |e2| >= 0.999 counts as
-/// an exit (violation_singular); others propagate. Throws std::invalid_argument for a learning diagram
-/// (no policy block: drive it with DockingEnvironment) or one without its diagram.
+/// Runs one episode of `docking` under the scenario it was built from, through its
+/// DockingEpisodeDriver (the policy's generator seeded with `seed`, the measurement
+/// noise's, if any, with DockingNoiseSeed(seed)), from scenario.initial_state at
+/// t = 0 to the horizon or the first exit from the funnel (DockingExit: found by a
+/// witness, at the funnel's singular boundary, or by the paper's sampled test, as
+/// DockingEnvironment ends its episodes). Errors propagate. Throws
+/// std::invalid_argument for a learning diagram (no policy block: drive it with
+/// DockingEnvironment) or one without its diagram.
 DockingEpisodeResult RunDockingEpisode(const DockingDiagram& docking, std::uint64_t seed);
 
 /// The seed of the measurement noise's generator in the episode whose policy seed is
 /// `seed` (a SplitMix64 mix of it, so the two streams differ).
 std::uint64_t DockingNoiseSeed(std::uint64_t seed);
 
-/// The seed's reward for the policy step in which the error leaves the funnel at
+/// The paper's reward for the policy step in which the error leaves the funnel at
 /// `time` with |e| = `e_norm` (the pure-RL penalty, docs/learning.md):
 /// (1 - |e|)/10 - (T - t)/Delta h (1 + |e|/10), T and Delta h from `scenario`.
 double DockingExitReward(const DockingScenario& scenario, double time, double e_norm);

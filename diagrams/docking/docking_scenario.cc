@@ -1,5 +1,6 @@
 #include "safedock/diagrams/docking/docking_scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,8 @@
 
 #include "safedock/common/format.h"
 #include "safedock/common/internal/yaml_reader.h"
+#include "safedock/diagrams/docking/no_safety_layer.h"
+#include "safedock/diagrams/docking/safety_layer_registry.h"
 #include "safedock/systems/control/funnel_controller.h"
 #include "safedock/systems/control/funnel_function.h"
 #include "safedock/systems/docking/paper_reference.h"
@@ -121,9 +124,7 @@ void Check(const DockingScenario& s, const Reporter& fail) {
     fail({"funnel.phi.type"}, "funnel.phi.type is not a valid type, expected constant, exponential or profile");
   }
 
-  RequirePositive(s.cbf.k0, "safety_filter.cbf.k0", fail);
-  RequirePositive(s.cbf.k1, "safety_filter.cbf.k1", fail);
-  Require(s.cbf.margin >= 0.0 && s.cbf.margin < 1.0, s.cbf.margin, "safety_filter.cbf.margin", "0 <= margin < 1", fail);
+  if (const auto error = SafetyFilterChoiceError(s.safety_filter)) fail({error->path}, error->message);
   Require(s.lambda > 0.0 && s.lambda < 1.0, s.lambda, "activation.lambda", "0 < lambda < 1", fail);
   RequirePositive(s.dwell_time, "activation.dwell_time", fail);
 
@@ -190,7 +191,12 @@ void Check(const DockingScenario& s, const Reporter& fail) {
 // `text` as a YAML scalar: plain if it is a word that reads back as that string,
 // else double-quoted with escapes.
 std::string YamlString(const std::string& text) {
-  if (text == "paper") return text;
+  const bool word = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+  static const char* const kReserved[] = {"null", "true", "false", "yes", "no", "on", "off", "y", "n"};
+  const bool reserved = std::any_of(std::begin(kReserved), std::end(kReserved), [&](const char* r) { return text == r; });
+  if (word && !reserved && !(text[0] >= '0' && text[0] <= '9')) return text;
   std::string out = "\"";
   for (const char ch : text) {
     const auto byte = static_cast<unsigned char>(ch);
@@ -265,35 +271,59 @@ void ReadPhi(YamlMapReader r, FunnelSpec* f) {
   r.RefuseUnknownKeys();
 }
 
-// Returns whether `enabled` was given.
-bool ReadFunnel(YamlMapReader r, DockingScenario* s) {
-  const bool enabled_given = r.Has("enabled");
-  s->funnel_enabled = r.Optional("enabled", s->funnel_enabled);
+// `funnel.enabled` (the format before the filter registry, still read): false is
+// the unguarded loop. Returns the value if given.
+std::optional<YamlValue> ReadFunnel(YamlMapReader r, DockingScenario* s) {
+  std::optional<YamlValue> enabled = r.Find("enabled");
   ReadPhi(r.Map("phi"), &s->funnel);
   r.RefuseUnknownKeys();
-  return enabled_given;
+  return enabled;
 }
 
-// Returns the `kind` value if it is `none` (the unguarded loop, as funnel.enabled: false).
-std::optional<YamlValue> ReadSafetyFilter(YamlMapReader r, DockingScenario* s) {
-  std::optional<YamlValue> none;
-  if (const auto kind = r.Find("kind")) {
-    const std::optional<SafetyFilterKind> chosen = kind->Choice<std::optional<SafetyFilterKind>>(
-        {{"dwell_time_funnel", SafetyFilterKind::kDwellTimeFunnel},
-         {"funnel", SafetyFilterKind::kFunnel},
-         {"cbf", SafetyFilterKind::kControlBarrier},
-         {"none", std::nullopt}},
-        "safety filter", "dwell_time_funnel, funnel, cbf or none");
-    if (chosen) s->safety_filter = *chosen;
-    else none = kind;
+// One number of `entry`'s settings at `value`, refused at its line out of range.
+double ReadSetting(const YamlValue& value, const SafetyFilterSetting& setting) {
+  const double v = value.Number();
+  if (!setting.Contains(v)) {
+    value.Fail(value.path() + " = " + FormatDouble(v) + " is out of range, expected " + setting.RangeText());
   }
-  YamlMapReader cbf = r.Map("cbf");
-  s->cbf.k0 = cbf.Optional("k0", s->cbf.k0);
-  s->cbf.k1 = cbf.Optional("k1", s->cbf.k1);
-  s->cbf.margin = cbf.Optional("margin", s->cbf.margin);
-  cbf.RefuseUnknownKeys();
+  return v;
+}
+
+// The settings map of `entry` (keys from its schema) read from `r` into `out`.
+void ReadSettings(YamlMapReader& r, const SafetyLayerRegistry::Entry& entry, std::map<std::string, double>* out) {
+  for (const SafetyFilterSetting& setting : entry.settings) {
+    if (const auto value = r.Find(setting.key)) {
+      if (out->count(setting.key) != 0) value->Fail(value->path() + " is given twice (as a setting and in a map)");
+      (*out)[setting.key] = ReadSetting(*value, setting);
+    }
+  }
+}
+
+// safety_filter: {kind: NAME, settings of NAME...}. The format before the registry
+// kept a filter's settings in a map named after it (`cbf: {k0: ...}`), written for
+// every kind: such maps are still read and checked, and apply to their own kind.
+void ReadSafetyFilter(YamlMapReader r, SafetyFilterChoice* choice) {
+  const SafetyLayerRegistry& registry = SafetyLayerRegistry::Global();
+  if (const auto kind = r.Find("kind")) {
+    const std::string& name = kind->Scalar("a safety filter, " + registry.NamesText());
+    if (registry.Find(name) == nullptr) {
+      kind->Fail(kind->path() + " = '" + name + "' is not a registered safety filter, expected " +
+                 registry.NamesText());
+    }
+    if (name != choice->kind) choice->settings.clear();
+    choice->kind = name;
+  }
+  for (const std::string& name : registry.Names()) {
+    const SafetyLayerRegistry::Entry& entry = registry.Get(name);
+    if (entry.settings.empty() || !r.Has(name)) continue;
+    YamlMapReader legacy = r.Map(name);
+    std::map<std::string, double> values;
+    ReadSettings(legacy, entry, &values);
+    legacy.RefuseUnknownKeys();
+    if (name == choice->kind) choice->settings.insert(values.begin(), values.end());
+  }
+  ReadSettings(r, registry.Get(choice->kind), &choice->settings);
   r.RefuseUnknownKeys();
-  return none;
 }
 
 void ReadActivation(YamlMapReader r, DockingScenario* s) {
@@ -356,12 +386,13 @@ void ReadMeasurementNoise(YamlMapReader r, MeasurementNoise* n) {
 // The scenario's top-level keys. Numbers may be non-finite here: Check() refuses
 // them with their range.
 void ReadScenario(YamlMapReader r, DockingScenario* s) {
-  const bool enabled_given = ReadFunnel(r.Map("funnel"), s);
-  if (const auto none = ReadSafetyFilter(r.Map("safety_filter"), s)) {
-    if (enabled_given && s->funnel_enabled) {
-      none->Fail("safety_filter.kind = none contradicts funnel.enabled = true (none means the unguarded loop)");
-    }
-    s->funnel_enabled = false;
+  const std::optional<YamlValue> enabled = ReadFunnel(r.Map("funnel"), s);
+  ReadSafetyFilter(r.Map("safety_filter"), &s->safety_filter);
+  if (enabled && !enabled->Bool()) {
+    s->safety_filter = FunnelSwitched(s->safety_filter, false);  // funnel.enabled: false, the unguarded loop
+  } else if (enabled && !s->safety_filter.guarded()) {
+    enabled->Fail("safety_filter.kind = " + s->safety_filter.kind + " contradicts funnel.enabled = true (" +
+                  s->safety_filter.kind + " means the unguarded loop)");
   }
   ReadActivation(r.Map("activation"), s);
   ReadPolicy(r.Map("policy"), s);
@@ -460,6 +491,27 @@ std::string ProfileYaml(const FunnelSpec& f) {
          "    values: " + YamlList(f.profile->phis()) + "  # profile: phi at the knots [1/(m, rad)], > 0\n";
 }
 
+// The safety_filter map: the kind and its resolved settings with their docs (an
+// unregistered kind: the settings as given).
+std::string SafetyFilterYaml(const SafetyFilterChoice& choice) {
+  const SafetyLayerRegistry& registry = SafetyLayerRegistry::Global();
+  std::string out = "safety_filter:  # what guards u_RL (docs/control.md)\n  kind: " + YamlString(choice.kind) +
+                    "  # " + registry.NamesText() + " (the paper's: the default)\n";
+  const SafetyLayerRegistry::Entry* entry = registry.Find(choice.kind);
+  if (entry == nullptr) {
+    for (const auto& [key, value] : choice.settings) out += "  " + key + ": " + FormatYamlDouble(value) + "\n";
+    return out;
+  }
+  const SafetyFilterValues values(entry->settings, choice.settings);
+  for (std::size_t i = 0; i < entry->settings.size(); ++i) {
+    const SafetyFilterSetting& setting = entry->settings[i];
+    out += "  " + setting.key + ": " + FormatYamlDouble(values.entries()[i].second) + "  # " +
+           (setting.units.empty() ? "" : "[" + setting.units + "], ") + setting.RangeText() + ": " + setting.doc +
+           "\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string DockingScenarioToYaml(const DockingScenario& s) {
@@ -467,9 +519,7 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
   const SimulatorConfig& c = s.integrator;
   std::ostringstream out;
   out << "# safedock docking scenario. Every key is optional (left out: the seed paper's value).\n"
-      << "funnel:  # funnel controller\n"
-      << "  enabled: " << (s.funnel_enabled ? "true" : "false")
-      << "  # true: funnel-guarded loop; false: pure RL, u = u_RL\n"
+      << "funnel:  # the prescribed funnel (and the funnel controller's)\n"
       << "  phi:  # funnel function: |e(t)| < 1/phi(t), e = y - y_ref (m, rad)\n"
       << "    type: " << FunnelKindName(f.kind)
       << "  # constant: phi = value; exponential: 1/phi = (r0 - r_inf) exp(-c t) + r_inf; profile: C2 through knots\n"
@@ -478,13 +528,7 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "    r_inf: " << FormatYamlDouble(f.r_inf) << "  # exponential: funnel radius as t -> inf [m, rad], > 0\n"
       << "    c: " << FormatYamlDouble(f.c) << "  # exponential: decay rate of the radius [1/s], >= 0\n"
       << ProfileYaml(f)
-      << "safety_filter:  # what guards u_RL when funnel.enabled (docs/control.md)\n"
-      << "  kind: " << (s.funnel_enabled ? SafetyFilterKindName(s.safety_filter) : "none")
-      << "  # dwell_time_funnel (the seed's) | funnel (always on) | cbf (control barrier function) | none\n"
-      << "  cbf:  # exponential CBF: h'' + k1 h' + k0 h >= 0 on h = (1 - margin)^2 - phi^2 |e|^2\n"
-      << "    k0: " << FormatYamlDouble(s.cbf.k0) << "  # [1/s^2], > 0 (poles p1, p2: k0 = p1 p2)\n"
-      << "    k1: " << FormatYamlDouble(s.cbf.k1) << "  # [1/s], > 0 (k1 = p1 + p2)\n"
-      << "    margin: " << FormatYamlDouble(s.cbf.margin) << "  # keeps |e| <= (1 - margin)/phi, in [0, 1)\n"
+      << SafetyFilterYaml(s.safety_filter)
       << "activation:  # dwell-time activation of the funnel controller\n"
       << "  lambda: " << FormatYamlDouble(s.lambda) << "  # activation threshold on |e2|, in (0, 1)\n"
       << "  dwell_time: " << FormatYamlDouble(s.dwell_time) << "  # dwell time t_d of the activation [s], > 0\n"
@@ -509,15 +553,6 @@ std::string DockingScenarioToYaml(const DockingScenario& s) {
       << "log_period: " << FormatYamlDouble(s.log_period) << "  # trajectory CSV sample period [s], >= 0 (0: no trajectory log, for training)\n";
   PerturbationsToYaml(s, out);
   return out.str();
-}
-
-const char* SafetyFilterKindName(SafetyFilterKind kind) {
-  switch (kind) {
-    case SafetyFilterKind::kDwellTimeFunnel: return "dwell_time_funnel";
-    case SafetyFilterKind::kFunnel: return "funnel";
-    case SafetyFilterKind::kControlBarrier: return "cbf";
-  }
-  return "?";
 }
 
 void ValidateDockingScenario(const DockingScenario& scenario) {

@@ -9,8 +9,8 @@
 #include <Eigen/Core>
 
 #include "safedock/common/trajectories/trajectory.h"
+#include "safedock/diagrams/docking/safety_filter_choice.h"
 #include "safedock/diagrams/simulator_config.h"
-#include "safedock/systems/control/control_barrier_filter.h"
 #include "safedock/systems/control/funnel_function.h"
 #include "safedock/systems/control/funnel_profile.h"
 #include "safedock/systems/satellite/satellite_parameters.h"
@@ -19,11 +19,11 @@ namespace safedock {
 
 /// The funnel's shape: 1/phi(t) is the funnel radius (the bound on |e(t)|).
 struct FunnelSpec {
-  /// kConstant (the seed's), kExponential, or kProfile (a C2 profile through knots,
+  /// kConstant (the paper's), kExponential, or kProfile (a C2 profile through knots,
   /// e.g. shaped by `safedock plan` from the clearance along a planned reference).
   enum class Kind { kConstant, kExponential, kProfile };
   Kind kind = Kind::kConstant;
-  double phi = 8.0 / 3.14159265358979323846;  ///< kConstant: phi [1/rad] (the seed: 8/pi)
+  double phi = 8.0 / 3.14159265358979323846;  ///< kConstant: phi [1/rad] (the paper: 8/pi)
   double r0 = 0.5;                            ///< kExponential: radius at t = 0
   double r_inf = 0.1;                         ///< kExponential: radius as t -> inf (> 0)
   double c = 0.1;                             ///< kExponential: decay rate [1/s]
@@ -35,20 +35,10 @@ struct FunnelSpec {
 /// parameters, or a kProfile spec without a profile).
 FunnelFunction FunnelFromSpec(const FunnelSpec& spec);
 
-/// Which safety filter guards the learner's input when the loop is guarded (docs/control.md).
-enum class SafetyFilterKind {
-  kDwellTimeFunnel,  ///< the seed's: the funnel controller, switched on by the dwell-time activation
-  kFunnel,           ///< the funnel controller always on (alpha = 1)
-  kControlBarrier,   ///< the exponential CBF filter on h = 1 - phi^2 |e|^2 (ControlBarrierFilter)
-};
-
-/// "dwell_time_funnel", "funnel" or "cbf" (the scenario's names).
-const char* SafetyFilterKindName(SafetyFilterKind kind);
-
 /// Noise on the measurements the safety filter and the policy read (the plant's y and
 /// y_dot; the funnel is judged on the true error): independent Gaussian noise on each
 /// component, drawn every `period` seconds and held in between (a sampled sensor).
-/// Zero standard deviations: exact measurements (the seed's).
+/// Zero standard deviations: exact measurements (the paper's).
 struct MeasurementNoise {
   double y_sigma = 0.0;      ///< standard deviation on y [m, rad], >= 0
   double y_dot_sigma = 0.0;  ///< standard deviation on y_dot [m/s, rad/s], >= 0
@@ -58,11 +48,12 @@ struct MeasurementNoise {
 };
 
 /// One run of the docking loop: plant, reference, funnel controller, dwell-time
-/// activation, safety filter and sampled policy. The defaults are the seed paper's.
+/// activation, safety filter and sampled policy. The defaults are the paper's.
 struct DockingScenario {
-  bool funnel_enabled = true;      ///< guarded by `safety_filter`; false: pure RL, u = u_RL (the seed's switch)
-  SafetyFilterKind safety_filter = SafetyFilterKind::kDwellTimeFunnel;  ///< the filter, if guarded
-  ControlBarrierGains cbf;         ///< gains of the kControlBarrier filter
+  /// The filter that guards u_RL, by its registered name (SafetyLayerRegistry), and
+  /// its settings: the paper's dwell-time funnel by default; "none" is the paper's
+  /// pure RL, u = u_RL. In YAML: `safety_filter: {kind: NAME, KEY: VALUE, ...}`.
+  SafetyFilterChoice safety_filter;
   FunnelSpec funnel;               ///< funnel function phi
   double lambda = 0.8;             ///< activation threshold on |e2|, in (0, 1)
   double dwell_time = 1.0;         ///< t_d [s], > 0
@@ -70,23 +61,23 @@ struct DockingScenario {
   double horizon = 60.0;           ///< episode length T [s], > 0
   Eigen::Matrix<double, 9, 1> action_lower;  ///< per-input lower bound of u_RL
   Eigen::Matrix<double, 9, 1> action_upper;  ///< per-input upper bound of u_RL
-  /// "paper" (the seed's), or a planned reference file (relative to the working
+  /// "paper" (the paper's), or a planned reference file (relative to the working
   /// directory; in a scenario file, relative to that file's folder).
   std::string reference = "paper";
   Eigen::Matrix<double, 18, 1> initial_state = Eigen::Matrix<double, 18, 1>::Zero();  ///< (q, qdot)
   SimulatorConfig integrator;      ///< method and tolerances
-  /// The simulated plant's parameters (the seed's Table 1 by default). Everything
+  /// The simulated plant's parameters (the paper's Table 1 by default). Everything
   /// model-based in the loop (the CBF filter's model, a greedy adversary) keeps the
-  /// seed's nominal values, so a change here is a model mismatch.
+  /// paper's nominal values, so a change here is a model mismatch.
   SatelliteParameters plant;
-  /// Actuator saturation: 0, the seed's, leaves the plant input unclipped; k > 0 clips
+  /// Actuator saturation: 0, the paper's, leaves the plant input unclipped; k > 0 clips
   /// each element of the combined input u to [-k b_i, k b_i], b_i = max(|action_lower_i|,
   /// |action_upper_i|) (k times the RL bound).
   double input_limit = 0.0;
   MeasurementNoise measurement_noise;  ///< on what the filter and the policy measure
   double log_period = 0.1;         ///< trajectory CSV sample period [s]; 0: no log (training)
 
-  /// The seed's scenario (the default-constructed one).
+    /// The paper's scenario (the default-constructed one).
   DockingScenario();
 };
 
@@ -102,7 +93,7 @@ DockingScenario LoadDockingScenario(const std::string& path);
 /// The scenario as commented YAML that ParseDockingScenario reads back identically.
 std::string DockingScenarioToYaml(const DockingScenario& scenario);
 /// The most policy periods an episode may last (horizon / policy.period): an episode
-/// ends, and its per-step records fit in memory (the seed's: 600).
+/// ends, and its per-step records fit in memory (the paper's: 600).
 inline constexpr double kMaxPolicyStepsPerEpisode = 1e7;
 /// Throws std::invalid_argument if any value is out of range (as the parser does).
 void ValidateDockingScenario(const DockingScenario& scenario);

@@ -4,12 +4,7 @@
 #include <stdexcept>
 
 #include "safedock/diagrams/docking/docking_episode.h"
-#include "safedock/diagrams/simulator_status.h"
 #include "safedock/systems/control/dwell_time_activation.h"
-#include "safedock/systems/control/funnel_exit.h"
-#include "safedock/systems/control/funnel_function.h"
-#include "safedock/systems/control/funnel_monitor.h"
-#include "safedock/systems/control/funnel_violation.h"
 #include "safedock/systems/primitives/integrator.h"
 #include "safedock/systems/primitives/running_maximum_sink.h"
 #include "safedock/systems/satellite/satellite_plant.h"
@@ -60,74 +55,29 @@ std::shared_ptr<const DockingTask> DockingTask::Make(const DockingScenario& scen
 }
 
 DockingEnvironment::DockingEnvironment(std::shared_ptr<const DockingTask> task)
-    : DiagramEnvironment(DiagramOf(task), DockingConfig(*task)), task_(std::move(task)) {}
+    : DiagramEnvironment(DiagramOf(task), DockingConfig(*task)),
+      task_(std::move(task)),
+      driver_(task_->docking, task_->end_at_funnel_exit) {}
 
-void DockingEnvironment::SetInitialConditions(Context* context, std::uint64_t) {
-  const DockingDiagram& d = task_->docking;
-  d.diagram->GetMutableSubsystemContext(*d.plant, context).SetContinuousState(task_->scenario.initial_state);
-  ReserveDockingLog(d, context);
+void DockingEnvironment::SetInitialConditions(Context* context, std::uint64_t seed) {
+  driver_.Initialize(context, seed);
   violated_ = false;
   violation_time_ = 0.0;
   violation_e1_ = 0.0;
   violation_component_ = -1;
-  violation_which_.clear();
 }
 
-void DockingEnvironment::EndAtExit(double time, double e_norm, double* reward) {
-  violated_ = true;
-  violation_time_ = time;
-  *reward = DockingExitReward(task_->scenario, time, e_norm);
-}
-
-bool DockingEnvironment::IsTerminal(const Context& context, double* reward) {
-  const DockingDiagram& d = task_->docking;
-  if (d.monitor == nullptr || task_->exit_test != FunnelExitTest::kSampledComponents) return false;
-  const Eigen::VectorXd& e = d.monitor->GetOutputPort("e").Eval(d.diagram->GetSubsystemContext(*d.monitor, context));
-  const double t = context.get_time();
-  const double phi = d.monitor->funnel().phi(t);
-  const int outside = FirstComponentOutside(e, 1.0 / phi);
-  if (outside < 0 || (violated_ && !task_->end_at_funnel_exit)) return false;
-  violation_component_ = outside;
-  violation_which_ = "component " + std::to_string(outside + 1);
-  violation_e1_ = phi * e.norm();
-  if (!task_->end_at_funnel_exit) {  // record the first exit, go on
-    double ignored = 0.0;
-    EndAtExit(t, e.norm(), &ignored);
-    return false;
+DiagramEnvironment::StepAdvance DockingEnvironment::AdvanceStep(Simulator* simulator, int k) {
+  const DockingPolicyStep step = driver_.Advance(simulator, k);
+  if (step.exit && !violated_) {  // the first exit (a run that goes on past it records only that)
+    const DockingExit& exit = *step.exit;
+    violated_ = true;
+    violation_time_ = exit.time;
+    violation_component_ = exit.component;
+    // |e1| there: phi |e| for a sampled exit or one through e1; 1 through e2.
+    violation_e1_ = exit.which == "e1" ? exit.value : 1.0;
   }
-  EndAtExit(t, e.norm(), reward);
-  return true;
-}
-
-void DockingEnvironment::OnTermination(const SimulatorStatus& status, const Context& context, double* reward) {
-  const FunnelExit* exit = status.maybe_get_payload<FunnelExit>();
-  if (exit == nullptr) {
-    DiagramEnvironment::OnTermination(status, context, reward);
-    return;
-  }
-  EndAtFunnelExit(exit->time, exit->which, exit->value, reward);
-}
-
-bool DockingEnvironment::OnStepError(const std::exception& error, const Context&, double* reward) {
-  // With the funnel controller in the loop an exit is a singularity (u_funnel is
-  // unbounded there): a method that cannot step across fails at it with the
-  // controller's FunnelViolation instead of letting its witness terminate.
-  const auto* v = dynamic_cast<const FunnelViolation*>(&error);
-  if (v == nullptr) return false;
-  EndAtFunnelExit(v->time(), std::string(v->which()), v->value(), reward);
-  return true;
-}
-
-void DockingEnvironment::EndAtFunnelExit(double time, const std::string& which, double value, double* reward) {
-  violation_which_ = which;
-  // |e| at the exit: |e1| = phi |e| = 1 for an exit through the e1 boundary. An exit
-  // through |e2| = 1 (only the funnel controller watches e2, and its theorem rules
-  // that out) is charged as if |e| had reached the radius.
-  const bool e1 = which == "e1";
-  const double phi = MakeScenarioFunnel(task_->scenario).phi(time);
-  const double e_norm = e1 ? value / phi : 1.0 / phi;
-  violation_e1_ = e1 ? value : 1.0;
-  EndAtExit(time, e_norm, reward);
+  return {step.reward, step.ends_episode};
 }
 
 EpisodeMetrics DockingEnvironment::GetEpisodeMetrics() const {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "safedock/diagrams/docking/docking_diagram.h"
+#include "safedock/diagrams/docking/docking_episode_driver.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
 #include "safedock/learning/environments/diagram_environment.h"
 #include "safedock/systems/primitives/vector_log_sink.h"
@@ -21,7 +22,7 @@ struct DockingTask {
   FunnelExitTest exit_test = FunnelExitTest::kSampledComponents;  ///< matters with the funnel off
   DockingDiagram docking;  ///< from MakeLearningDockingDiagram(scenario, observation, exit_test, clearance)
   /// Without the funnel: whether an episode ends where the error leaves the funnel (the
-  /// seed's protocol, the default). false runs every episode to the horizon, recording
+  /// paper's protocol, the default). false runs every episode to the horizon, recording
   /// the first exit ("violated", "end_time" = the exit time) but not ending there: what
   /// the policy would have done had nothing stopped it (e.g. whether it then collides).
   /// Only with the sampled exit test.
@@ -36,7 +37,7 @@ struct DockingTask {
                                                  bool end_at_funnel_exit = true);
 };
 
-/// The seed's docking task: the learner's action (9, in [-1, 1]) is scaled to the
+/// The paper's docking task: the learner's action (9, in [-1, 1]) is scaled to the
 /// scenario's action bounds and held as u_RL over each policy period Delta h; an
 /// episode starts at the scenario's initial state and lasts T / Delta h steps (the
 /// horizon terminates it: time is part of the task). Rewards, with e = y - y_ref and
@@ -46,12 +47,14 @@ struct DockingTask {
 ///   funnel off: r_k = (1 - |e(t_{k+1})|)/10 while the error stays in the funnel; the step in which
 ///               it leaves ends the episode at t_x with
 ///               r = (1 - |e(t_x)|)/10 - (T - t_x)/Delta h (1 + |e(t_x)|/10).
-///               The task's exit test says what "leaves" is: the seed's default
+///               The task's exit test says what "leaves" is: the paper's default
 ///               (kSampledComponents) ends at the first sampling instant t_x = t_{k+1}
 ///               with |e_i(t_x)| > 1/phi(t_x) for some component i; kContinuousNorm
 ///               at the exact instant |e(t_x)| = 1/phi(t_x), found by the monitor's witness.
 ///
 /// The integral is the Integrator of the learning diagram (not a sum of samples).
+/// Every step goes through the task's DockingEpisodeDriver, as RunDockingEpisode's
+/// do: an exit (a witness's, at the singular boundary, or sampled) is a value.
 /// Episode metrics: "violated" (0/1), "end_time" [s], "interventions" (onsets of
 /// alpha > 0), "active_fraction", "max_e1", "max_e2" (|e1| = phi|e|, |e2|),
 /// "peak_funnel_input" (max |alpha u_funnel|), "intervention_cost" (the integral),
@@ -82,18 +85,14 @@ class DockingEnvironment final : public DiagramEnvironment {
 
  private:
   void SetInitialConditions(Context* context, std::uint64_t seed) override;
-  void OnTermination(const SimulatorStatus& status, const Context& context, double* reward) override;
-  bool OnStepError(const std::exception& error, const Context& context, double* reward) override;
-  bool IsTerminal(const Context& context, double* reward) override;
-  void EndAtFunnelExit(double time, const std::string& which, double value, double* reward);
-  void EndAtExit(double time, double e_norm, double* reward);
+  StepAdvance AdvanceStep(Simulator* simulator, int k) override;
 
   std::shared_ptr<const DockingTask> task_;
+  DockingEpisodeDriver driver_;
   bool violated_ = false;
   double violation_time_ = 0.0;
   double violation_e1_ = 0.0;
   int violation_component_ = -1;
-  std::string violation_which_;
 };
 
 }  // namespace safedock::rl

@@ -109,7 +109,7 @@ DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string
   task_ = DockingTask::Make(scenario, config_.observation, config_.exit_test, clearance);
   scenario.log_period = config_.scenario.log_period > 0.0 ? config_.scenario.log_period : 0.1;
   logging_task_ = DockingTask::Make(scenario, config_.observation, config_.exit_test);
-  if (clearance && !config_.scenario.funnel_enabled) {
+  if (clearance && !config_.scenario.safety_filter.guarded()) {
     scenario.log_period = 0.0;
     unstopped_task_ = DockingTask::Make(scenario, config_.observation, FunnelExitTest::kSampledComponents, clearance,
                                         /*end_at_funnel_exit=*/false);
@@ -461,7 +461,7 @@ void DockingTrainingRun::Run(const std::function<void(const std::string&)>& prin
     progress_csv_ += ProgressRow(s, tally, has_clearance());
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double eta = elapsed / (s.iteration - first) * (config_.iterations - s.iteration);
-    log(ProgressLine(s, tally, config_.iterations, config_.scenario.funnel_enabled, has_clearance(), eta));
+    log(ProgressLine(s, tally, config_.iterations, config_.scenario.safety_filter.guarded(), has_clearance(), eta));
     const bool last = s.iteration == config_.iterations;
     if (last) {
       AddEvaluation(true, "psi1_after.csv", log);

@@ -112,20 +112,32 @@ void DiagramEnvironment::ScaleAction(const Eigen::Ref<const Eigen::VectorXd>& no
 }
 
 void DiagramEnvironment::SetInitialConditions(Context*, std::uint64_t) {}
-bool DiagramEnvironment::IsTerminal(const Context&, double*) { return false; }
-bool DiagramEnvironment::OnStepError(const std::exception&, const Context&, double*) { return false; }
 
-void DiagramEnvironment::OnTermination(const SimulatorStatus&, const Context& context, double* reward) {
-  *reward = StepReward(context, *reward);
-}
-
-double DiagramEnvironment::StepReward(const Context& c, double reward_before) const {
+double DiagramEnvironment::StepReward(const Context& c, double reward_before, double running_before) const {
   double reward = reward_before;
   if (config_.reward_timing == RewardTiming::kAfterStep) reward = diagram_->get_output_port(reward_index_).Eval(c)[0];
   if (running_reward_index_ >= 0) {
-    reward += diagram_->get_output_port(running_reward_index_).Eval(c)[0] - running_before_;
+    reward += diagram_->get_output_port(running_reward_index_).Eval(c)[0] - running_before;
   }
   return reward;
+}
+
+DiagramEnvironment::StepAdvance DiagramEnvironment::AdvanceStep(Simulator* simulator, int k) {
+  const Context& before = simulator->get_context();
+  double running_before = 0.0;
+  if (running_reward_index_ >= 0) running_before = diagram_->get_output_port(running_reward_index_).Eval(before)[0];
+  double reward_before = 0.0;
+  if (config_.reward_timing == RewardTiming::kBeforeStep) {
+    reward_before = diagram_->get_output_port(reward_index_).Eval(before)[0];
+  }
+  // Written as a periodic event's time offset + k period with offset = period, so a
+  // block updating every step period from t = step_period fires exactly at step ends.
+  const double t_next = config_.step_period + static_cast<double>(k) * config_.step_period;
+  const SimulatorStatus status = simulator->AdvanceTo(t_next);
+  StepAdvance advance;
+  advance.reward = StepReward(simulator->get_context(), reward_before, running_before);
+  advance.terminated = status.terminated();
+  return advance;
 }
 
 void DiagramEnvironment::Reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) {
@@ -155,44 +167,20 @@ StepResult DiagramEnvironment::Step(const Eigen::Ref<const Eigen::VectorXd>& act
                                 " entries, expected " + std::to_string(observation_size_));
   }
   ScaleAction(action, scaled_action_);
-  Context& context = simulator_->get_mutable_context();
-  context.FixInputPort(action_index_, scaled_action_);
-  StepResult result;
-  running_before_ = 0.0;
-  if (running_reward_index_ >= 0) running_before_ = diagram_->get_output_port(running_reward_index_).Eval(context)[0];
-  if (config_.reward_timing == RewardTiming::kBeforeStep) {
-    result.reward = diagram_->get_output_port(reward_index_).Eval(context)[0];
-  }
-  // Written as a periodic event's time offset + k period with offset = period, so a
-  // block updating every step period from t = step_period fires exactly at step ends.
-  const double t_next = config_.step_period + static_cast<double>(steps_) * config_.step_period;
-  bool ended_by_error = false;
-  SimulatorStatus status;
-  try {
-    status = simulator_->AdvanceTo(t_next);
-  } catch (const std::exception& error) {
-    double reward = 0.0;
-    if (!OnStepError(error, simulator_->get_context(), &reward)) throw;
-    ended_by_error = true;
-    result.reward = reward;
-    result.terminated = true;
-  }
+  simulator_->get_mutable_context().FixInputPort(action_index_, scaled_action_);
+  const StepAdvance advance = AdvanceStep(simulator_.get(), steps_);
   ++steps_;
-  const Context& c = simulator_->get_context();
-  if (status.terminated()) {
-    OnTermination(status, c, &result.reward);
-    result.terminated = true;
-  } else if (!ended_by_error) {
-    result.reward = StepReward(c, result.reward);
-    if (IsTerminal(c, &result.reward)) result.terminated = true;
-    if (!result.terminated && steps_ >= max_steps_) {
-      if (config_.horizon_is_terminal) {
-        result.terminated = true;
-      } else {
-        result.truncated = true;
-      }
+  StepResult result;
+  result.reward = advance.reward;
+  result.terminated = advance.terminated;
+  if (!result.terminated && steps_ >= max_steps_) {
+    if (config_.horizon_is_terminal) {
+      result.terminated = true;
+    } else {
+      result.truncated = true;
     }
   }
+  const Context& c = simulator_->get_context();
   if (!std::isfinite(result.reward)) {
     throw std::runtime_error(Where(*diagram_) + ": reward is not finite at t = " + std::to_string(c.get_time()) +
                              " s (port '" + config_.reward_port + "')");

@@ -53,13 +53,11 @@ struct DiagramEnvironmentConfig {
 /// several instances over one diagram can be stepped on different threads.
 ///
 /// Reset(seed): a default context at t = 0, SetInitialConditions(context, seed), the
-/// observation port. Step(a): the scaled action is fixed on the action port, the
-/// Simulator advances by step_period, the reward is read (plus the running reward's
-/// increment), and the episode ends at the horizon. An episode ends early when the
-/// step's AdvanceTo() returns a termination (e.g. a funnel exit found by a witness;
-/// OnTermination sets the reward) or when a subclass finds the new context terminal
-/// (IsTerminal). Exceptions are errors and propagate, unless a subclass's
-/// OnStepError claims one (e.g. a method failing at a funnel's boundary).
+/// observation port. Step(a): the scaled action is fixed on the action port,
+/// AdvanceStep() advances by step_period and gives the reward (by default the reward
+/// port plus the running reward's increment), and the episode ends at the horizon,
+/// or earlier where AdvanceStep() says so (by default at a termination status, e.g.
+/// a witness's). Exceptions are errors and propagate.
 class DiagramEnvironment : public Environment {
  public:
   /// Over `diagram` (not null, shared, never modified) with `config`. Throws
@@ -94,23 +92,23 @@ class DiagramEnvironment : public Environment {
   /// Writes the episode's initial conditions into `context` (a default context at
   /// t = 0) from `seed`. Default: nothing (the diagram's defaults).
   virtual void SetInitialConditions(Context* context, std::uint64_t seed);
-  /// After each step that threw nothing: whether the context's state is terminal
-  /// (the reward may be adjusted). Default: false.
-  virtual bool IsTerminal(const Context& context, double* reward);
-  /// When the step's AdvanceTo() returned the termination `status`: sets `*reward`
-  /// to the step's reward; the episode then ends as terminated. `context` is at the
-  /// termination's time; `*reward` arrives holding the reward read before the step
-  /// (kBeforeStep; 0 otherwise). Default: the ordinary step reward read there (the
-  /// reward port as reward_timing says, plus the running reward's increment).
-  virtual void OnTermination(const SimulatorStatus& status, const Context& context, double* reward);
-  /// When AdvanceTo threw `error` during a step: return true if it ends the episode
-  /// (terminated), having set `*reward` to the step's reward; false rethrows it.
-  /// The context is then as the Simulator left it. Default: false.
-  virtual bool OnStepError(const std::exception& error, const Context& context, double* reward);
+  /// What advancing one step gave: its reward and whether it ended the episode.
+  struct StepAdvance {
+    double reward = 0.0;
+    bool terminated = false;  ///< the episode ends here (before the horizon, or at it)
+  };
+  /// Advances `simulator` through step `k` (to t_{k+1} = step_period + k
+  /// step_period), the action already fixed on the action port. Default: AdvanceTo();
+  /// a termination status ends the episode; the reward is read as reward_timing
+  /// says (plus the running reward's increment) before and after the step, or at
+  /// the termination. Exceptions are errors. A subclass with a driver of its own
+  /// (DockingEnvironment) overrides it.
+  virtual StepAdvance AdvanceStep(Simulator* simulator, int k);
 
  private:
-  // The step's reward at `c` (after it), given the one read before it.
-  double StepReward(const Context& c, double reward_before) const;
+  // The step's reward at `c` (after it), given the one read before it and the
+  // running reward at its start.
+  double StepReward(const Context& c, double reward_before, double running_before) const;
 
   std::shared_ptr<const Diagram> diagram_;
   DiagramEnvironmentConfig config_;
@@ -122,7 +120,6 @@ class DiagramEnvironment : public Environment {
   int action_size_ = 0;
   std::unique_ptr<Simulator> simulator_;
   Eigen::VectorXd scaled_action_;
-  double running_before_ = 0.0;  // the running reward at the current step's start
   int steps_ = 0;
   int max_steps_ = 0;
   double episode_return_ = 0.0;

@@ -30,6 +30,20 @@ def _add_system(self, block_class, *args, **kwargs):
 DiagramBuilder.AddSystem = _add_system
 
 
+def load_filters(path):
+    """Loads a shared library that registers safety filters with libsafedock (its
+    static initializers call RegisterSafetyFilter, as examples/user_filter's
+    safedock_joint_pd_filter does) and returns the names it added. Afterwards a
+    scenario may name them: scenario.safety_filter = "joint_pd"."""
+    import ctypes
+    import os
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"load_filters: no library at '{path}'")
+    before = {f["name"] for f in safety_filters()}  # noqa: F405
+    ctypes.CDLL(os.path.abspath(path), mode=ctypes.RTLD_GLOBAL)
+    return [f["name"] for f in safety_filters() if f["name"] not in before]  # noqa: F405
+
+
 def _scenario_to_dict(self):
     """The scenario as a dict (its YAML, parsed): edit it and pass it to from_dict."""
     import yaml

@@ -28,7 +28,7 @@ using rl::DockingTrainingConfig;
 
 // The task of `config` with the funnel switched as `funnel` says (unset: the scenario's).
 std::shared_ptr<const rl::DockingTask> MakeTask(DockingTrainingConfig config, std::optional<bool> funnel) {
-  if (funnel) config.scenario.funnel_enabled = *funnel;
+  if (funnel) config.scenario.safety_filter = FunnelSwitched(config.scenario.safety_filter, *funnel);
   rl::ValidateDockingTrainingConfig(config);
   return rl::DockingTask::Make(config.scenario, config.observation, config.exit_test,
                                ScenarioClearance(config.scenario));

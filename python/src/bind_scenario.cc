@@ -12,6 +12,7 @@
 #include "numpy_conversions.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
+#include "safedock/diagrams/docking/safety_layer_registry.h"
 #include "safedock/learning/docking/docking_training_config.h"
 
 namespace py = pybind11;
@@ -21,11 +22,10 @@ namespace {
 
 using rl::DockingTrainingConfig;
 
-SafetyFilterKind ParseFilterKind(const std::string& name) {
-  if (name == "dwell_time_funnel") return SafetyFilterKind::kDwellTimeFunnel;
-  if (name == "funnel") return SafetyFilterKind::kFunnel;
-  if (name == "cbf") return SafetyFilterKind::kControlBarrier;
-  throw std::invalid_argument("safety_filter = '" + name + "' is not a filter; expected dwell_time_funnel, funnel or cbf");
+// The registered filter `name` (ValueError listing the registered ones otherwise).
+std::string CheckedFilterName(const std::string& name) {
+  SafetyLayerRegistry::Global().Get(name);
+  return name;
 }
 
 // A property of a fixed-size vector field, set from any array-like of that size.
@@ -41,12 +41,32 @@ void DefVectorField(py::class_<DockingScenario>& c, const char* name, Eigen::Mat
 }
 
 void BindScenarioFields(py::class_<DockingScenario>& c) {
-  c.def_readwrite("funnel_enabled", &DockingScenario::funnel_enabled,
-                  "Whether the safety filter guards the learner's input (False: pure RL, u = u_RL).");
   c.def_property(
-      "safety_filter", [](const DockingScenario& s) { return std::string(SafetyFilterKindName(s.safety_filter)); },
-      [](DockingScenario& s, const std::string& name) { s.safety_filter = ParseFilterKind(name); },
-      "The filter when guarded: 'dwell_time_funnel' (the seed's), 'funnel' (always on) or 'cbf'.");
+      "funnel_enabled", [](const DockingScenario& s) { return s.safety_filter.guarded(); },
+      [](DockingScenario& s, bool on) { s.safety_filter = FunnelSwitched(s.safety_filter, on); },
+      "Whether a safety filter guards the learner's input (an alias of safety_filter: False sets it to the "
+      "unguarded one, True to the paper's unless a guarding filter is set).");
+  c.def_property(
+      "safety_filter", [](const DockingScenario& s) { return s.safety_filter.kind; },
+      [](DockingScenario& s, const std::string& name) {
+        if (name != s.safety_filter.kind) s.safety_filter = SafetyFilterChoice(CheckedFilterName(name));
+      },
+      "The safety filter, by its registered name (safedock.safety_filters()); setting another resets its settings.");
+  c.def_property(
+      "safety_filter_settings",
+      [](const DockingScenario& s) {
+        py::dict d;
+        const SafetyFilterValues values = ResolveSafetyFilterSettings(s.safety_filter);
+        for (const auto& [key, value] : values.entries()) d[py::str(key)] = value;
+        return d;
+      },
+      [](DockingScenario& s, const std::map<std::string, double>& settings) {
+        SafetyFilterChoice choice(s.safety_filter.kind);
+        choice.settings = settings;
+        ResolveSafetyFilterSettings(choice);  // ValueError naming the key and its range
+        s.safety_filter = choice;
+      },
+      "The filter's settings, every key of its schema (set: a dict of the keys to change from the defaults).");
   c.def_readwrite("lambda_", &DockingScenario::lambda, "Activation threshold on |e2|, in (0, 1) (YAML key 'lambda').");
   c.def_readwrite("dwell_time", &DockingScenario::dwell_time, "Dwell time t_d [s], > 0.");
   c.def_readwrite("policy_period", &DockingScenario::policy_period, "Policy period Delta h [s], > 0.");
@@ -72,12 +92,40 @@ void BindScenarioFields(py::class_<DockingScenario>& c) {
                      "Initial plant state (q, q_dot), 18 [m, rad, m/s, rad/s].");
 }
 
+// The registered safety filters, each with its settings' schema.
+py::list SafetyFilters() {
+  py::list out;
+  const SafetyLayerRegistry& registry = SafetyLayerRegistry::Global();
+  for (const std::string& name : registry.Names()) {
+    const SafetyLayerRegistry::Entry& e = registry.Get(name);
+    py::list settings;
+    for (const SafetyFilterSetting& s : e.settings) {
+      py::dict d;
+      d["key"] = s.key;
+      d["default"] = s.default_value;
+      d["range"] = s.RangeText();
+      d["units"] = s.units;
+      d["doc"] = s.doc;
+      settings.append(d);
+    }
+    py::dict d;
+    d["name"] = e.name;
+    d["summary"] = e.summary;
+    d["settings"] = settings;
+    out.append(d);
+  }
+  return out;
+}
+
 void BindDockingScenario(py::module_& m) {
+  m.def("safety_filters", &SafetyFilters,
+        "The registered safety filters (SafetyLayerRegistry): a list of dicts with name, summary and settings "
+        "(key, default, range, units, doc).");
   py::class_<DockingScenario> c(m, "DockingScenario",
                                 "One run of the guarded docking loop (diagrams/docking/docking_scenario.h). The default "
-                                "is the seed paper's scenario. Fields are checked when the scenario is used "
+                                "is the paper's scenario. Fields are checked when the scenario is used "
                                 "(validate() checks them at once).");
-  c.def(py::init<>(), "The seed's scenario.");
+  c.def(py::init<>(), "The paper's scenario.");
   BindScenarioFields(c);
   c.def("to_yaml", &DockingScenarioToYaml, "The scenario as commented YAML (from_yaml reads it back identically).");
   c.def_static("from_yaml", &ParseDockingScenario, py::arg("text"), py::arg("source") = "<scenario>",
@@ -95,8 +143,7 @@ void BindDockingScenario(py::module_& m) {
     return DockingScenarioToYaml(a) == DockingScenarioToYaml(b);
   });
   c.def("__repr__", [](const DockingScenario& s) {
-    return std::string("<safedock.DockingScenario funnel_enabled=") + (s.funnel_enabled ? "True" : "False") +
-           " filter=" + SafetyFilterKindName(s.safety_filter) + " horizon=" + std::to_string(s.horizon) + ">";
+    return "<safedock.DockingScenario filter=" + s.safety_filter.kind + " horizon=" + std::to_string(s.horizon) + ">";
   });
 }
 

@@ -26,8 +26,8 @@ ModelScratch& Scratch(int p, int m) {
 }  // namespace
 
 ControlBarrierFilter::ControlBarrierFilter(std::shared_ptr<const OutputAccelerationModel> model, FunnelFunction phi,
-                                           ControlBarrierGains gains)
-    : model_(std::move(model)), phi_(std::move(phi)), gains_(gains) {
+                                           ControlBarrierGains gains, std::string name)
+    : model_(std::move(model)), phi_(std::move(phi)), gains_(gains), name_(std::move(name)) {
   if (!model_) throw std::invalid_argument("ControlBarrierFilter: the model is null");
   if (!(gains_.k0 > 0.0) || !(gains_.k1 > 0.0) || !std::isfinite(gains_.k0) || !std::isfinite(gains_.k1)) {
     throw std::invalid_argument("ControlBarrierFilter: the gains k0 = " + std::to_string(gains_.k0) + ", k1 = " +

@@ -46,10 +46,10 @@ class ControlBarrierFilter final : public SafetyFilter {
   /// A filter for the plant `model` (not null) and funnel `phi` (with phi_ddot),
   /// gains k0, k1 > 0. Throws std::invalid_argument otherwise.
   ControlBarrierFilter(std::shared_ptr<const OutputAccelerationModel> model, FunnelFunction phi,
-                       ControlBarrierGains gains = {});
+                       ControlBarrierGains gains = {}, std::string name = "control_barrier_filter");
 
-  /// "cbf".
-  std::string name() const override { return "cbf"; }
+  /// The name given at construction (the registered filter's, in a docking loop).
+  std::string name() const override { return name_; }
   int state_size() const override { return model_->state_size(); }
   int output_size() const override { return model_->output_size(); }
   int input_size() const override { return model_->input_size(); }
@@ -65,6 +65,7 @@ class ControlBarrierFilter final : public SafetyFilter {
   std::shared_ptr<const OutputAccelerationModel> model_;
   FunnelFunction phi_;
   ControlBarrierGains gains_;
+  std::string name_;
 };
 
 }  // namespace safedock

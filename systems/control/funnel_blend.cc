@@ -29,6 +29,18 @@ FunnelBlend::FunnelBlend(int m, std::string name) : LeafSystem(std::move(name)),
         out = alpha->Eval(c)[0] * u_funnel->Eval(c);
       },
       OutputDependencies::Inputs({0, 1}));
+  DeclareVectorOutputPort(
+      "intervention_rate", 1,
+      [alpha, u_funnel, u_rl](const Context& c, Eigen::Ref<Eigen::VectorXd> r) {
+        r[0] = alpha->Eval(c)[0] * (u_funnel->Eval(c) - u_rl->Eval(c)).norm();
+      },
+      OutputDependencies::AllInputs());
+  DeclareVectorOutputPort(
+      "correction_norm", 1,
+      [alpha, u_funnel](const Context& c, Eigen::Ref<Eigen::VectorXd> r) {
+        r[0] = (alpha->Eval(c)[0] * u_funnel->Eval(c)).norm();
+      },
+      OutputDependencies::Inputs({0, 1}));
 }
 
 }  // namespace safedock

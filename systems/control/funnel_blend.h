@@ -11,8 +11,10 @@ namespace safedock {
 /// The funnel filters' last block: u = alpha * u_funnel + u_rl (units of the plant
 /// input). Inputs "alpha" (1, the dimensionless weight of the funnel controller, e.g.
 /// DwellTimeActivation's), "u_funnel" (m) and "u_rl" (m), in that order. Outputs "u"
-/// (m) and "correction" = alpha * u_funnel (m, what the funnel added); both depend
-/// directly on every input they read. No state.
+/// (m), "correction" = alpha * u_funnel (m, what the funnel added),
+/// "intervention_rate" = alpha |u_funnel - u_rl| (1, the paper's intervention cost per
+/// second) and "correction_norm" = |alpha u_funnel| (1); each depends directly on the
+/// inputs it reads. No state.
 class FunnelBlend final : public LeafSystem {
  public:
   /// A blend for inputs of size `m` >= 1.

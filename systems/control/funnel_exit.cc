@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "safedock/systems/framework/system.h"
+
 namespace safedock {
 
 EventStatus FunnelExitTermination(const System& system, double time, std::string_view which, double value) {
@@ -13,7 +15,7 @@ EventStatus FunnelExitTermination(const System& system, double time, std::string
   }
   std::ostringstream msg;
   msg << "|" << which << "| = " << std::fixed << std::setprecision(4) << value << " >= 1";
-  return EventStatus::ReachedTermination(system, msg.str(), FunnelExit{time, std::string(which), value});
+  return EventStatus::ReachedTermination(system, msg.str(), FunnelExit{time, std::string(which), value, system.GetSystemPathname()});
 }
 
 }  // namespace safedock

@@ -18,6 +18,8 @@ struct FunnelExit {
   /// Its Euclidean norm |e1| or |e2| there (dimensionless; 1 up to the witness
   /// tolerance).
   double value = 0.0;
+  /// The pathname of the block that saw it (empty where a status names it instead).
+  std::string source;
 };
 
 /// The status a funnel block `system`'s witness handler returns at an exit of

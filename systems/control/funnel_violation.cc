@@ -3,6 +3,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "safedock/systems/control/funnel_exit.h"
+
 namespace safedock {
 
 namespace {
@@ -23,7 +25,9 @@ std::string Describe(const std::string& system_path, double time, const char* wh
 }  // namespace
 
 FunnelViolation::FunnelViolation(const std::string& system_path, double time, std::string_view which, double value)
-    : RecoverableEvaluationError(Describe(system_path, time, CheckedWhich(which), value)),
+    : RecoverableEvaluationError(Describe(system_path, time, CheckedWhich(which), value),
+                                 std::make_shared<const Value<FunnelExit>>(
+                                     FunnelExit{time, std::string(CheckedWhich(which)), value, system_path})),
       time_(time),
       which_(CheckedWhich(which)),
       value_(value) {}

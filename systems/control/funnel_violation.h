@@ -17,8 +17,10 @@ namespace safedock {
 /// 12.3: |e2| = 1.0000 >= 1". Copying never throws. Thrown from an integrator's
 /// trial step it is recoverable: the step is retried shorter, so that the block's
 /// witness can locate the exact exit, which ends the run as a termination status
-/// (FunnelExit), not as this exception. It escapes a simulation only when the method
-/// cannot recover (e.g. a fixed step that crosses the boundary), as an error.
+/// (FunnelExit), not as this exception. It escapes AdvanceTo() only when the method
+/// cannot recover (e.g. a fixed step that crosses the boundary), as an error;
+/// Simulator::TryAdvanceTo() returns it as a failed status whose payload is the
+/// FunnelExit (with the controller's pathname as its source).
 class FunnelViolation : public RecoverableEvaluationError {
  public:
   /// A violation by the controller at `system_path` at `time` (seconds) of the

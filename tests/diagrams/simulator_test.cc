@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "safedock/systems/framework/leaf_system.h"
+#include "safedock/systems/framework/recoverable_evaluation_error.h"
 #include "tests/support/mass_spring_damper.h"
 
 namespace safedock {
@@ -138,6 +139,77 @@ TEST_CASE("A non-finite derivative is an error with the block and the time") {
     Simulator adaptive(s, nullptr, config);
     CHECK_THROWS_WITH(adaptive.AdvanceTo(2.0), Catch::Contains("'nan_at_one' produced a non-finite time derivative"));
   }
+}
+
+// x' = 1, defined for x < 1 only: beyond it the block says so with a typed payload.
+struct Domain final : LeafSystem {
+  Domain() : LeafSystem("domain") { DeclareContinuousState(1); }
+  void DoCalcTimeDerivatives(const Context& c, Eigen::Ref<Eigen::VectorXd> xdot) const override {
+    const double x = c.get_continuous_state_vector()[0];
+    if (x >= 1.0) {
+      throw RecoverableEvaluationError("domain: x = " + std::to_string(x) + " >= 1",
+                                       std::make_shared<const Value<double>>(x));
+    }
+    xdot[0] = 1.0;
+  }
+};
+
+TEST_CASE("TryAdvanceTo returns an unrecovered evaluation error and a method failure as values") {
+  Domain s;
+  SimulatorConfig config;
+  config.integrator = IntegratorScheme::kRk4;
+  config.fixed_step = 0.3;  // steps land at 0.3, 0.6, 0.9: the next stages evaluate x >= 1
+  {
+    Simulator sim(s, nullptr, config);
+    CHECK_THROWS_AS(sim.AdvanceTo(2.0), RecoverableEvaluationError);  // AdvanceTo: an error, as before
+  }
+  Simulator sim(s, nullptr, config);
+  const SimulatorStatus status = sim.TryAdvanceTo(2.0);
+  REQUIRE(status.failed());
+  CHECK_FALSE(status.method_failed);
+  CHECK(status.time >= 0.9);  // where the method stood (a stage of the failed step)
+  CHECK(status.time < 1.2);
+  CHECK(status.system_path == "domain");
+  CHECK_THAT(status.message, Catch::Contains("domain: x = "));
+  REQUIRE(status.maybe_get_payload<double>() != nullptr);
+  CHECK(*status.maybe_get_payload<double>() >= 1.0);
+  CHECK_THROWS_AS(std::rethrow_exception(status.error), RecoverableEvaluationError);
+  CHECK_THAT(FormatSimulatorStatus(status), Catch::StartsWith("failed at t = "));
+  // An adaptive method retries shorter at the domain's end, down to min_step: then the
+  // block's error comes back, with its payload, the method's verdict appended.
+  SimulatorConfig adaptive;
+  adaptive.integrator = IntegratorScheme::kDopri5;
+  adaptive.min_step = 1e-6;
+  Simulator retried(s, nullptr, adaptive);
+  const SimulatorStatus at_edge = retried.TryAdvanceTo(2.0);
+  REQUIRE(at_edge.failed());
+  CHECK_FALSE(at_edge.method_failed);
+  REQUIRE(at_edge.maybe_get_payload<double>() != nullptr);
+  CHECK_THAT(at_edge.message, Catch::Contains("min_step"));
+  // A method that gives up on its own (tolerances no step above min_step meets) is a
+  // method failure, flagged so, without payload.
+  test::MassSpringDamper msd(kM, kK, kC);
+  adaptive.rtol = 1e-14;
+  adaptive.atol = 1e-16;
+  adaptive.min_step = 0.01;
+  Simulator gives_up(msd, nullptr, adaptive);
+  gives_up.get_mutable_context().SetContinuousState(Eigen::Vector2d(kX0, kV0));
+  msd.get_input_port(0).FixValue(&gives_up.get_mutable_context(), Eigen::VectorXd::Zero(1));
+  const SimulatorStatus gave_up = gives_up.TryAdvanceTo(2.0);
+  REQUIRE(gave_up.failed());
+  CHECK(gave_up.method_failed);
+  CHECK(gave_up.payload == nullptr);
+  CHECK_THROWS_AS(std::rethrow_exception(gave_up.error), IntegrationFailure);
+  // Other errors propagate.
+  struct Broken final : LeafSystem {
+    Broken() : LeafSystem("broken") { DeclareContinuousState(1); }
+    void DoCalcTimeDerivatives(const Context& c, Eigen::Ref<Eigen::VectorXd> xdot) const override {
+      if (c.get_time() > 0.5) throw std::logic_error("broken: a bug, not a domain");
+      xdot[0] = 1.0;
+    }
+  } broken;
+  Simulator other(broken, nullptr, config);
+  CHECK_THROWS_WITH(other.TryAdvanceTo(2.0), Catch::Contains("a bug, not a domain"));
 }
 
 TEST_CASE("Bad configurations and times are refused") {

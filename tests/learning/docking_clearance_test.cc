@@ -112,7 +112,7 @@ TEST_CASE("An episode collides exactly when its smallest clearance is <= 0, and 
 
 TEST_CASE("Without the funnel an episode can run on past its exit: the same exit, then to the horizon") {
   DockingScenario scenario;
-  scenario.funnel_enabled = false;
+  scenario.safety_filter = SafetyFilterChoice("none");
   scenario.horizon = 20.0;
   Eigen::VectorXd obs(37), action = Eigen::VectorXd::Zero(9);
   action.tail(3).setConstant(1.0);  // full joint accelerations leave the funnel within seconds
@@ -155,7 +155,7 @@ DockingTrainingConfig TinyConfig(bool funnel) {
   c.ppo.update.num_epochs = 2;
   c.ppo.update.minibatch_size = 60;
   c.ppo.seed = 3;
-  c.scenario.funnel_enabled = funnel;
+  c.scenario.safety_filter = FunnelSwitched(c.scenario.safety_filter, funnel);
   return c;
 }
 

@@ -81,7 +81,7 @@ void CheckEpisode(DockingEnvironment* env, const Outcome& expected, bool funnel)
 TEST_CASE("DockingEnvironment episodes keep today's outcomes") {
   for (bool funnel : {true, false}) {
     DockingScenario scenario;
-    scenario.funnel_enabled = funnel;
+    scenario.safety_filter = FunnelSwitched(scenario.safety_filter, funnel);
     scenario.log_period = 0.0;
     // Recorded when the only exit test was the continuous one (the monitor's witness
     // stops the run where |e| reaches the radius); the sampled test ends episodes at

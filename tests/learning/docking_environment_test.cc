@@ -111,7 +111,7 @@ TEST_CASE("The seed's component-wise test: every component within the radius, bo
 
 TEST_CASE("Funnel off, the seed's test: the first sample with a component outside ends the episode") {
   DockingScenario scenario;
-  scenario.funnel_enabled = false;
+  scenario.safety_filter = SafetyFilterChoice("none");
   scenario.log_period = 0.0;
   const FunnelFunction funnel = MakeScenarioFunnel(scenario);
   const Eigen::VectorXd action = Eigen::VectorXd::Constant(9, 1.0);
@@ -161,7 +161,7 @@ TEST_CASE("Funnel off, the seed's test: the first sample with a component outsid
 
 TEST_CASE("Funnel off, continuous test: leaving the funnel ends the episode with the seed's penalty") {
   DockingScenario scenario;
-  scenario.funnel_enabled = false;
+  scenario.safety_filter = SafetyFilterChoice("none");
   scenario.log_period = 1e-3;
   auto task = DockingTask::Make(scenario, DockingObservation::kSeed, FunnelExitTest::kContinuousNorm);
   DockingEnvironment env(task);

@@ -98,7 +98,7 @@ TEST_CASE("LearnedPolicy: the environment and the diagram give the same episode,
 TEST_CASE("LearnedPolicy: the same episode without the funnel, to the exit, for both exit tests", "[learned_policy]") {
   DockingScenario scenario;
   scenario.log_period = 0.5;
-  scenario.funnel_enabled = false;
+  scenario.safety_filter = SafetyFilterChoice("none");
   CheckSameEpisode(scenario, DockingObservation::kFull, FunnelExitTest::kSampledComponents, 1.0, true);
   CheckSameEpisode(scenario, DockingObservation::kFull, FunnelExitTest::kContinuousNorm, 1.0, true);
 }
@@ -106,9 +106,9 @@ TEST_CASE("LearnedPolicy: the same episode without the funnel, to the exit, for 
 TEST_CASE("LearnedPolicy: the same episode under the CBF filter and the funnel always on", "[learned_policy]") {
   DockingScenario scenario;
   scenario.log_period = 0.5;
-  scenario.safety_filter = SafetyFilterKind::kControlBarrier;
+  scenario.safety_filter = SafetyFilterChoice("cbf");
   CheckSameEpisode(scenario, DockingObservation::kFull, FunnelExitTest::kContinuousNorm, 1.0, false);
-  scenario.safety_filter = SafetyFilterKind::kFunnel;
+  scenario.safety_filter = SafetyFilterChoice("funnel");
   CheckSameEpisode(scenario, DockingObservation::kFull, FunnelExitTest::kSampledComponents, 1.0, false);
 }
 

@@ -8,8 +8,11 @@ set(python_test_environment
   "PYTHONPATH=${SAFEDOCK_PYTHON_PATH}"
   "SAFEDOCK_ENV_REFERENCE=$<TARGET_FILE:docking_env_reference>"
   "SAFEDOCK_CLI=$<TARGET_FILE:safedock_cli>"
+  "SAFEDOCK_JOINT_PD_FILTER=$<TARGET_FILE:safedock_joint_pd_filter>"
+  "SAFEDOCK_RUN_USER_FILTER=$<TARGET_FILE:run_user_filter>"
+  "SAFEDOCK_EXAMPLES=${CMAKE_SOURCE_DIR}/examples"
   "PYTHONDONTWRITEBYTECODE=1")
-foreach(name scenario environments gil episodes policies diagrams planning)
+foreach(name scenario environments gil episodes policies diagrams planning user_filter)
   if(name STREQUAL "planning" AND NOT SAFEDOCK_BUILD_PLANNING)
     continue()
   endif()

@@ -62,7 +62,7 @@ int Run(int argc, char** argv) {
     return 2;
   }
   DockingTrainingConfig config;  // the defaults safedock.DockingEnv starts from
-  config.scenario.funnel_enabled = std::string(argv[1]) == "on";
+  config.scenario.safety_filter = FunnelSwitched(config.scenario.safety_filter, std::string(argv[1]) == "on");
   config.observation = std::string(argv[2]) == "seed" ? safedock::DockingObservation::kSeed : safedock::DockingObservation::kFull;
   const int envs = std::stoi(argv[3]);
   const std::uint64_t seed = std::stoull(argv[4]);

@@ -69,7 +69,7 @@ class ScenarioTest(unittest.TestCase):
             s.action_lower = [0.0, 0.0, 0.0]
         with self.assertRaisesRegex(ValueError, "nan"):
             s.initial_state = np.full(18, np.nan)
-        with self.assertRaisesRegex(ValueError, "expected dwell_time_funnel, funnel or cbf"):
+        with self.assertRaisesRegex(ValueError, "expected dwell_time_funnel, funnel, cbf or none"):
             s.safety_filter = "magic"
         s.horizon = -1.0
         with self.assertRaisesRegex(ValueError, "horizon"):

@@ -4,7 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "tests/diagrams/docking/user_filter_example.h"
+#include "examples/user_filter/joint_pd_filter.h"
 
 #include "safedock/systems/control/dwell_time_activation.h"
 #include "safedock/systems/control/funnel_controller.h"
@@ -58,9 +58,9 @@ TEST_CASE("Funnel on: 100 seeds of the random policy never leave the funnel, and
 
 TEST_CASE("Funnel off: the random policy leaves the funnel, and the run says when") {
   DockingScenario scenario;
-  scenario.funnel_enabled = false;
+  scenario.safety_filter = SafetyFilterChoice("none");
   const DockingDiagram docking = MakeDockingDiagram(scenario, RandomPolicy(scenario));
-  REQUIRE(docking.funnel == nullptr);
+  REQUIRE(!docking.contract().guarded);
   int violations = 0;
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
     const DockingEpisodeResult r = RunDockingEpisode(docking, seed);
@@ -153,28 +153,29 @@ TEST_CASE("RunDockingEpisode with log_period 0, and a log whose period was edite
 
 TEST_CASE("The diagram runs under the scenario it was built from, and says which filter guards it") {
   DockingScenario off;
-  off.funnel_enabled = false;
+  off.safety_filter = SafetyFilterChoice("none");
   const DockingDiagram guarded = MakeDockingDiagram(DockingScenario(), std::make_shared<ZeroPolicy>(18, 9));
   const DockingDiagram unguarded = MakeDockingDiagram(off, std::make_shared<ZeroPolicy>(18, 9));
-  CHECK(guarded.scenario.funnel_enabled);
-  CHECK_FALSE(unguarded.scenario.funnel_enabled);
+  CHECK(guarded.contract().guarded);
+  CHECK_FALSE(unguarded.contract().guarded);
+  CHECK(guarded.diagram->get_name() == "guarded_docking");
+  CHECK(unguarded.diagram->get_name() == "unguarded_docking");
   CHECK(guarded.filter_name() == "dwell_time_funnel");
   CHECK(unguarded.filter_name() == "none");
   CHECK(RunDockingEpisode(guarded, 0).filter == "dwell_time_funnel");
   CHECK(RunDockingEpisode(unguarded, 0).filter == "none");
-  CHECK(guarded.funnel != nullptr);
-  CHECK(unguarded.funnel == nullptr);
+  CHECK(guarded.contract().bounds_e2);  // the funnel controller measures |e2|: no monitor
+  CHECK(guarded.monitor == nullptr);
   CHECK(unguarded.monitor != nullptr);
 }
 
 TEST_CASE("Every safety filter of the scenario, and a user's, guards the random policy's loop") {
   // The random policy leaves the funnel unguarded (100 of 100 episodes in docs/control.md);
   // each filter keeps it inside on these seeds.
-  for (const SafetyFilterKind kind :
-       {SafetyFilterKind::kDwellTimeFunnel, SafetyFilterKind::kFunnel, SafetyFilterKind::kControlBarrier}) {
+  for (const char* kind : {"dwell_time_funnel", "funnel", "cbf"}) {
     DockingScenario s;
     s.log_period = 0.0;
-    s.safety_filter = kind;
+    s.safety_filter = SafetyFilterChoice(kind);
     const DockingDiagram d =
         MakeDockingDiagram(s, std::make_shared<UniformRandomPolicy>(18, s.action_lower, s.action_upper));
     INFO(d.filter_name());
@@ -194,7 +195,7 @@ TEST_CASE("Every safety filter of the scenario, and a user's, guards the random 
   const DockingDiagram d =
       MakeDockingDiagram(s, std::make_shared<UniformRandomPolicy>(18, s.action_lower, s.action_upper), options);
   CHECK(d.filter_name() == "joint_pd");
-  CHECK(d.filter_block != nullptr);
+  CHECK(d.monitor != nullptr);  // a SafetyFilter measures no |e2|: the loop's monitor does
   const DockingEpisodeResult r = RunDockingEpisode(d, 0);
   CHECK(r.filter == "joint_pd");
   CHECK(r.onsets.size() >= 1);  // it acted

@@ -121,7 +121,7 @@ TEST_CASE("Guarded episodes without the trajectory log keep today's outcomes") {
 TEST_CASE("Unguarded episodes leave the funnel where they did") {
   for (double log_period : {0.1, 0.0}) {
     DockingScenario scenario;
-    scenario.funnel_enabled = false;
+    scenario.safety_filter = SafetyFilterChoice("none");
     scenario.log_period = log_period;
     const DockingDiagram docking = MakeDockingDiagram(scenario, RandomPolicy(scenario));
     for (const UnguardedOutcome& expected : kUnguarded) {

@@ -1,4 +1,6 @@
 #include "safedock/diagrams/docking/docking_scenario.h"
+#include "safedock/diagrams/docking/safety_layer_registry.h"
+#include "safedock/systems/control/control_barrier_filter.h"
 
 #include <unistd.h>
 
@@ -20,11 +22,9 @@ using Catch::Contains;
 
 // Field-by-field equality of two scenarios (exact: the YAML must round-trip bits).
 void CheckEqual(const DockingScenario& a, const DockingScenario& b) {
-  CHECK(a.funnel_enabled == b.funnel_enabled);
-  if (a.funnel_enabled) CHECK(a.safety_filter == b.safety_filter);  // unguarded: the kind is unused
-  CHECK(a.cbf.k0 == b.cbf.k0);
-  CHECK(a.cbf.k1 == b.cbf.k1);
-  CHECK(a.cbf.margin == b.cbf.margin);
+  CHECK(a.safety_filter.kind == b.safety_filter.kind);
+  // The writer writes every setting of the kind (defaults included): compare resolved.
+  CHECK(ResolveSafetyFilterSettings(a.safety_filter).entries() == ResolveSafetyFilterSettings(b.safety_filter).entries());
   CHECK(a.funnel.kind == b.funnel.kind);
   CHECK(a.funnel.phi == b.funnel.phi);
   CHECK(a.funnel.r0 == b.funnel.r0);
@@ -89,8 +89,8 @@ void CheckError(const std::string& yaml, int line, const std::string& key, const
 // A scenario unlike the default in every field, with awkward doubles.
 DockingScenario OddScenario() {
   DockingScenario s;
-  s.funnel_enabled = false;
-  s.cbf = {1.0 / 3.0, 7.0 / 9.0, 0.1 / 3.0};
+  s.safety_filter = SafetyFilterChoice("cbf");
+  s.safety_filter.settings = {{"k0", 1.0 / 3.0}, {"k1", 7.0 / 9.0}, {"margin", 0.1 / 3.0}};
   s.funnel.kind = FunnelSpec::Kind::kExponential;
   s.funnel.phi = 1.0 / 3.0;
   s.funnel.r0 = 0.1 + 0.2;
@@ -132,7 +132,7 @@ DockingScenario OddScenario() {
 
 TEST_CASE("The default scenario is the seed paper's") {
   const DockingScenario s;
-  CHECK(s.funnel_enabled);
+  CHECK(s.safety_filter.kind == "dwell_time_funnel");
   CHECK(s.funnel.kind == FunnelSpec::Kind::kConstant);
   CHECK(s.funnel.phi == 8.0 / std::numbers::pi);
   CHECK(s.lambda == 0.8);
@@ -183,12 +183,10 @@ TEST_CASE("DockingScenarioToYaml reads back identically") {
     const std::string yaml = DockingScenarioToYaml(s);
     INFO(yaml);
     CheckEqual(ParseDockingScenario(yaml), s);
-    for (const SafetyFilterKind kind :
-         {SafetyFilterKind::kDwellTimeFunnel, SafetyFilterKind::kFunnel, SafetyFilterKind::kControlBarrier}) {
-      DockingScenario guarded = s;
-      guarded.funnel_enabled = true;
-      guarded.safety_filter = kind;
-      CheckEqual(ParseDockingScenario(DockingScenarioToYaml(guarded)), guarded);
+    for (const std::string& kind : SafetyLayerRegistry::Global().Names()) {
+      DockingScenario other = s;
+      other.safety_filter = SafetyFilterChoice(kind);
+      CheckEqual(ParseDockingScenario(DockingScenarioToYaml(other)), other);
     }
   }
   SECTION("every scheme and funnel type") {
@@ -214,7 +212,7 @@ TEST_CASE("DockingScenarioToYaml reads back identically") {
       CHECK(line.find(":") < line.find("  # "));
       CHECK(line.find("  # ") != std::string::npos);
     }
-    CHECK(keys == 50);
+    CHECK(keys == 48);  // safety_filter: kind and the CBF's three settings
   }
 }
 
@@ -275,7 +273,7 @@ TEST_CASE("A partial YAML overrides only the keys it names") {
   expected_t.initial_state[8] = 0.05;
   expected_t.horizon = 20.0;
   expected_t.log_period = 0.5;
-  expected_t.funnel_enabled = false;
+  expected_t.safety_filter = SafetyFilterChoice("none");
   CheckEqual(t, expected_t);
 }
 
@@ -473,23 +471,70 @@ TEST_CASE("LoadDockingScenario reads a file and names it in messages") {
 }
 
 TEST_CASE("The safety filter is chosen in the scenario, and contradictions and bad kinds are refused") {
-  const DockingScenario cbf =
-      ParseDockingScenario("safety_filter:\n  kind: cbf\n  cbf: {k0: 2.5, k1: 4}\n", "s.yaml");
-  CHECK(cbf.funnel_enabled);
-  CHECK(cbf.safety_filter == SafetyFilterKind::kControlBarrier);
-  CHECK(cbf.cbf.k0 == 2.5);
-  CHECK(cbf.cbf.k1 == 4.0);
+  const DockingScenario cbf = ParseDockingScenario("safety_filter:\n  kind: cbf\n  k0: 2.5\n  k1: 4\n", "s.yaml");
+  CHECK(cbf.safety_filter.kind == "cbf");
+  CHECK(ResolveSafetyFilterSettings(cbf.safety_filter).Get("k0") == 2.5);
+  CHECK(ResolveSafetyFilterSettings(cbf.safety_filter).Get("k1") == 4.0);
+  CHECK(ResolveSafetyFilterSettings(cbf.safety_filter).Get("margin") == ControlBarrierGains().margin);
   const DockingScenario always = ParseDockingScenario("safety_filter: {kind: funnel}\n");
-  CHECK(always.safety_filter == SafetyFilterKind::kFunnel);
+  CHECK(always.safety_filter.kind == "funnel");
   const DockingScenario none = ParseDockingScenario("safety_filter: {kind: none}\n");
-  CHECK_FALSE(none.funnel_enabled);
-  CHECK_FALSE(ParseDockingScenario("funnel: {enabled: false}\nsafety_filter: {kind: none}\n").funnel_enabled);
+  CHECK_FALSE(none.safety_filter.guarded());
+  CHECK_FALSE(ParseDockingScenario("funnel: {enabled: false}\nsafety_filter: {kind: none}\n").safety_filter.guarded());
   CHECK_THROWS_WITH(ParseDockingScenario("funnel: {enabled: true}\nsafety_filter: {kind: none}\n", "s.yaml"),
                     Contains("s.yaml:") && Contains("contradicts funnel.enabled = true"));
   CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  kind: shield\n", "s.yaml"),
-                    Contains("s.yaml:2") && Contains("'shield' is not a valid safety filter"));
+                    Contains("s.yaml:2") && Contains("'shield' is not a registered safety filter") &&
+                        Contains("dwell_time_funnel, funnel, cbf or none"));
+  // A setting out of range, or one the filter does not have, names the key, the line and the range.
+  CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  kind: cbf\n  margin: 1\n", "s.yaml"),
+                    Contains("s.yaml:3") && Contains("safety_filter.margin = 1 is out of range, expected 0 <= margin < 1"));
+  CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  kind: cbf\n  k0: 0\n", "s.yaml"),
+                    Contains("s.yaml:3") && Contains("expected 0 < k0 < inf"));
+  CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  kind: funnel\n  k0: 1\n", "s.yaml"),
+                    Contains("s.yaml:3") && Contains("unknown key 'safety_filter.k0'"));
+  DockingScenario bad;
+  bad.safety_filter = SafetyFilterChoice("cbf");
+  bad.safety_filter.settings["gain"] = 1.0;
+  CHECK_THROWS_WITH(ValidateDockingScenario(bad), Contains("safety_filter.gain is not a setting of the safety filter "
+                                                           "'cbf', expected k0, k1, margin"));
+  bad.safety_filter = SafetyFilterChoice("shield");
+  CHECK_THROWS_WITH(ValidateDockingScenario(bad), Contains("'shield' is not a registered safety filter"));
+}
+
+TEST_CASE("Scenario files from before the filter registry load with the same meaning") {
+  // funnel.enabled was the on/off switch, and a filter's settings sat in a map named
+  // after it, written for every kind.
+  const DockingScenario off = ParseDockingScenario("funnel: {enabled: false}\nsafety_filter: {kind: cbf}\n");
+  CHECK(off.safety_filter.kind == "none");
+  const DockingScenario on = ParseDockingScenario("funnel: {enabled: true}\nsafety_filter: {kind: funnel}\n");
+  CHECK(on.safety_filter.kind == "funnel");
+  const DockingScenario legacy =
+      ParseDockingScenario("safety_filter:\n  kind: cbf\n  cbf: {k0: 2.5, k1: 4, margin: 0.1}\n", "s.yaml");
+  const SafetyFilterValues v = ResolveSafetyFilterSettings(legacy.safety_filter);
+  CHECK(v.Get("k0") == 2.5);
+  CHECK(v.Get("k1") == 4.0);
+  CHECK(v.Get("margin") == 0.1);
+  // The old writer's cbf map beside another kind: read, checked, and unused.
+  const DockingScenario dwell =
+      ParseDockingScenario("safety_filter:\n  kind: dwell_time_funnel\n  cbf: {k0: 2.5, k1: 4, margin: 0.1}\n");
+  CHECK(dwell.safety_filter.kind == "dwell_time_funnel");
+  CHECK(dwell.safety_filter.settings.empty());
   CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  cbf: {k0: -1}\n", "s.yaml"),
-                    Contains("s.yaml:2") && Contains("safety_filter.cbf.k0"));
+                    Contains("s.yaml:2") && Contains("safety_filter.cbf.k0 = -1 is out of range"));
+  CHECK_THROWS_WITH(ParseDockingScenario("safety_filter:\n  kind: cbf\n  k0: 2\n  cbf: {k0: 3}\n", "s.yaml"),
+                    Contains("given twice"));
+  // What the old writer wrote for the paper's scenario (its first lines, verbatim).
+  const DockingScenario written = ParseDockingScenario(
+      "funnel:  # funnel controller\n"
+      "  enabled: true  # true: funnel-guarded loop; false: pure RL, u = u_RL\n"
+      "safety_filter:  # what guards u_RL when funnel.enabled (docs/control.md)\n"
+      "  kind: dwell_time_funnel  # dwell_time_funnel (the seed's) | funnel (always on) | cbf | none\n"
+      "  cbf:  # exponential CBF\n"
+      "    k0: 1  # [1/s^2], > 0\n"
+      "    k1: 2  # [1/s], > 0\n"
+      "    margin: 0.05  # in [0, 1)\n");
+  CheckEqual(written, DockingScenario());
 }
 
 }  // namespace

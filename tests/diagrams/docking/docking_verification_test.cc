@@ -31,7 +31,7 @@ int Column(const std::string& name) {
 
 TEST_CASE("verify: without a filter the random class breaks, with the seed's filter it holds") {
   DockingScenario unguarded;
-  unguarded.funnel_enabled = false;
+  unguarded.safety_filter = SafetyFilterChoice("none");
   const auto broken = RunVerification(unguarded, Small({StressClass::kRandom}, 8), {});
   const StressClassSummary b = SummarizeStressClass(broken[0]);
   CHECK(b.violations == 8);  // the pure-RL loop leaves the funnel in every episode (docs/control.md: 100 of 100)
@@ -44,7 +44,7 @@ TEST_CASE("verify: without a filter the random class breaks, with the seed's fil
   CHECK(g.episodes_with_interventions > 0);
   // The CBF filter keeps |e1| inside (its margin 0.05) but does not bound |e2|: judged on |e1| alone.
   DockingScenario cbf;
-  cbf.safety_filter = SafetyFilterKind::kControlBarrier;
+  cbf.safety_filter = SafetyFilterChoice("cbf");
   const StressClassSummary c = SummarizeStressClass(RunVerification(cbf, Small({StressClass::kRandom}, 4), {})[0]);
   CHECK(c.violations == 0);
   CHECK(c.e2_quantiles.back() > 1.0);

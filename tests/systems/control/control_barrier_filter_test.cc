@@ -162,7 +162,8 @@ TEST_CASE("ControlBarrierFilter: refuses bad gains, a null model, a funnel witho
   CHECK_THROWS_WITH(ControlBarrierFilter(model, FunnelFunction::Custom([](double) { return 1.0; },
                                                                         [](double) { return 0.0; })),
                     Catch::Contains("no second derivative"));
-  CHECK(ControlBarrierFilter(model, phi).name() == "cbf");
+  CHECK(ControlBarrierFilter(model, phi).name() == "control_barrier_filter");
+  CHECK(ControlBarrierFilter(model, phi, {}, "barrier").name() == "barrier");
 }
 
 TEST_CASE("FunnelFunction::phi_ddot matches central differences of phi_dot", "[cbf]") {

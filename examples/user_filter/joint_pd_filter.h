@@ -1,7 +1,8 @@
 #pragma once
-// The worked example of docs/control.md: a user-written safety filter in ~30 lines.
-// Near the funnel's boundary it blends the learner's joint inputs into a PD pull
-// back toward the reference; the body inputs pass through.
+// The worked example of docs/control.md ("Writing a safety filter"): a user's safety
+// filter in ~30 lines, and its registration. Near the funnel's boundary it blends the
+// learner's joint inputs into a PD pull back toward the reference; the body inputs
+// pass through.
 #include <algorithm>
 #include <string>
 
@@ -35,5 +36,10 @@ class JointPdFilter final : public SafetyFilter {
   FunnelFunction phi_;
   double kp_, kd_;
 };
+
+// Registers JointPdFilter as "joint_pd" (settings kp, kd) in the global
+// SafetyLayerRegistry: then `safety_filter: {kind: joint_pd, kp: 4}` in a scenario
+// file, `--filter joint_pd` or Python's safety_filter = "joint_pd" choose it.
+void RegisterJointPdFilter();
 
 }  // namespace safedock::example
