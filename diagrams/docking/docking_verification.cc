@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "safedock/common/format.h"
+#include "safedock/diagrams/docking/safety_layer_registry.h"
 #include "safedock/common/random_numbers.h"
 #include "safedock/common/thread_pool.h"
 #include "safedock/diagrams/docking/docking_diagram.h"
@@ -99,7 +100,10 @@ std::vector<StressClass> AllStressClasses() {
   return all;
 }
 
-bool GuaranteesE2(const std::string& filter) { return filter == "dwell_time_funnel" || filter == "funnel"; }
+bool GuaranteesE2(const std::string& filter) {
+  const std::optional<SafetyContract> contract = RegisteredContract(filter);
+  return contract && contract->bounds_e2;
+}
 
 bool TrueErrorLeftFunnel(const DockingEpisodeResult& r) {
   return (r.violated && !r.violation_measured) || !(r.max_e1_norm < 1.0) ||

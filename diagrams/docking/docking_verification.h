@@ -57,8 +57,8 @@ struct VerificationEpisode {
 DockingEpisodeResult RunVerificationEpisode(const VerificationEpisode& episode);
 
 /// Whether the filter named `filter` (DockingDiagram::filter_name()) guarantees |e2| < 1
-/// too: the funnel controller's filters ("dwell_time_funnel", "funnel"), whose law is
-/// defined only there. Every filter is judged on the prescribed funnel |e1| < 1.
+/// too, as its registered contract says (the funnel controller's filters, whose law is
+/// defined only there). Every filter is judged on the prescribed funnel |e1| < 1.
 bool GuaranteesE2(const std::string& filter);
 /// Whether the true error left the funnel in `r`: an exit stopped the run (not one the
 /// filter measured through noise), or a recorded |e1| reached 1, or for a filter that

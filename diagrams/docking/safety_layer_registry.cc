@@ -1,6 +1,7 @@
 #include "safedock/diagrams/docking/safety_layer_registry.h"
 
 #include <algorithm>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -145,6 +146,22 @@ std::optional<SafetyFilterChoiceProblem> SafetyFilterChoiceError(const SafetyFil
 SafetyFilterValues ResolveSafetyFilterSettings(const SafetyFilterChoice& choice) {
   if (const auto problem = SafetyFilterChoiceError(choice)) throw std::invalid_argument(problem->message);
   return SafetyFilterValues(SafetyLayerRegistry::Global().Get(choice.kind).settings, choice.settings);
+}
+
+std::optional<SafetyContract> RegisteredContract(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, SafetyContract> cache;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = cache.find(name); it != cache.end()) return it->second;
+  }
+  if (SafetyLayerRegistry::Global().Find(name) == nullptr) return std::nullopt;
+  DockingScenario scenario;
+  scenario.safety_filter = SafetyFilterChoice(name);
+  const SafetyContract contract = MakeSafetyLayer(scenario)->contract();
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.emplace(name, contract);
+  return contract;
 }
 
 std::unique_ptr<SafetyLayer> MakeSafetyLayer(const DockingScenario& scenario) {

@@ -86,6 +86,11 @@ std::optional<SafetyFilterChoiceProblem> SafetyFilterChoiceError(const SafetyFil
 /// kind or key and the allowed ones).
 SafetyFilterValues ResolveSafetyFilterSettings(const SafetyFilterChoice& choice);
 
+/// The contract of the filter registered as `name` (with its default settings, on the
+/// paper's scenario), or nothing for a name not registered (a SafetyFilter handed to
+/// one loop through DockingLoopOptions::filter states none). Cached per name.
+std::optional<SafetyContract> RegisteredContract(const std::string& name);
+
 /// The layer `scenario.safety_filter` names, made by its registered factory.
 std::unique_ptr<SafetyLayer> MakeSafetyLayer(const DockingScenario& scenario);
 

@@ -27,13 +27,13 @@ struct SafetyFilterInput {
 /// loop (SafetyFilterBlock makes it a block; MakeDockingDiagram takes one). Immutable
 /// after construction: Filter() is const and may run on many threads at once; it
 /// runs at every derivative evaluation, so it should not allocate. Filters that need
-/// state or events (the seed's dwell-time funnel) are subdiagrams instead, see
+/// state or events (the paper's dwell-time funnel) are SafetyLayers instead, see
 /// docs/control.md.
 class SafetyFilter {
  public:
   virtual ~SafetyFilter() = default;
 
-  /// A short name for reports and errors, e.g. "cbf".
+  /// A short name for reports and errors, e.g. "control_barrier_filter".
   virtual std::string name() const = 0;
   /// Size n of the plant state.
   virtual int state_size() const = 0;
@@ -52,13 +52,14 @@ class SafetyFilter {
   SafetyFilter& operator=(const SafetyFilter&) = default;
 };
 
-/// The filter that does nothing: u = u_rl, activity 0 (the seed's "without the funnel").
+/// The filter that does nothing: u = u_rl, activity 0 (a SafetyFilter that passes
+/// through; the docking loop's unguarded layer is a cheaper pass-through block).
 class NoSafetyFilter final : public SafetyFilter {
  public:
   /// For a plant with `state_size`, `output_size` and `input_size` (each >= 1).
   NoSafetyFilter(int state_size, int output_size, int input_size);
-  /// "none".
-  std::string name() const override { return "none"; }
+  /// "pass_through".
+  std::string name() const override { return "pass_through"; }
   int state_size() const override { return n_; }
   int output_size() const override { return p_; }
   int input_size() const override { return m_; }
