@@ -3,6 +3,8 @@ safedock_object_library(safedock_common
   output_lock.cc
   output_folder.cc
   internal/yaml_reader.cc
+  internal/config_schema_yaml.cc
+  config_schema.cc
   crc32.cc
   format.cc
   cross_entropy_search.cc

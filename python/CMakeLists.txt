@@ -41,6 +41,7 @@ pybind11_add_module(safedock_python MODULE NO_EXTRAS  # no LTO: it doubles the l
   src/bind_policies.cc
   src/bind_diagrams.cc
   src/bind_blocks.cc
+  src/config_fields.cc
   $<$<BOOL:${SAFEDOCK_BUILD_PLANNING}>:src/bind_planning.cc>)
 target_link_libraries(safedock_python PRIVATE safedock::safedock)
 target_include_directories(safedock_python PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")

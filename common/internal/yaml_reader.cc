@@ -32,6 +32,19 @@ std::string_view WithoutPlus(std::string_view text) {
   return text;
 }
 
+// The whole number `text` spells (an optional sign, digits): nothing for other text;
+// sets `*out_of_range` (and returns nothing) beyond std::int64_t.
+std::optional<std::int64_t> ParseInteger(const std::string& text, bool* out_of_range) {
+  const std::string_view digits = WithoutPlus(text);
+  std::int64_t value = 0;
+  const auto result = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  *out_of_range = false;
+  if (digits.empty() || result.ptr != digits.data() + digits.size()) return std::nullopt;
+  if (result.ec == std::errc::result_out_of_range) *out_of_range = true;
+  if (result.ec != std::errc()) return std::nullopt;
+  return value;
+}
+
 // Refuses what yaml-cpp 0.7's LoadAll never returns from: a ',' at the top level
 // (yaml-cpp issue 1040, found by tests/fuzz). Its parser reads a null document there
 // without taking the token, so LoadAll adds null documents until memory runs out. This
@@ -166,20 +179,24 @@ double YamlValue::Number(Finiteness finiteness) const {
   return *value;
 }
 
+std::int64_t YamlValue::Int64() const {
+  const std::string& text = Scalar("an integer");
+  bool out_of_range = false;
+  const std::optional<std::int64_t> value = ParseInteger(text, &out_of_range);
+  if (!value && !out_of_range) Fail(path_ + " = '" + text + "' is not an integer");
+  if (out_of_range) Fail(path_ + " = '" + text + "' is beyond the range of a 64-bit integer");
+  return *value;
+}
+
 int YamlValue::Int() const {
   const std::string& text = Scalar("an integer");
-  const std::string_view digits = WithoutPlus(text);
-  long long value = 0;
-  const auto result = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (digits.empty() || result.ptr != digits.data() + digits.size() ||
-      (result.ec != std::errc() && result.ec != std::errc::result_out_of_range)) {
-    Fail(path_ + " = '" + text + "' is not an integer");
-  }
-  if (result.ec == std::errc::result_out_of_range || value < std::numeric_limits<int>::min() ||
-      value > std::numeric_limits<int>::max()) {
+  bool out_of_range = false;
+  const std::optional<std::int64_t> value = ParseInteger(text, &out_of_range);
+  if (!value && !out_of_range) Fail(path_ + " = '" + text + "' is not an integer");
+  if (out_of_range || *value < std::numeric_limits<int>::min() || *value > std::numeric_limits<int>::max()) {
     Fail(path_ + " = '" + text + "' is beyond the range of an int");
   }
-  return static_cast<int>(value);
+  return static_cast<int>(*value);
 }
 
 std::uint64_t YamlValue::Uint64() const {

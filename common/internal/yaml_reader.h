@@ -98,6 +98,8 @@ class YamlValue {
   double Number(Finiteness finiteness = Finiteness::kAnyDouble) const;
   /// A whole number in int's range.
   int Int() const;
+  /// A whole number in std::int64_t's range.
+  std::int64_t Int64() const;
   /// A whole number >= 0.
   std::uint64_t Uint64() const;
   /// true or false (also YAML 1.1's yes/no/on/off).

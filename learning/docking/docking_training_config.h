@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "safedock/common/config_schema.h"
 #include "safedock/diagrams/docking/docking_diagram.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
 #include "safedock/learning/rl/ppo_trainer.h"
@@ -54,6 +55,15 @@ struct DockingTrainingLimits {
   static constexpr double kMaxEvaluationSamples = 5e7;
 };
 
+/// The training config's schema: every key of its YAML file (kind, range, units, doc),
+/// in file order. It drives ParseDockingTrainingConfig, DockingTrainingConfigToYaml,
+/// ValidateDockingTrainingConfig (before the checks across fields), the Python
+/// properties of safedock.TrainingConfig and the settings table of docs/learning.md.
+const config::FieldTable<DockingTrainingConfig>& DockingTrainingConfigFields();
+/// The Markdown settings table of docs/learning.md ("The training config"): key,
+/// default, range, units and meaning of every field.
+std::string DockingTrainingConfigSettingsTable();
+
 /// Reads a training config from YAML text; keys left out keep their defaults, a
 /// relative scenario path is taken relative to `base_dir`. Throws
 /// std::invalid_argument "<source>:<line>: <key> ..." for unknown keys, keys given
@@ -65,7 +75,9 @@ DockingTrainingConfig LoadDockingTrainingConfig(const std::string& path);
 /// The config as YAML that ParseDockingTrainingConfig reads back identically (the
 /// scenario inlined as a file name only if it came from one).
 std::string DockingTrainingConfigToYaml(const DockingTrainingConfig& config);
-/// Throws std::invalid_argument naming the key for an out-of-range value.
+/// Throws std::invalid_argument "training config: <key> = <value> is out of range,
+/// expected <range>" for an out-of-range field (the messages of the reader, without a
+/// line), and for sizes whose products exceed DockingTrainingLimits.
 void ValidateDockingTrainingConfig(const DockingTrainingConfig& config);
 
 }  // namespace safedock::rl

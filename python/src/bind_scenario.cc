@@ -5,10 +5,12 @@
 #include <pybind11/stl.h>
 
 #include <fstream>
+#include <map>
 #include <stdexcept>
 #include <string>
 
 #include "bindings.h"
+#include "config_fields.h"
 #include "numpy_conversions.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
@@ -100,58 +102,27 @@ void BindDockingScenario(py::module_& m) {
   });
 }
 
-DockingObservation ParseObservation(const std::string& name) {
-  if (name == "full") return DockingObservation::kFull;
-  if (name == "seed") return DockingObservation::kSeed;
-  throw std::invalid_argument("observation = '" + name + "'; expected full (state, e, e_dot, t/T: 37) or seed (state: 18)");
-}
-
-FunnelExitTest ParseExitTest(const std::string& name) {
-  if (name == "sampled") return FunnelExitTest::kSampledComponents;
-  if (name == "continuous") return FunnelExitTest::kContinuousNorm;
-  throw std::invalid_argument("exit_test = '" + name + "'; expected sampled or continuous");
+// Every key of the training config's YAML is a property of its name, but for three:
+// `scenario` is the DockingScenario object (its file is `scenario_file`), `lambda` is a
+// Python keyword, and `exit_test` is the name the environments' arguments use.
+const std::map<std::string, std::string>& TrainingConfigRenames() {
+  static const std::map<std::string, std::string> renames = {
+      {"scenario", "scenario_file"}, {"lambda", "gae_lambda"}, {"violation_test", "exit_test"}};
+  return renames;
 }
 
 void BindTrainingConfigFields(py::class_<DockingTrainingConfig>& c) {
   c.def_readwrite("scenario", &DockingTrainingConfig::scenario, "The task's scenario (a copy: assign to change it).");
-  c.def_property(
-      "observation", [](const DockingTrainingConfig& t) { return t.observation == DockingObservation::kFull ? "full" : "seed"; },
-      [](DockingTrainingConfig& t, const std::string& name) { t.observation = ParseObservation(name); },
-      "'full' (37: state, e, e_dot, t/T) or 'seed' (18: the plant state).");
-  c.def_property(
-      "exit_test", [](const DockingTrainingConfig& t) { return std::string(FunnelExitTestName(t.exit_test)); },
-      [](DockingTrainingConfig& t, const std::string& name) { t.exit_test = ParseExitTest(name); },
-      "How a funnel-off episode detects an exit: 'sampled' (the seed's) or 'continuous'.");
-  c.def_readwrite("iterations", &DockingTrainingConfig::iterations, "PPO iterations of a run.");
-  c.def_readwrite("num_environments", &DockingTrainingConfig::num_environments, "Environments stepped together.");
-  c.def_readwrite("steps_per_environment", &DockingTrainingConfig::steps_per_environment, "Steps of each per iteration.");
-  c.def_readwrite("evaluate_every", &DockingTrainingConfig::evaluate_every, "Iterations between evaluations.");
-  c.def_readwrite("evaluation_episodes", &DockingTrainingConfig::evaluation_episodes, "Episodes per evaluation.");
-  c.def_readwrite("checkpoint_every", &DockingTrainingConfig::checkpoint_every, "Iterations between checkpoints.");
-  c.def_property(
-      "gamma", [](const DockingTrainingConfig& t) { return t.ppo.gamma; },
-      [](DockingTrainingConfig& t, double v) { t.ppo.gamma = v; }, "Discount, in [0, 1].");
-  c.def_property(
-      "gae_lambda", [](const DockingTrainingConfig& t) { return t.ppo.lambda; },
-      [](DockingTrainingConfig& t, double v) { t.ppo.lambda = v; }, "GAE lambda, in [0, 1].");
-  c.def_property(
-      "seed", [](const DockingTrainingConfig& t) { return t.ppo.seed; },
-      [](DockingTrainingConfig& t, std::uint64_t v) { t.ppo.seed = v; }, "The run's seed.");
-  c.def_property(
-      "learning_rate", [](const DockingTrainingConfig& t) { return t.ppo.update.learning_rate; },
-      [](DockingTrainingConfig& t, double v) { t.ppo.update.learning_rate = v; }, "Adam's learning rate.");
-  c.def_property(
-      "hidden", [](const DockingTrainingConfig& t) { return t.ppo.model.hidden; },
-      [](DockingTrainingConfig& t, const std::vector<int>& v) { t.ppo.model.hidden = v; }, "Hidden layer widths.");
+  DefFieldProperties(c, rl::DockingTrainingConfigFields(), TrainingConfigRenames(), "TrainingConfig");
 }
 
 void BindTrainingConfig(py::module_& m) {
   py::class_<DockingTrainingConfig> c(m, "TrainingConfig",
                                       "A PPO training run on the docking task (learning/docking/docking_training_config.h): "
                                       "the scenario, the observation, the exit test, PPO's settings. Every key of the "
-                                      "YAML format is reachable through to_yaml()/from_yaml(); the common ones are "
-                                      "properties.");
-  c.def(py::init<>(), "The seed's configuration.");
+                                      "YAML format is a property (fields() lists them; a value set is range-checked at "
+                                      "once, validate() checks across fields).");
+  c.def(py::init<>(), "The paper's configuration (the defaults of the training config file).");
   BindTrainingConfigFields(c);
   c.def("to_yaml", &rl::DockingTrainingConfigToYaml, "The config as YAML that from_yaml reads back identically.");
   c.def_static("from_yaml", &rl::ParseDockingTrainingConfig, py::arg("text"), py::arg("source") = "<config>",

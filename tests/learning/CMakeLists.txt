@@ -19,6 +19,8 @@ safedock_add_test(rl_seed_claims_test seed_claims_test.cc)
 safedock_add_test(rl_tube_claims_test tube_claims_test.cc)
 safedock_add_test(rl_docking_clearance_test docking_clearance_test.cc)
 safedock_add_test(rl_docking_training_config_test docking_training_config_test.cc)
+# It reads docs/learning.md and committed checkpoints from the source tree.
+target_compile_definitions(rl_docking_training_config_test PRIVATE SAFEDOCK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The same tests on a forced kernel set, and a bad SAFEDOCK_SIMD refused by name.
 foreach(simd generic bogus)
