@@ -88,6 +88,47 @@ class ScenarioTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, r"c\.yaml:1: .*num_environments"):
             safedock.TrainingConfig.from_yaml("num_environments: 0\n", "c.yaml")
 
+    def test_every_yaml_key_of_the_training_config_is_a_property(self):
+        fields = safedock.TrainingConfig.fields()
+        keys = [f["key"] for f in fields]
+        self.assertEqual(keys[:4], ["scenario", "observation", "violation_test", "iterations"])
+        self.assertEqual(len(keys), 26)
+        # Three names differ from their keys: the scenario object, a keyword, the environments' name.
+        names = {f["key"]: f["name"] for f in fields if f["name"] != f["key"]}
+        self.assertEqual(names, {"scenario": "scenario_file", "lambda": "gae_lambda", "violation_test": "exit_test"})
+        c = safedock.TrainingConfig()
+        for f in fields:
+            self.assertEqual(getattr(c, f["name"]), f["default"], f["key"])
+            self.assertIn(f"YAML key '{f['key']}'", getattr(safedock.TrainingConfig, f["name"]).__doc__)
+        # Each set value reaches the YAML under its key.
+        c.kl_coeff = 0.25
+        c.activation = "relu"
+        c.normalize_observations = True
+        c.seed = 2**64 - 1
+        c.gae_lambda = 0.5
+        text = c.to_yaml()
+        for line in ("kl_coeff: 0.25 ", "activation: relu ", "normalize_observations: true ",
+                     "seed: 18446744073709551615 ", "lambda: 0.5 "):
+            self.assertIn("\n" + line, text)
+        back = safedock.TrainingConfig.from_yaml(text)
+        self.assertEqual([getattr(back, f["name"]) for f in fields], [getattr(c, f["name"]) for f in fields])
+
+    def test_training_config_properties_refuse_bad_values_at_once(self):
+        c = safedock.TrainingConfig()
+        with self.assertRaisesRegex(ValueError, r"^TrainingConfig\.gamma: gamma = 1\.5 is out of range, expected 0 <= gamma <= 1$"):
+            c.gamma = 1.5
+        with self.assertRaisesRegex(ValueError, "hidden has 17 layer widths, expected 1 to 16"):
+            c.hidden = [8] * 17
+        with self.assertRaisesRegex(ValueError, "activation = 'sigmoid' is not a valid activation, expected tanh or relu"):
+            c.activation = "sigmoid"
+        with self.assertRaisesRegex(TypeError, r"TrainingConfig\.iterations takes an integer, got float"):
+            c.iterations = 2.5
+        with self.assertRaisesRegex(TypeError, r"TrainingConfig\.standardize_advantages takes True or False, got int"):
+            c.standardize_advantages = 1
+        with self.assertRaisesRegex(TypeError, r"TrainingConfig\.seed takes an integer >= 0"):
+            c.seed = -1
+        self.assertEqual((c.gamma, c.hidden, c.activation, c.iterations), (0.9, [256, 256], "tanh", 500))
+
 
 if __name__ == "__main__":
     unittest.main()
