@@ -296,7 +296,7 @@ std::string WriteYamlFields(const std::vector<FieldSpec>& specs, const std::vect
                             const std::vector<std::string>& header) {
   const std::vector<YamlLine> lines = FieldLines(specs, values);
   std::size_t width = 0;
-  for (const YamlLine& line : lines) width = std::max(width, line.text.size());
+  for (const YamlLine& line : lines) width = line.comment.empty() ? width : std::max(width, line.text.size());
   width = std::min<std::size_t>(width, 32) + 2;
   std::ostringstream out;
   for (const std::string& h : header) out << "# " << h << "\n";

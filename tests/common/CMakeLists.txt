@@ -14,3 +14,6 @@ safedock_add_test(trajectories_test
 # links yaml-cpp itself; the header is private and not installed).
 safedock_add_test(yaml_reader_test yaml_reader_test.cc)
 target_link_libraries(yaml_reader_test PRIVATE yaml-cpp)
+# common/config_schema.h with its private YAML reader (yaml-cpp, as above).
+safedock_add_test(config_schema_test config_schema_test.cc)
+target_link_libraries(config_schema_test PRIVATE yaml-cpp)
