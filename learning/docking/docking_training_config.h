@@ -13,24 +13,24 @@
 namespace safedock::rl {
 
 /// A training run: the task (scenario, observation), PPO's hyperparameters, the
-/// rollout layout and the bookkeeping. Defaults: the seed's scenario and RLlib's PPO
-/// defaults with the seed's overrides; 67 environments x 60 steps = 4020 samples
+/// rollout layout and the bookkeeping. Defaults: the paper's scenario and RLlib's PPO
+/// defaults with the paper's overrides; 67 environments x 60 steps = 4020 samples
 /// per iteration (RLlib's train batch of 4000 rounded up to whole 60-step episodes).
 struct DockingTrainingConfig {
-  std::string scenario_file;  ///< scenario YAML ("" = the built-in seed scenario)
+  std::string scenario_file;  ///< scenario YAML ("" = the paper's built-in scenario)
   DockingScenario scenario;   ///< loaded from scenario_file (or the default)
-  DockingObservation observation = DockingObservation::kFull;
-  /// How a funnel-off episode detects an exit (the seed's sampled component test by default).
+  DockingObservation observation = DockingObservation::kFull;  ///< what the policy sees (full: 37, seed: 18)
+  /// How a funnel-off episode detects an exit (the paper's sampled component test by default).
   FunnelExitTest exit_test = FunnelExitTest::kSampledComponents;
   PpoTrainerConfig ppo;
-  int iterations = 500;             ///< PPO iterations of the run (the seed's figures run to ~500)
+  int iterations = 500;             ///< PPO iterations of the run (the paper's figures run to ~500)
   int num_environments = 67;        ///< environments stepped together (one rollout each per iteration)
   int steps_per_environment = 60;   ///< steps of each per iteration
   int evaluate_every = 10;          ///< iterations between evaluations (0: only before and after)
   int evaluation_episodes = 100;    ///< episodes per evaluation
   int checkpoint_every = 10;        ///< iterations between kept checkpoints (the last is always written)
 
-  /// The seed's configuration.
+  /// The paper's configuration.
   DockingTrainingConfig();
 };
 
