@@ -57,7 +57,8 @@ std::string IntervalText(const FieldSpec& spec) {
 }
 
 bool IsNumeric(FieldKind kind) {
-  return kind == FieldKind::kDouble || kind == FieldKind::kInt || kind == FieldKind::kInt64 || kind == FieldKind::kUint64;
+  return kind == FieldKind::kDouble || kind == FieldKind::kInt || kind == FieldKind::kInt64 ||
+         kind == FieldKind::kUint64;
 }
 
 // Text YAML reads back as the same plain string: safe characters, not a null word.
@@ -121,7 +122,9 @@ std::string FormatFieldValue(const FieldSpec& spec, const FieldValue& value) {
     case FieldKind::kChoice: return std::get<std::string>(value);
     case FieldKind::kDoubleVector: {
       std::string text = "[";
-      for (const double x : std::get<std::vector<double>>(value)) text += (text.size() > 1 ? ", " : "") + FormatYamlDouble(x);
+      for (const double x : std::get<std::vector<double>>(value)) {
+        text += (text.size() > 1 ? ", " : "") + FormatYamlDouble(x);
+      }
       return text + "]";
     }
     case FieldKind::kIntList: {

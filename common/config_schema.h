@@ -172,7 +172,8 @@ constexpr FieldKind KindOf() {
   else if constexpr (std::is_same_v<T, std::string>) return FieldKind::kString;
   else if constexpr (std::is_same_v<T, std::vector<int>>) return FieldKind::kIntList;
   else {
-    static_assert(IsDoubleVector<T>::value, "Bind: double, int, int64, uint64, bool, string, vector<int> or a vector of doubles");
+    static_assert(IsDoubleVector<T>::value,
+                  "Bind: double, int, int64, uint64, bool, string, vector<int> or a vector of doubles");
     return FieldKind::kDoubleVector;
   }
 }
@@ -287,7 +288,8 @@ void ValidateFields(const FieldTable<Config>& table, const Config& config, const
 
 /// `config` as commented YAML (WriteYamlFields) that ReadFields reads back identically.
 template <class Config>
-std::string FieldsToYaml(const FieldTable<Config>& table, const Config& config, const std::vector<std::string>& header) {
+std::string FieldsToYaml(const FieldTable<Config>& table, const Config& config,
+                         const std::vector<std::string>& header) {
   return WriteYamlFields(Specs(table), Values(table, config), header);
 }
 

@@ -31,7 +31,8 @@ FieldValue ReadIntList(const FieldSpec& spec, const YamlValue& value, const Fiel
 // A vector of spec.size numbers, each range-checked at its own line.
 FieldValue ReadDoubleVector(const FieldSpec& spec, const YamlValue& value) {
   std::vector<double> numbers;
-  for (const YamlValue& element : value.Elements(spec.size, "a sequence of " + std::to_string(spec.size) + " numbers")) {
+  for (const YamlValue& element :
+       value.Elements(spec.size, "a sequence of " + std::to_string(spec.size) + " numbers")) {
     numbers.push_back(element.Number());
     FailIf(element, config::CheckFieldNumber(spec, numbers.back()));
   }

@@ -40,11 +40,13 @@ void AddTaskFields(FieldTable<DockingTrainingConfig>& t) {
   t.push_back(BindChoice<DockingTrainingConfig>(
       {.key = "observation",
        .doc = "what the policy sees: full (state, e, e_dot, t/T: 37; ours) or seed (the plant state: 18, the paper's)"},
-      &DockingTrainingConfig::observation, std::vector<std::pair<std::string, DockingObservation>>{
-                                               {"full", DockingObservation::kFull}, {"seed", DockingObservation::kSeed}}));
+      &DockingTrainingConfig::observation,
+      std::vector<std::pair<std::string, DockingObservation>>{{"full", DockingObservation::kFull},
+                                                              {"seed", DockingObservation::kSeed}}));
   t.push_back(BindChoice<DockingTrainingConfig>(
       {.key = "violation_test",
-       .doc = "funnel off: sampled (the paper's: some |e_i| > 1/phi at a sample) or continuous (|e| = 1/phi, any time)"},
+       .doc =
+           "funnel off: sampled (the paper's: some |e_i| > 1/phi at a sample) or continuous (|e| = 1/phi, any time)"},
       &DockingTrainingConfig::exit_test,
       std::vector<std::pair<std::string, FunnelExitTest>>{{"sampled", FunnelExitTest::kSampledComponents},
                                                           {"continuous", FunnelExitTest::kContinuousNorm}}));
@@ -85,12 +87,13 @@ void AddModelFields(FieldTable<DockingTrainingConfig>& t) {
                       [](auto& c) -> auto& { return c.ppo.gamma; }));
   t.push_back(Bind<C>({.key = "lambda", .range = FieldRange().AtLeast(0).AtMost(1), .doc = "GAE lambda (RLlib's)"},
                       [](auto& c) -> auto& { return c.ppo.lambda; }));
-  t.push_back(Bind<C>({.key = "hidden",
-                       .range = FieldRange().AtLeast(1).AtMost(Limits::kMaxHiddenWidth).Count(1, Limits::kMaxHiddenLayers),
-                       .units = "neurons",
-                       .doc = "hidden layer widths of each network, policy and value apart (RLlib's fcnet_hiddens)",
-                       .items = "layer widths"},
-                      [](auto& c) -> auto& { return c.ppo.model.hidden; }));
+  t.push_back(Bind<C>(
+      {.key = "hidden",
+       .range = FieldRange().AtLeast(1).AtMost(Limits::kMaxHiddenWidth).Count(1, Limits::kMaxHiddenLayers),
+       .units = "neurons",
+       .doc = "hidden layer widths of each network, policy and value apart (RLlib's fcnet_hiddens)",
+       .items = "layer widths"},
+      [](auto& c) -> auto& { return c.ppo.model.hidden; }));
   t.push_back(BindChoice<C>({.key = "activation", .doc = "hidden activation (RLlib's fcnet_activation)"},
                             [](auto& c) -> auto& { return c.ppo.model.activation; },
                             std::vector<std::pair<std::string, nn::Activation>>{{"tanh", nn::Activation::kTanh},
@@ -122,8 +125,9 @@ void AddUpdateFields(FieldTable<DockingTrainingConfig>& t) {
   t.push_back(Bind<C>({.key = "kl_coeff", .range = finite,
                        .doc = "initial KL coefficient, adapted x1.5 / x0.5 after every update (the paper's)"},
                       [](auto& c) -> auto& { return c.ppo.update.loss.kl_coeff; }));
-  t.push_back(Bind<C>({.key = "clip_param", .range = finite, .doc = "eps of the ratio clip [1 - eps, 1 + eps] (RLlib's)"},
-                      [](auto& c) -> auto& { return c.ppo.update.loss.clip_param; }));
+  t.push_back(Bind<C>(
+      {.key = "clip_param", .range = finite, .doc = "eps of the ratio clip [1 - eps, 1 + eps] (RLlib's)"},
+      [](auto& c) -> auto& { return c.ppo.update.loss.clip_param; }));
   t.push_back(Bind<C>({.key = "vf_clip_param", .range = FieldRange().Above(0),
                        .doc = "cap on the squared value error (RLlib's)"},
                       [](auto& c) -> auto& { return c.ppo.update.loss.vf_clip_param; }));
@@ -170,11 +174,11 @@ void CheckAcrossFields(const DockingTrainingConfig& c, const Fail& fail) {
   const double log_period = c.scenario.log_period > 0.0 ? c.scenario.log_period : 0.1;
   const double samples = c.evaluation_episodes * (c.scenario.horizon / log_period);
   if (!(samples <= Limits::kMaxEvaluationSamples)) {
-    fail("evaluation_episodes", "evaluation_episodes x horizon / log period = " + std::to_string(c.evaluation_episodes) +
-                                    " x " + FormatYamlDouble(c.scenario.horizon) + " s / " +
-                                    FormatYamlDouble(log_period) + " s = " + FormatForMessage(samples) +
-                                    " logged samples per evaluation, expected at most " +
-                                    FormatForMessage(Limits::kMaxEvaluationSamples));
+    fail("evaluation_episodes",
+         "evaluation_episodes x horizon / log period = " + std::to_string(c.evaluation_episodes) + " x " +
+             FormatYamlDouble(c.scenario.horizon) + " s / " + FormatYamlDouble(log_period) +
+             " s = " + FormatForMessage(samples) + " logged samples per evaluation, expected at most " +
+             FormatForMessage(Limits::kMaxEvaluationSamples));
   }
   const double steps = c.scenario.horizon / c.scenario.policy_period;
   if (!(std::abs(steps - std::round(steps)) <= 1e-9 * steps)) {
@@ -216,7 +220,8 @@ DockingTrainingConfig ParseDockingTrainingConfig(const std::string& yaml, const 
     c.scenario = LoadDockingScenario(path.string());
     c.scenario_file = path.string();
   }
-  CheckAcrossFields(c, [&document](const std::string& key, const std::string& message) { document.Fail({key}, message); });
+  CheckAcrossFields(c,
+                    [&document](const std::string& key, const std::string& message) { document.Fail({key}, message); });
   return c;
 }
 

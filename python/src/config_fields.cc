@@ -80,7 +80,8 @@ FieldValue FieldFromPython(const FieldSpec& spec, py::handle value, const std::s
   } catch (const py::cast_error&) {
     RefuseType(spec, value, where);
   }
-  if (const auto message = config::CheckFieldValue(spec, converted)) throw std::invalid_argument(where + ": " + *message);
+  if (const auto message = config::CheckFieldValue(spec, converted))
+    throw std::invalid_argument(where + ": " + *message);
   return converted;
 }
 

@@ -48,7 +48,8 @@ void DefFieldProperties(pybind11::class_<Config>& c, const config::FieldTable<Co
         FieldDocstring(field.spec).c_str());
   }
   c.def_static(
-      "fields", [&table, renames] { return FieldDescriptions(config::Specs(table), config::Values(table, Config{}), renames); },
+      "fields",
+      [&table, renames] { return FieldDescriptions(config::Specs(table), config::Values(table, Config{}), renames); },
       "One dict per YAML key: key, name (of its property), kind, default, range, units, doc.");
 }
 

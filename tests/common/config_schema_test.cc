@@ -32,10 +32,12 @@ struct Sample {
 
 const FieldTable<Sample>& SampleFields() {
   static const FieldTable<Sample> table = {
-      Bind<Sample>({.key = "horizon", .range = FieldRange().Above(0).Below(kInfinity), .units = "s", .doc = "episode length"},
-                   &Sample::horizon),
-      BindChoice<Sample>({.key = "integrator.scheme", .doc = "the method"}, &Sample::scheme,
-                         std::vector<std::pair<std::string, Scheme>>{{"rk4", Scheme::kRk4}, {"dopri5", Scheme::kDopri5}}),
+      Bind<Sample>(
+          {.key = "horizon", .range = FieldRange().Above(0).Below(kInfinity), .units = "s", .doc = "episode length"},
+          &Sample::horizon),
+      BindChoice<Sample>(
+          {.key = "integrator.scheme", .doc = "the method"}, &Sample::scheme,
+          std::vector<std::pair<std::string, Scheme>>{{"rk4", Scheme::kRk4}, {"dopri5", Scheme::kDopri5}}),
       Bind<Sample>({.key = "integrator.rtol", .range = FieldRange().Above(0).AtMost(1), .doc = "relative tolerance"},
                    &Sample::rtol),
       Bind<Sample>({.key = "integrator.max_steps", .range = FieldRange().AtLeast(1), .doc = "step budget"},
@@ -99,16 +101,19 @@ TEST_CASE("Config schema: nested keys are written as nested maps, commented, and
 TEST_CASE("Config schema: nested maps refuse unknown keys, values and elements out of range at their lines") {
   CHECK(Error("integrator:\n  rtol: 0.1\n  rtoll: 0.2\n") ==
         "t.yaml:3: unknown key 'integrator.rtoll'; expected one of scheme, rtol, max_steps");
-  CHECK(Error("integrator:\n  rtol: 0\n") == "t.yaml:2: integrator.rtol = 0.0 is out of range, expected 0 < integrator.rtol <= 1");
+  CHECK(Error("integrator:\n  rtol: 0\n") ==
+        "t.yaml:2: integrator.rtol = 0.0 is out of range, expected 0 < integrator.rtol <= 1");
   CHECK(Error("integrator:\n  max_steps: 0\n") ==
         "t.yaml:2: integrator.max_steps = 0 is out of range, expected integrator.max_steps >= 1");
   CHECK(Error("integrator: {scheme: euler}\n") ==
         "t.yaml:1: integrator.scheme = 'euler' is not a valid scheme, expected rk4 or dopri5");
-  CHECK(Error("funnel:\n  phi: {r0: -1}\n") == "t.yaml:2: funnel.phi.r0 = -1.0 is out of range, expected funnel.phi.r0 > 0");
+  CHECK(Error("funnel:\n  phi: {r0: -1}\n") ==
+        "t.yaml:2: funnel.phi.r0 = -1.0 is out of range, expected funnel.phi.r0 > 0");
   CHECK(Error("x0: [1, 2]\n") == "t.yaml:1: x0 has 2 entries, expected 3");
   CHECK(Error("x0:\n  - 1\n  - 11\n  - 0\n") == "t.yaml:3: x0 = 11.0 is out of range, expected -10 <= x0 <= 10");
   CHECK(Error("funnel: 3\n") == "t.yaml:1: funnel is a scalar ('3'), expected a map with keys phi, enabled");
-  CHECK(Error("integrator:\n  rtol: 0.1\n  rtol: 0.2\n") == "t.yaml:3: duplicate key 'integrator.rtol' (first given at line 2)");
+  CHECK(Error("integrator:\n  rtol: 0.1\n  rtol: 0.2\n") ==
+        "t.yaml:3: duplicate key 'integrator.rtol' (first given at line 2)");
   CHECK(Error("horizon: .nan\n") == "t.yaml:1: horizon = .nan is out of range, expected 0 < horizon < inf");
 }
 
@@ -137,7 +142,8 @@ TEST_CASE("Config schema: an in-memory value is checked with the reader's messag
   CHECK(message == "x0: x0 = 20.0 is out of range, expected -10 <= x0 <= 10");
   FieldSpec list{.key = "widths", .kind = FieldKind::kIntList, .range = FieldRange().AtLeast(1).Count(1, 2)};
   CHECK(CheckFieldValue(list, std::vector<std::int64_t>{1, 2, 3}) == "widths has 3 entries, expected 1 to 2");
-  CHECK(CheckFieldValue(list, std::vector<std::int64_t>{1, 3000000000}) == "widths = 3000000000 is beyond the range of an int");
+  CHECK(CheckFieldValue(list, std::vector<std::int64_t>{1, 3000000000}) ==
+        "widths = 3000000000 is beyond the range of an int");
   CHECK(DescribeRange(list) == "1 to 2 entries, each widths >= 1");
   FieldSpec seed{.key = "seed", .kind = FieldKind::kUint64, .range = FieldRange().AtMost(10)};
   CHECK(CheckFieldValue(seed, std::uint64_t{18446744073709551615u}) ==
@@ -154,7 +160,10 @@ TEST_CASE("Config schema: fields of one map must be contiguous") {
 TEST_CASE("Config schema: a run-time schema reads, checks, writes and tables a map of numbers") {
   const std::vector<FieldSpec> specs = {
       {.key = "safety_filter.gain", .range = FieldRange().Above(0), .units = "1/s", .doc = "CBF gain"},
-      {.key = "safety_filter.margin", .range = FieldRange().AtLeast(0).Below(1), .units = "m", .doc = "distance margin"}};
+      {.key = "safety_filter.margin",
+       .range = FieldRange().AtLeast(0).Below(1),
+       .units = "m",
+       .doc = "distance margin"}};
   std::map<std::string, double> settings = {{"safety_filter.gain", 2.0}, {"safety_filter.margin", 0.1}};
   auto read = [&](const std::string& yaml) {
     internal::YamlDocument document("f.yaml", "the scenario");

@@ -84,7 +84,8 @@ TEST_CASE("Training config: sizes beyond the limits are refused with the key, li
   for (int i = 0; i < 1000000; ++i) huge += i ? ", 8" : "8";
   CHECK(Error(huge + "]\n") == "t.yaml:1: hidden has 1000000 layer widths, expected 1 to 16");
   CHECK(Error("hidden: []\n") == "t.yaml:1: hidden has 0 layer widths, expected 1 to 16");
-  CHECK(Error("iterations: 2\nhidden: [8, 0]\n") == "t.yaml:2: hidden = 0 is out of range, expected 1 <= hidden <= 4096");
+  CHECK(Error("iterations: 2\nhidden: [8, 0]\n") ==
+        "t.yaml:2: hidden = 0 is out of range, expected 1 <= hidden <= 4096");
   CHECK(Error("hidden: [100000, 100000]\n") ==
         "t.yaml:1: hidden = 100000 is out of range, expected 1 <= hidden <= 4096");
   CHECK(Error("hidden: [4096, 4096, 4096]\n") ==
@@ -305,7 +306,8 @@ std::string SourceFile(const std::string& relative) {
 }
 
 TEST_CASE("Training config: configs written by earlier versions (as checkpoints embed them) still read") {
-  const Checkpoint full = Checkpoint::Load(std::string(SAFEDOCK_SOURCE_DIR) + "/tests/fuzz/corpus/checkpoint/tiny_training.ckpt");
+  const Checkpoint full =
+      Checkpoint::Load(std::string(SAFEDOCK_SOURCE_DIR) + "/tests/fuzz/corpus/checkpoint/tiny_training.ckpt");
   const DockingTrainingConfig a = Parse(full.Get("config"));
   CHECK(a.observation == DockingObservation::kFull);
   CHECK(a.ppo.model.hidden == std::vector<int>{2});
