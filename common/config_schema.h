@@ -18,7 +18,8 @@
 ///   member and a FieldValue. Bind() deduces the kind from the member's type (double,
 ///   int, std::int64_t, std::uint64_t, bool, std::string, std::vector<int>, or a
 ///   vector of doubles with size() and operator[], e.g. a fixed-size Eigen vector);
-///   BindChoice() binds an enum by name. A FieldTable<Config> (a vector of them) then
+///   BindChoice() binds an enum by name, BindMapEntry() one number of a map member (a
+///   run-time schema's values). A FieldTable<Config> (a vector of them) then
 ///   drives the templates below, and ReadFields() in common/internal/config_schema_yaml.h
 ///   reads YAML into a config (yaml-cpp stays out of this header).
 ///
@@ -258,6 +259,22 @@ Field<Config> BindChoice(FieldSpec spec, Access access, std::vector<std::pair<st
     }
     throw std::invalid_argument(key + " = '" + std::get<std::string>(v) + "' is not one of its names");
   };
+  return Field<Config>{std::move(spec), std::move(get), std::move(set)};
+}
+
+/// A field for the number `name` in a map member that `access` reaches (e.g. a
+/// std::map<std::string, double> of a filter's settings, whose specs come at run time):
+/// spec.kind becomes kDouble; getting an entry the map lacks throws std::out_of_range.
+template <class Config, class Access>
+Field<Config> BindMapEntry(FieldSpec spec, Access access, std::string name) {
+  spec.kind = FieldKind::kDouble;
+  auto get = [access, name](const Config& c) -> FieldValue {
+    const auto& map = std::invoke(access, c);
+    const auto it = map.find(name);
+    if (it == map.end()) throw std::out_of_range("no setting '" + name + "'");
+    return double{it->second};
+  };
+  auto set = [access, name](Config& c, const FieldValue& v) { std::invoke(access, c)[name] = std::get<double>(v); };
   return Field<Config>{std::move(spec), std::move(get), std::move(set)};
 }
 

@@ -193,5 +193,36 @@ TEST_CASE("Config schema: a run-time schema reads, checks, writes and tables a m
         "| `safety_filter.margin` | `0.1` | 0 <= safety_filter.margin < 1 | m | distance margin |\n");
 }
 
+// The same settings as fields of a config (the filter's specs bound at run time to a map member).
+struct Guarded {
+  std::string filter = "cbf";
+  std::map<std::string, double> settings = {{"gain", 2.0}, {"margin", 0.1}};
+};
+
+TEST_CASE("Config schema: a run-time schema's entries bind into a config's table beside its fixed fields") {
+  const std::vector<FieldSpec> filter_specs = {  // as a registered filter would supply them
+      {.key = "gain", .range = FieldRange().Above(0), .units = "1/s", .doc = "CBF gain"},
+      {.key = "margin", .range = FieldRange().AtLeast(0).Below(1), .units = "m", .doc = "distance margin"}};
+  FieldTable<Guarded> table = {Bind<Guarded>({.key = "filter", .doc = "the filter"}, &Guarded::filter)};
+  for (FieldSpec spec : filter_specs) {
+    const std::string name = spec.key;
+    spec.key = "safety_filter." + name;
+    table.push_back(BindMapEntry<Guarded>(spec, &Guarded::settings, name));
+  }
+  internal::YamlDocument document("g.yaml", "the scenario");
+  internal::YamlMapReader root = document.Root("filter: cbf\nsafety_filter: {margin: 0.25}\n");
+  internal::FieldReader reader(&root);
+  Guarded g;
+  internal::ReadFields(reader, table, &g);
+  reader.RefuseUnknownKeys();
+  CHECK(g.settings == std::map<std::string, double>{{"gain", 2.0}, {"margin", 0.25}});
+  g.settings["gain"] = -1.0;
+  std::string message;
+  ValidateFields(table, g, [&](const std::string&, const std::string& m) { message = m; });
+  CHECK(message == "safety_filter.gain = -1.0 is out of range, expected safety_filter.gain > 0");
+  g.settings.erase("gain");
+  CHECK_THROWS_WITH(Values(table, g), "no setting 'gain'");
+}
+
 }  // namespace
 }  // namespace safedock::config
