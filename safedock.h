@@ -3,6 +3,7 @@
 /// The umbrella header: the whole public API of safedock.
 
 #include "safedock/common/atomic_file.h"
+#include "safedock/common/available_cores.h"
 #include "safedock/common/crc32.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/output_folder.h"

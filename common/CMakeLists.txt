@@ -8,5 +8,6 @@ safedock_object_library(safedock_common
   cross_entropy_search.cc
   csv.cc
   thread_pool.cc
+  available_cores.cc
   trajectories/quintic_spline.cc
   trajectories/reference_file.cc)

@@ -40,7 +40,7 @@ std::string Join(const std::vector<std::string>& v) {
 
 NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header,
                           const std::vector<std::string>& may_be_nan) {
-  RequireNotDirectory(path, "CSV file");
+  RequireRegularFile(path, "CSV file");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the file");
   NumericCsv table;

@@ -11,6 +11,7 @@
 
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
+#include "safedock/common/input_file.h"
 #include "safedock/common/trajectories/reference_file.h"
 
 namespace safedock {
@@ -152,6 +153,7 @@ std::string ReferencePlanYaml(const ReferencePlan& plan, const CollisionWorld& w
 }
 
 std::optional<Scene> LoadReferenceScene(const std::string& path) {
+  RequireRegularFile(path, "reference file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -91,7 +91,7 @@ std::shared_ptr<const QuinticSpline> ParseReferenceFile(const std::string& yaml,
 }
 
 std::shared_ptr<const QuinticSpline> LoadReferenceFile(const std::string& path) {
-  RequireNotDirectory(path, "reference file");
+  RequireRegularFile(path, "reference file");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("reference file '" + path + "' cannot be read");
   std::ostringstream text;

@@ -196,6 +196,7 @@ DockingTrainingConfig ParseDockingTrainingConfig(const std::string& yaml, const 
   if (!c.scenario_file.empty()) {
     std::filesystem::path path(c.scenario_file);
     if (path.is_relative() && !base_dir.empty()) path = std::filesystem::path(base_dir) / path;
+    RequireRegularFile(path.string(), "scenario file");  // LoadDockingScenario refuses directories only
     c.scenario = LoadDockingScenario(path.string());
     c.scenario_file = path.string();
   }
@@ -204,7 +205,7 @@ DockingTrainingConfig ParseDockingTrainingConfig(const std::string& yaml, const 
 }
 
 DockingTrainingConfig LoadDockingTrainingConfig(const std::string& path) {
-  RequireNotDirectory(path, "training config");
+  RequireRegularFile(path, "training config");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot read the training config");
   std::stringstream text;

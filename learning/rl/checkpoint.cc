@@ -244,7 +244,7 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& source
 }
 
 Checkpoint Checkpoint::Load(const std::string& path) {
-  RequireNotDirectory(path, "checkpoint");
+  RequireRegularFile(path, "checkpoint");
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw std::runtime_error("cannot read checkpoint '" + path + "': " + std::strerror(errno));
   std::string bytes;

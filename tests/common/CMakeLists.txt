@@ -5,7 +5,8 @@ safedock_add_test(common_test
   output_lock_test.cc
   output_folder_test.cc
   format_test.cc
-  cross_entropy_search_test.cc)
+  cross_entropy_search_test.cc
+  input_checks_test.cc)
 # common/trajectories/: the polynomial pieces and the quintic spline.
 safedock_add_test(trajectories_test
   trajectories/polynomial_piece_test.cc
