@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "safedock/common/format.h"
 #include "safedock/common/input_file.h"
@@ -67,6 +68,14 @@ void Check(const Scene& s, const Reporter& fail) {
   RequireFiniteVector(s.joint_upper, "chaser.joint_upper", fail);
   for (int j = 0; j < 3; ++j) {
     const std::string index = "[" + std::to_string(j) + "]";
+    for (const auto& [key, value] : {std::pair<const char*, double>{"chaser.joint_lower", s.joint_lower[j]},
+                                    std::pair<const char*, double>{"chaser.joint_upper", s.joint_upper[j]}}) {
+      if (std::abs(value) > Scene::kMaxJointLimit) {
+        fail({key + index}, key + index + " = " + FormatDouble(value) + " rad is out of range, expected -" +
+                                FormatDouble(Scene::kMaxJointLimit) + " <= " + key + index + " <= " +
+                                FormatDouble(Scene::kMaxJointLimit) + " (two whole turns either way)");
+      }
+    }
     if (!(s.joint_lower[j] < s.joint_upper[j])) {
       fail({"chaser.joint_lower" + index, "chaser.joint_upper" + index},
            "chaser.joint_lower" + index + " = " + FormatDouble(s.joint_lower[j]) + " is not below chaser.joint_upper" +
@@ -241,7 +250,7 @@ Scene ParseScene(const std::string& yaml, const std::string& source) {
 }
 
 Scene LoadScene(const std::string& path) {
-  RequireNotDirectory(path, "scene file");
+  RequireRegularFile(path, "scene file");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("scene file '" + path + "' cannot be read");
   std::ostringstream text;

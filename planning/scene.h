@@ -46,9 +46,13 @@ struct Scene {
   Eigen::Matrix<double, 6, 1> body_pose = Eigen::Matrix<double, 6, 1>::Zero();
   /// Start joint angles (theta1, psi1, theta2) [rad].
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
-  /// Lower joint limits of the planning space [rad].
+  /// The largest |joint limit| [rad]: two whole turns either way. Wider limits mean
+  /// nothing for the arm's revolute joints, and the planner's motion checks, stepped
+  /// through the space's extent, would then outlast any time limit.
+  static constexpr double kMaxJointLimit = 4.0 * 3.14159265358979323846;
+  /// Lower joint limits of the planning space [rad], >= -kMaxJointLimit.
   Eigen::Vector3d joint_lower = Eigen::Vector3d::Constant(-3.14159265358979323846);
-  /// Upper joint limits of the planning space [rad].
+  /// Upper joint limits of the planning space [rad], <= kMaxJointLimit.
   Eigen::Vector3d joint_upper = Eigen::Vector3d::Constant(3.14159265358979323846);
   /// Target frame T in N: origin (x, y, z) [m] and Z-Y-X Euler angles (roll, pitch, yaw) [rad].
   Eigen::Matrix<double, 6, 1> target_pose = Eigen::Matrix<double, 6, 1>::Zero();
