@@ -93,6 +93,105 @@ HighGainEigenvalues HighGainEigenvaluesAt(const SatelliteDynamics& dynamics, con
   return r;
 }
 
+namespace {
+
+// The orientation factors of one body orientation: g^T = blockdiag(R, E^T) and
+// g^-1 = blockdiag(R, E^-1).
+struct Orientation {
+  Matrix3d R, Et, Einv;
+  double phi, theta, psi;
+};
+
+// Every orientation of the grid (phi, theta, psi each over `body_angles`), psi fastest.
+std::vector<Orientation> Orientations(const SatelliteDynamics& dynamics, const std::vector<double>& body_angles) {
+  std::vector<Orientation> orientations;
+  orientations.reserve(body_angles.size() * body_angles.size() * body_angles.size());
+  for (double phi : body_angles) {
+    for (double theta : body_angles) {
+      for (double psi : body_angles) {
+        Vector9d q = Vector9d::Zero();
+        q(3) = phi;
+        q(4) = theta;
+        q(5) = psi;
+        const Matrix6d gt = dynamics.InputGain(q);
+        Orientation o;
+        o.R = gt.topLeftCorner<3, 3>();
+        o.Et = gt.bottomRightCorner<3, 3>();
+        o.Einv = o.Et.transpose().inverse();
+        o.phi = phi;
+        o.theta = theta;
+        o.psi = psi;
+        orientations.push_back(o);
+      }
+    }
+  }
+  return orientations;
+}
+
+// The arm factors of one arm configuration: M_nu, M_nu^-1 and M_nu^-1 M_nu2.
+struct ArmFactors {
+  Matrix6d mnu, mnu_inv;
+  Matrix63d kp;
+};
+
+ArmFactors ArmFactorsAt(const SatelliteDynamics& dynamics, const Eigen::Vector3d& arm) {
+  ArmFactors f;
+  Matrix63d mnu2;
+  dynamics.BodyFrameMass(arm, &f.mnu, &mnu2);
+  const Eigen::LLT<Matrix6d> llt(f.mnu);
+  f.mnu_inv = llt.solve(Matrix6d::Identity());
+  f.kp = llt.solve(mnu2);  // M_nu^-1 M_nu2
+  return f;
+}
+
+// The three running minima over the grid.
+struct Minima {
+  RunningMinimum<6> first_six_rows;
+  RunningMinimum<6> seed_check;
+  RunningMinimum<9> full_input_matrix;
+  SquareMatrix<9> sb;  // sym(B), its constant lower-right identity set once
+
+  Minima() {
+    sb.setZero();
+    sb.bottomRightCorner<3, 3>().setIdentity();
+  }
+
+  // Offers the grid point of orientation `o` and arm configuration `arm` (factors `f`).
+  void Offer(const Orientation& o, const ArmFactors& f, const Eigen::Vector3d& arm) {
+    Vector9d q = Vector9d::Zero();
+    q << 0.0, 0.0, 0.0, o.phi, o.theta, o.psi, arm[0], arm[1], arm[2];
+    // A = M11^-1 g^T = g^-1 M_nu^-1.
+    Matrix6d a;
+    a.topRows<3>().noalias() = o.R * f.mnu_inv.topRows<3>();
+    a.bottomRows<3>().noalias() = o.Einv * f.mnu_inv.bottomRows<3>();
+    const Matrix6d s1 = SymmetricPart<6>(a);
+    first_six_rows.Offer(s1, q);
+
+    // M11 = g^T M_nu g, then g^T M11.
+    Matrix6d gt_mnu;  // g^T M_nu
+    gt_mnu.topRows<3>().noalias() = o.R * f.mnu.topRows<3>();
+    gt_mnu.bottomRows<3>().noalias() = o.Et * f.mnu.bottomRows<3>();
+    Matrix6d m11;  // (g^T M_nu) g, g = blockdiag(R^T, E)
+    m11.leftCols<3>().noalias() = gt_mnu.leftCols<3>() * o.R.transpose();
+    m11.rightCols<3>().noalias() = gt_mnu.rightCols<3>() * o.Et.transpose();
+    Matrix6d p;  // g^T M11
+    p.topRows<3>().noalias() = o.R * m11.topRows<3>();
+    p.bottomRows<3>().noalias() = o.Et * m11.bottomRows<3>();
+    seed_check.Offer(SymmetricPart<6>(p), q);
+
+    // sym(B) = [[sym(A), -K/2], [-K^T/2, I]], K = g^-1 M_nu^-1 M_nu2.
+    Matrix63d k;
+    k.topRows<3>().noalias() = o.R * f.kp.topRows<3>();
+    k.bottomRows<3>().noalias() = o.Einv * f.kp.bottomRows<3>();
+    sb.topLeftCorner<6, 6>() = s1;
+    sb.topRightCorner<6, 3>() = -0.5 * k;
+    sb.bottomLeftCorner<3, 6>() = -0.5 * k.transpose();
+    full_input_matrix.Offer(sb, q);
+  }
+};
+
+}  // namespace
+
 // Structure used for speed (all exact identities, see docs/model.md):
 // * M, g, B do not depend on x, y, z: those are set to 0.
 // * With g = blockdiag(R_B^T, E) (so g^T = InputGain) and the body-frame
@@ -114,92 +213,24 @@ HighGainCheckResult CheckHighGain(const SatelliteDynamics& dynamics, int points_
   }
   const int n = points_per_axis;
   const double pi = std::numbers::pi;
-  const std::vector<double> body_angles = Linspace(-pi / 8.0, pi / 8.0, n);
   const std::vector<double> arm_angles = Linspace(-pi, pi, n);
-
-  // Orientation factors: g^T = blockdiag(R, E^T) and g^-1 = blockdiag(R, E^-1).
-  struct Orientation {
-    Matrix3d R, Et, Einv;
-    double phi, theta, psi;
-  };
-  std::vector<Orientation> orientations;
-  orientations.reserve(static_cast<std::size_t>(n * n * n));
-  for (double phi : body_angles) {
-    for (double theta : body_angles) {
-      for (double psi : body_angles) {
-        Vector9d q = Vector9d::Zero();
-        q(3) = phi;
-        q(4) = theta;
-        q(5) = psi;
-        const Matrix6d gt = dynamics.InputGain(q);
-        Orientation o;
-        o.R = gt.topLeftCorner<3, 3>();
-        o.Et = gt.bottomRightCorner<3, 3>();
-        o.Einv = o.Et.transpose().inverse();
-        o.phi = phi;
-        o.theta = theta;
-        o.psi = psi;
-        orientations.push_back(o);
-      }
-    }
-  }
-
-  RunningMinimum<6> first_six_rows;
-  RunningMinimum<6> seed_check;
-  RunningMinimum<9> full_input_matrix;
-  SquareMatrix<9> sb;
-  sb.bottomRightCorner<3, 3>().setIdentity();
-
+  const std::vector<Orientation> orientations = Orientations(dynamics, Linspace(-pi / 8.0, pi / 8.0, n));
+  Minima minima;
   for (double theta1 : arm_angles) {
     for (double psi1 : arm_angles) {
       for (double theta2 : arm_angles) {
-        Matrix6d mnu;
-        Matrix63d mnu2;
-        dynamics.BodyFrameMass(Eigen::Vector3d(theta1, psi1, theta2), &mnu, &mnu2);
-        const Eigen::LLT<Matrix6d> llt(mnu);
-        const Matrix6d mnu_inv = llt.solve(Matrix6d::Identity());
-        const Matrix63d kp = llt.solve(mnu2);  // M_nu^-1 M_nu2
-        for (const Orientation& o : orientations) {
-          Vector9d q = Vector9d::Zero();
-          q << 0.0, 0.0, 0.0, o.phi, o.theta, o.psi, theta1, psi1, theta2;
-          // A = M11^-1 g^T = g^-1 M_nu^-1.
-          Matrix6d a;
-          a.topRows<3>().noalias() = o.R * mnu_inv.topRows<3>();
-          a.bottomRows<3>().noalias() = o.Einv * mnu_inv.bottomRows<3>();
-          const Matrix6d s1 = SymmetricPart<6>(a);
-          first_six_rows.Offer(s1, q);
-
-          // M11 = g^T M_nu g, then g^T M11.
-          Matrix6d gt_mnu;  // g^T M_nu
-          gt_mnu.topRows<3>().noalias() = o.R * mnu.topRows<3>();
-          gt_mnu.bottomRows<3>().noalias() = o.Et * mnu.bottomRows<3>();
-          Matrix6d m11;  // (g^T M_nu) g, g = blockdiag(R^T, E)
-          m11.leftCols<3>().noalias() = gt_mnu.leftCols<3>() * o.R.transpose();
-          m11.rightCols<3>().noalias() = gt_mnu.rightCols<3>() * o.Et.transpose();
-          Matrix6d p;  // g^T M11
-          p.topRows<3>().noalias() = o.R * m11.topRows<3>();
-          p.bottomRows<3>().noalias() = o.Et * m11.bottomRows<3>();
-          seed_check.Offer(SymmetricPart<6>(p), q);
-
-          // sym(B) = [[sym(A), -K/2], [-K^T/2, I]], K = g^-1 M_nu^-1 M_nu2.
-          Matrix63d k;
-          k.topRows<3>().noalias() = o.R * kp.topRows<3>();
-          k.bottomRows<3>().noalias() = o.Einv * kp.bottomRows<3>();
-          sb.topLeftCorner<6, 6>() = s1;
-          sb.topRightCorner<6, 3>() = -0.5 * k;
-          sb.bottomLeftCorner<3, 6>() = -0.5 * k.transpose();
-          full_input_matrix.Offer(sb, q);
-        }
+        const Eigen::Vector3d arm(theta1, psi1, theta2);
+        const ArmFactors factors = ArmFactorsAt(dynamics, arm);
+        for (const Orientation& o : orientations) minima.Offer(o, factors, arm);
       }
     }
   }
-
   HighGainCheckResult result;
   result.points_per_axis = n;
   result.points = static_cast<std::int64_t>(n) * n * n * n * n * n;
-  result.first_six_rows = first_six_rows.best();
-  result.seed_check = seed_check.best();
-  result.full_input_matrix = full_input_matrix.best();
+  result.first_six_rows = minima.first_six_rows.best();
+  result.seed_check = minima.seed_check.best();
+  result.full_input_matrix = minima.full_input_matrix.best();
   return result;
 }
 
