@@ -1,5 +1,6 @@
 safedock_object_library(safedock_diagrams
   diagram.cc
+  open_loop.cc
   diagram_builder.cc
   simulator.cc
   simulator_status.cc
@@ -8,3 +9,5 @@ safedock_object_library(safedock_diagrams
   integrators/rk4_solver.cc
   integrators/dopri5_solver.cc)
 add_subdirectory(docking)
+# New files of the docking application (diagrams/docking/CMakeLists.txt lists the others).
+target_sources(safedock_diagrams PRIVATE docking/episode_result_bytes.cc)

@@ -1,4 +1,4 @@
-// EncodeEpisodeResults / DecodeEpisodeResults (apps/episode_result_bytes.h), the bytes
+// EncodeEpisodeResults / DecodeEpisodeResults (diagrams/docking/episode_result_bytes.h), the bytes
 // MPI ranks exchange in a distributed `safedock verify`, and MpiSession's one-process
 // fallback with the distributed runner over it.
 #include <bit>
@@ -12,7 +12,7 @@
 #include <catch2/catch.hpp>
 
 #include "apps/distributed_verification.h"
-#include "apps/episode_result_bytes.h"
+#include "safedock/diagrams/docking/episode_result_bytes.h"
 #include "apps/mpi_session.h"
 #include "safedock/common/thread_pool.h"
 #include "safedock/diagrams/docking/docking_verification.h"
@@ -20,8 +20,8 @@
 namespace {
 
 using safedock::DockingEpisodeResult;
-using safedock::apps::DecodeEpisodeResults;
-using safedock::apps::EncodeEpisodeResults;
+using safedock::DecodeEpisodeResults;
+using safedock::EncodeEpisodeResults;
 
 std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 

@@ -1,6 +1,7 @@
 safedock_add_test(diagram_builder_test diagram_builder_test.cc)
 safedock_add_test(diagram_test diagram_test.cc)
 safedock_add_test(simulator_test simulator_test.cc)
+safedock_add_test(open_loop_test open_loop_test.cc)
 safedock_add_test(simulator_events_test simulator_events_test.cc)
 safedock_add_test(simulator_termination_test simulator_termination_test.cc)
 safedock_add_test(simulator_threads_test simulator_threads_test.cc)

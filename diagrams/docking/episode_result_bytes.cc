@@ -1,4 +1,4 @@
-#include "episode_result_bytes.h"
+#include "safedock/diagrams/docking/episode_result_bytes.h"
 
 #include <cstdint>
 #include <stdexcept>
@@ -7,7 +7,7 @@
 
 #include "safedock/common/byte_codec.h"
 
-namespace safedock::apps {
+namespace safedock {
 
 namespace {
 
@@ -118,4 +118,4 @@ std::vector<DockingEpisodeResult> DecodeEpisodeResults(std::string_view bytes) {
   return results;
 }
 
-}  // namespace safedock::apps
+}  // namespace safedock

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Episode results as bytes, exactly: what ranks exchange in a distributed `verify`.
+/// Episode results as bytes, exactly: the wire format of a distributed verification
+/// (what the ranks of `mpirun safedock verify` exchange).
 
 #include <string>
 #include <string_view>
@@ -8,7 +9,7 @@
 
 #include "safedock/diagrams/docking/docking_episode.h"
 
-namespace safedock::apps {
+namespace safedock {
 
 /// `results` as bytes: every field of DockingEpisodeResult, doubles as their 64 bits
 /// (NaN payloads and signed zeros kept), strings and vectors with their lengths, the
@@ -19,4 +20,4 @@ std::string EncodeEpisodeResults(const std::vector<DockingEpisodeResult>& result
 /// std::invalid_argument for bytes it did not write (wrong tag, truncated, trailing bytes).
 std::vector<DockingEpisodeResult> DecodeEpisodeResults(std::string_view bytes);
 
-}  // namespace safedock::apps
+}  // namespace safedock
