@@ -67,6 +67,24 @@ std::uint64_t TrainedDockingPolicy::EpisodeSeed(std::uint64_t seed, int episode)
   return EpisodeNoiseSeed(seed, static_cast<std::uint64_t>(episode));
 }
 
+namespace {
+
+// The section `name` of `checkpoint`; throws if it holds nothing but blanks and YAML
+// comments: an empty scenario or config would parse as the defaults, and the policy
+// would run on what it was not trained on.
+const std::string& NonEmptySection(const Checkpoint& checkpoint, const char* name) {
+  const std::string& text = checkpoint.Get(name);
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos && line[first] != '#' && line.compare(first, 3, "---") != 0) return text;
+  }
+  throw std::runtime_error("checkpoint '" + checkpoint.source() + "' section '" + name +
+                           "' is empty, expected the training's " + name + " (as `safedock train` writes it)");
+}
+
+}  // namespace
+
 TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool deterministic) {
   return ReadTrainedDockingPolicy(Checkpoint::Load(path), deterministic);
 }
@@ -74,9 +92,10 @@ TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool dete
 TrainedDockingPolicy ReadTrainedDockingPolicy(const Checkpoint& checkpoint, bool deterministic) {
   const std::string& path = checkpoint.source();
   checkpoint.RequireKind("safedock-docking-training");
-  const DockingTrainingConfig config = ParseDockingTrainingConfig(checkpoint.Get("config"), path + " [config]", "");
+  const DockingTrainingConfig config =
+      ParseDockingTrainingConfig(NonEmptySection(checkpoint, "config"), path + " [config]", "");
   TrainedDockingPolicy t;
-  t.scenario = ParseDockingScenario(checkpoint.Get("scenario"), path + " [scenario]");
+  t.scenario = ParseDockingScenario(NonEmptySection(checkpoint, "scenario"), path + " [scenario]");
   t.observation = config.observation;
   t.exit_test = config.exit_test;
   std::istringstream model_text(checkpoint.Get("model"));

@@ -68,7 +68,8 @@ struct TrainedDockingPolicy {
 
 /// Reads the checkpoint at `path` (kind safedock-docking-training). Throws
 /// std::runtime_error or std::invalid_argument naming the file and the section for an
-/// unreadable, corrupt or wrong-kind checkpoint.
+/// unreadable, corrupt or wrong-kind checkpoint, and for one whose scenario or config
+/// section is empty (it would parse as the defaults, not as what the policy was trained on).
 TrainedDockingPolicy LoadTrainedDockingPolicy(const std::string& path, bool deterministic = true);
 /// As LoadTrainedDockingPolicy, from a checkpoint already read (Checkpoint::Parse);
 /// messages name checkpoint.source().
