@@ -2,10 +2,11 @@ find_package(CLI11 REQUIRED)
 # JSON output of `safedock verify` (header-only; non-finite numbers become null).
 find_package(nlohmann_json 3.10 REQUIRED)
 
-# The command-line program `safedock`. Only main.cc sees CLI11 (slow to compile);
-# each command is a plain function in its own file.
+# The command-line program `safedock`. Each command sets up its CLI11 subcommand in its
+# own file (apps/cli.h: the registry); main.cc parses and runs the one chosen.
 add_executable(safedock_cli
   main.cc
+  cli.cc
   gnuplot.cc
   open_loop.cc
   demo_command.cc
@@ -20,7 +21,6 @@ add_executable(safedock_cli
   verify_report.cc
   version.cc
   mpi_session.cc
-  episode_result_bytes.cc
   distributed_verification.cc
   test_failure.cc)
 # Installed, the program finds libsafedock beside it in PREFIX/lib from any prefix.

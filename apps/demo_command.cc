@@ -3,15 +3,18 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
+#include "cli.h"
 #include "gnuplot.h"
 #include "open_loop.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
 #include "safedock/common/output_folder.h"
+#include "safedock/systems/satellite/satellite_plant.h"
 
 namespace safedock::apps {
 
@@ -24,60 +27,8 @@ double RestToRest(double delta, double duration, double t) {
   return 2.0 * std::numbers::pi * delta / (duration * duration) * std::sin(2.0 * std::numbers::pi * t / duration);
 }
 
-}  // namespace
-
-int RunDemo(const DemoOptions& options) {
-  OutputFolder out = OutputFolder::Folder(options.out_dir);  // all results or none
-  const double t_final = 30.0, dt = 0.02, duration = 20.0;
-  const Eigen::Vector3d delta(std::numbers::pi / 4, std::numbers::pi / 2, -std::numbers::pi / 3);
-  InputSchedule schedule;
-  for (int k = 0; k * dt < t_final - 1e-9; ++k) {
-    const double t = k * dt, mid = t + 0.5 * dt;  // hold the mid-interval value
-    Vector9d u = Vector9d::Zero();
-    for (int j = 0; j < 3; ++j) u[6 + j] = RestToRest(delta[j], duration, mid);
-    schedule.t.push_back(t);
-    schedule.u.push_back(u);
-  }
-  SimulatorConfig config;
-  config.integrator = ParseIntegratorScheme(options.integrator);
-  config.rtol = 1e-10;
-  config.atol = 1e-12;
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<TrajectoryRow> rows =
-      SimulateOpenLoop(SatelliteParameters{}, schedule, Eigen::Matrix<double, 18, 1>::Zero(), t_final, config);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  const SatelliteDynamics dynamics;
-  std::string momentum = "t,px,py,pz,Lx,Ly,Lz,com_x,com_y,com_z,tip_x,tip_y,tip_z\n";
-  double max_p = 0.0, max_l = 0.0, max_com = 0.0;
-  for (const TrajectoryRow& r : rows) {
-    const Vector9d q = r.state.head<9>(), qdot = r.state.tail<9>();
-    const Eigen::Vector3d p = dynamics.LinearMomentum(q, qdot), l = dynamics.AngularMomentum(q, qdot);
-    const Eigen::Vector3d com = dynamics.CenterOfMass(q), tip = dynamics.TipPosition(q);
-    max_p = std::max(max_p, p.norm());
-    max_l = std::max(max_l, l.norm());
-    max_com = std::max(max_com, (com - dynamics.CenterOfMass(rows.front().state.head<9>())).norm());
-    momentum += FormatDouble(r.t);
-    for (const Eigen::Vector3d* v : {&p, &l, &com, &tip}) {
-      for (int i = 0; i < 3; ++i) momentum += "," + FormatDouble((*v)[i]);
-    }
-    momentum += "\n";
-  }
-  const std::string dir = out.path();
-  WriteFileAtomically(dir + "/trajectory.csv", TrajectoryCsv(rows));
-  WriteFileAtomically(dir + "/momentum.csv", momentum);
-  const Eigen::Matrix<double, 18, 1>& last = rows.back().state;
-  const auto num = [](double v) { return FormatJsonNumber(v); };  // null if not finite
-  std::ostringstream json;
-  json << "{\n  \"scenario\": \"arm rest-to-rest manoeuvre, no body force or torque\",\n"
-       << "  \"t_final\": " << num(t_final) << ",\n  \"integrator\": \"" << options.integrator << "\",\n"
-       << "  \"wall_time_s\": " << num(seconds) << ",\n"
-       << "  \"final_arm\": [" << num(last[6]) << ", " << num(last[7]) << ", " << num(last[8]) << "],\n"
-       << "  \"final_body_attitude\": [" << num(last[3]) << ", " << num(last[4]) << ", " << num(last[5]) << "],\n"
-       << "  \"max_linear_momentum\": " << num(max_p) << ",\n  \"max_angular_momentum\": " << num(max_l) << ",\n"
-       << "  \"max_center_of_mass_displacement\": " << num(max_com) << "\n}\n";
-  WriteFileAtomically(dir + "/summary.json", json.str());
-
+// The demo's figures: arm joints, body attitude and momenta, from the CSVs in `dir`.
+void PlotDemo(const std::string& dir) {
   const std::string traj = GnuplotQuote(dir + "/trajectory.csv");
   RunGnuplot("set terminal pngcairo size 900,500\nset output " + GnuplotQuote(dir + "/arm_joints.png") +
                  "\nset datafile separator ','\nset key autotitle columnhead\nset grid\n"
@@ -97,6 +48,63 @@ int RunDemo(const DemoOptions& options) {
                  " using 1:(sqrt($2**2+$3**2+$4**2)+1e-18) with lines lw 2 title '|p| [kg m/s]',"
                  " '' using 1:(sqrt($5**2+$6**2+$7**2)+1e-18) with lines lw 2 title '|L| [kg m^2/s]'\n",
              "the momentum figure");
+}
+
+}  // namespace
+
+int RunDemo(const DemoOptions& options) {
+  OutputFolder out = OutputFolder::Folder(options.out_dir);  // all results or none
+  const double t_final = 30.0, dt = 0.02, duration = 20.0;
+  const Eigen::Vector3d delta(std::numbers::pi / 4, std::numbers::pi / 2, -std::numbers::pi / 3);
+  InputSchedule schedule;
+  for (int k = 0; k * dt < t_final - 1e-9; ++k) {
+    const double t = k * dt, mid = t + 0.5 * dt;  // hold the mid-interval value
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(9);
+    for (int j = 0; j < 3; ++j) u[6 + j] = RestToRest(delta[j], duration, mid);
+    schedule.t.push_back(t);
+    schedule.u.push_back(u);
+  }
+  SimulatorConfig config;
+  config.integrator = ParseIntegratorScheme(options.integrator);
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  const auto start = std::chrono::steady_clock::now();
+  const SatellitePlant plant;
+  const std::vector<OpenLoopRow> rows = SimulateOpenLoop(plant, schedule, Eigen::VectorXd::Zero(18), t_final, config);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const SatelliteDynamics dynamics;
+  std::string momentum = "t,px,py,pz,Lx,Ly,Lz,com_x,com_y,com_z,tip_x,tip_y,tip_z\n";
+  double max_p = 0.0, max_l = 0.0, max_com = 0.0;
+  for (const OpenLoopRow& r : rows) {
+    const Vector9d q = r.state.head<9>(), qdot = r.state.tail<9>();
+    const Eigen::Vector3d p = dynamics.LinearMomentum(q, qdot), l = dynamics.AngularMomentum(q, qdot);
+    const Eigen::Vector3d com = dynamics.CenterOfMass(q), tip = dynamics.TipPosition(q);
+    max_p = std::max(max_p, p.norm());
+    max_l = std::max(max_l, l.norm());
+    max_com = std::max(max_com, (com - dynamics.CenterOfMass(rows.front().state.head<9>())).norm());
+    momentum += FormatDouble(r.t);
+    for (const Eigen::Vector3d* v : {&p, &l, &com, &tip}) {
+      for (int i = 0; i < 3; ++i) momentum += "," + FormatDouble((*v)[i]);
+    }
+    momentum += "\n";
+  }
+  const std::string dir = out.path();
+  WriteFileAtomically(dir + "/trajectory.csv", SatelliteTrajectoryCsv(rows));
+  WriteFileAtomically(dir + "/momentum.csv", momentum);
+  const Eigen::VectorXd& last = rows.back().state;
+  const auto num = [](double v) { return FormatJsonNumber(v); };  // null if not finite
+  std::ostringstream json;
+  json << "{\n  \"scenario\": \"arm rest-to-rest manoeuvre, no body force or torque\",\n"
+       << "  \"t_final\": " << num(t_final) << ",\n  \"integrator\": \"" << options.integrator << "\",\n"
+       << "  \"wall_time_s\": " << num(seconds) << ",\n"
+       << "  \"final_arm\": [" << num(last[6]) << ", " << num(last[7]) << ", " << num(last[8]) << "],\n"
+       << "  \"final_body_attitude\": [" << num(last[3]) << ", " << num(last[4]) << ", " << num(last[5]) << "],\n"
+       << "  \"max_linear_momentum\": " << num(max_p) << ",\n  \"max_angular_momentum\": " << num(max_l) << ",\n"
+       << "  \"max_center_of_mass_displacement\": " << num(max_com) << "\n}\n";
+  WriteFileAtomically(dir + "/summary.json", json.str());
+
+  PlotDemo(dir);
   out.Commit();
 
   std::cout << "demo: arm manoeuvre of " << t_final << " s simulated in " << seconds << " s (" << options.integrator
@@ -107,6 +115,17 @@ int RunDemo(const DemoOptions& options) {
             << "results in " << out.final_path() << ": trajectory.csv momentum.csv summary.json arm_joints.png body_attitude.png "
                "momentum.png\n";
   return 0;
+}
+
+void AddDemoCommand(CommandRegistry& registry) {
+  auto options = std::make_shared<DemoOptions>();
+  CLI::App* demo = registry.app().add_subcommand(
+      "demo", "Run the built-in default scenario (arm manoeuvre of the free-floating satellite)");
+  demo->add_option("--out", options->out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
+  demo->add_option("--integrator", options->integrator, "cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5")
+      ->capture_default_str()
+      ->check(kIntegrator);
+  registry.Add(demo, [options](const MpiSession&) { return RunDemo(*options); });
 }
 
 }  // namespace safedock::apps

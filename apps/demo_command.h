@@ -6,6 +6,8 @@
 
 namespace safedock::apps {
 
+class CommandRegistry;
+
 /// Options of `safedock demo`.
 struct DemoOptions {
   std::string out_dir = "results/demo";
@@ -16,5 +18,8 @@ struct DemoOptions {
 /// force or torque on the body, writes the trajectory, the momenta (which must stay
 /// zero) and figures to out_dir, and prints where they went.
 int RunDemo(const DemoOptions& options);
+
+/// Adds `safedock demo` to `registry`.
+void AddDemoCommand(CommandRegistry& registry);
 
 }  // namespace safedock::apps

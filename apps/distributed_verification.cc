@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "episode_result_bytes.h"
+#include "safedock/diagrams/docking/episode_result_bytes.h"
 #include "test_failure.h"
 #include "safedock/common/thread_pool.h"
 

@@ -5,10 +5,11 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 
+#include "exit_codes.h"
 #include "safedock/common/atomic_file.h"
+#include "safedock/common/input_file.h"
 #include "safedock/common/format.h"
 #include "safedock/common/thread_pool.h"
 
@@ -34,12 +35,25 @@ void ApplyGuardOptions(const std::string& funnel, const std::string& filter, Doc
   scenario->funnel_enabled = true;
 }
 
+void ApplyGuardOptionsOf(const std::string& funnel, const std::string& filter, DockingScenario* scenario) {
+  AsUsageError([&] { ApplyGuardOptions(funnel, filter, scenario); });
+}
+
+DockingScenario LoadScenarioFile(const std::string& path) {
+  RequireRegularFile(path, "scenario file");
+  return LoadDockingScenario(path);
+}
+
+void CheckEpisodeOptions(int episodes, int threads) {
+  if (episodes < 1) throw UsageError("--episodes must be >= 1, got " + std::to_string(episodes));
+  if (episodes > 1000000) throw UsageError("--episodes must be <= 1000000, got " + std::to_string(episodes));
+  if (threads < 1) throw UsageError("--threads must be >= 1, got " + std::to_string(threads));
+}
+
 std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& docking, int episodes,
                                                       const std::function<std::uint64_t(int)>& seed_of, int threads,
                                                       const std::string& dir) {
-  if (episodes < 1) throw std::invalid_argument("--episodes must be >= 1, got " + std::to_string(episodes));
-  if (episodes > 1000000) throw std::invalid_argument("--episodes must be <= 1000000, got " + std::to_string(episodes));
-  if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
+  CheckEpisodeOptions(episodes, threads);
   std::vector<DockingEpisodeResult> results(static_cast<std::size_t>(episodes));
   std::mutex print;
   int done = 0;
@@ -65,63 +79,45 @@ std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& dock
   return results;
 }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
 namespace {
 
-std::string Number(double v) { return FormatJsonNumber(v); }
+using Json = nlohmann::ordered_json;
 
-std::string NumberList(const std::vector<double>& v) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + Number(v[i]);
-  return out + "]";
-}
-
-std::string EpisodeJson(const DockingEpisodeResult& r) {
-  std::ostringstream json;
-  json << "{\"seed\": " << r.seed << ", \"filter\": " << JsonString(r.filter) << ", \"return\": "
-       << Number(r.episode_return) << ", \"end_time\": " << Number(r.end_time)
-       << ", \"max_e1_norm\": " << Number(r.max_e1_norm) << ", \"max_e2_norm\": " << Number(r.max_e2_norm)
-       << ", \"violated\": " << (r.violated ? "true" : "false");
+Json EpisodeJson(const DockingEpisodeResult& r) {
+  Json json = {{"seed", r.seed},           {"filter", r.filter},           {"return", r.episode_return},
+               {"end_time", r.end_time},   {"max_e1_norm", r.max_e1_norm}, {"max_e2_norm", r.max_e2_norm},
+               {"violated", r.violated}};
   if (r.violated) {
-    json << ", \"violation_time\": " << Number(r.violation_time) << ", \"violation\": "
-         << JsonString(r.violation_which) << ", \"violation_value\": " << Number(r.violation_value);
-    if (r.violation_component >= 0) json << ", \"exit_component\": " << r.violation_component + 1;
-    json << ", \"violation_message\": " << JsonString(r.violation_message);
+    json["violation_time"] = r.violation_time;
+    json["violation"] = r.violation_which;
+    json["violation_value"] = r.violation_value;
+    if (r.violation_component >= 0) json["exit_component"] = r.violation_component + 1;
+    json["violation_message"] = r.violation_message;
   }
-  json << ", \"interventions\": " << r.onsets.size() << ", \"intervention_times\": " << NumberList(r.onsets)
-       << ", \"active_time_fraction\": " << Number(r.active_time_fraction)
-       << ", \"intervention_cost\": " << Number(r.intervention_cost)
-       << ", \"peak_correction\": " << Number(r.peak_correction) << ", \"steps\": " << r.steps
-       << ", \"derivative_evaluations\": " << r.derivative_evaluations << ", \"wall_time_s\": "
-       << Number(r.wall_time_s) << "}";
-  return json.str();
+  json["interventions"] = r.onsets.size();
+  json["intervention_times"] = r.onsets;
+  json["active_time_fraction"] = r.active_time_fraction;
+  json["intervention_cost"] = r.intervention_cost;
+  json["peak_correction"] = r.peak_correction;
+  json["steps"] = r.steps;
+  json["derivative_evaluations"] = r.derivative_evaluations;
+  json["wall_time_s"] = r.wall_time_s;
+  if (r.has_clearance) {
+    json["min_target_distance"] = r.min_target_distance;
+    json["min_clearance"] = r.min_clearance;
+    json["min_clearance_time"] = r.min_clearance_time;
+    json["collided"] = r.collided;
+  }
+  return json;
 }
 
-}  // namespace
-
-std::string DockingSummaryJson(const std::string& header, const std::vector<DockingEpisodeResult>& results) {
-  const bool clearances = !results.empty() && results.front().has_clearance;
-  int collisions = 0;
-  double min_distance = std::numeric_limits<double>::infinity();
-  int violations = 0;
+Json AggregateJson(const std::vector<DockingEpisodeResult>& results) {
+  int violations = 0, collisions = 0;
   std::size_t interventions = 0;
   double max_e1 = 0, max_e2 = 0, active = 0, wall = 0, ret = 0, peak = 0;
+  double min_distance = std::numeric_limits<double>::infinity();
   long derivs = 0;
-  std::string episodes;
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const DockingEpisodeResult& r = results[k];
+  for (const DockingEpisodeResult& r : results) {
     violations += r.violated;
     interventions += r.onsets.size();
     max_e1 = std::max(max_e1, r.max_e1_norm);
@@ -131,29 +127,37 @@ std::string DockingSummaryJson(const std::string& header, const std::vector<Dock
     wall += r.wall_time_s;
     ret += r.episode_return;
     derivs += r.derivative_evaluations;
-    std::string episode = EpisodeJson(r);
-    if (clearances) {
-      collisions += r.collided;
-      min_distance = std::min(min_distance, r.min_target_distance);
-      episode.pop_back();  // the closing brace
-      episode += ", \"min_target_distance\": " + Number(r.min_target_distance) +
-                 ", \"min_clearance\": " + Number(r.min_clearance) + ", \"min_clearance_time\": " +
-                 Number(r.min_clearance_time) + ", \"collided\": " + (r.collided ? "true" : "false") + "}";
-    }
-    episodes += "    " + episode + (k + 1 < results.size() ? ",\n" : "\n");
+    collisions += r.collided;
+    min_distance = std::min(min_distance, r.min_target_distance);
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, results.size()));
-  std::ostringstream json;
-  json << "{\n  " << header << ",\n  \"episodes\": [\n"
-       << episodes << "  ],\n  \"aggregate\": {\"episodes\": " << results.size()
-       << ", \"mean_return\": " << Number(ret / n) << ", \"violations\": " << violations
-       << ", \"max_e1_norm\": " << Number(max_e1) << ", \"max_e2_norm\": " << Number(max_e2)
-       << ", \"interventions\": " << interventions << ", \"mean_interventions\": " << Number(interventions / n)
-       << ", \"mean_active_time_fraction\": " << Number(active / n) << ", \"peak_correction\": " << Number(peak)
-       << ", \"derivative_evaluations\": " << derivs << ", \"wall_time_s\": " << Number(wall);
-  if (clearances) json << ", \"min_target_distance\": " << Number(min_distance) << ", \"collisions\": " << collisions;
-  json << "}\n}\n";
-  return json.str();
+  Json json = {{"episodes", results.size()},
+               {"mean_return", ret / n},
+               {"violations", violations},
+               {"max_e1_norm", max_e1},
+               {"max_e2_norm", max_e2},
+               {"interventions", interventions},
+               {"mean_interventions", static_cast<double>(interventions) / n},
+               {"mean_active_time_fraction", active / n},
+               {"peak_correction", peak},
+               {"derivative_evaluations", derivs},
+               {"wall_time_s", wall}};
+  if (!results.empty() && results.front().has_clearance) {
+    json["min_target_distance"] = min_distance;
+    json["collisions"] = collisions;
+  }
+  return json;
+}
+
+}  // namespace
+
+std::string DockingSummaryJson(const nlohmann::ordered_json& header, const std::vector<DockingEpisodeResult>& results) {
+  Json summary = header;
+  Json episodes = Json::array();
+  for (const DockingEpisodeResult& r : results) episodes.push_back(EpisodeJson(r));
+  summary["episodes"] = std::move(episodes);
+  summary["aggregate"] = AggregateJson(results);
+  return summary.dump(2) + "\n";
 }
 
 }  // namespace safedock::apps

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "safedock/diagrams/docking/docking_episode.h"
 
 namespace safedock::apps {
@@ -17,6 +19,16 @@ namespace safedock::apps {
 /// unknown value or a contradiction (--funnel off with a filter other than none).
 void ApplyGuardOptions(const std::string& funnel, const std::string& filter, DockingScenario* scenario);
 
+/// ApplyGuardOptions, its refusals as UsageError (they are refusals of options).
+void ApplyGuardOptionsOf(const std::string& funnel, const std::string& filter, DockingScenario* scenario);
+
+/// LoadDockingScenario(path) for a scenario named on the command line, refusing a path
+/// that is not a regular file first (a FIFO would block the reading for ever).
+DockingScenario LoadScenarioFile(const std::string& path);
+
+/// Throws UsageError unless 1 <= episodes <= 1000000 and threads >= 1.
+void CheckEpisodeOptions(int episodes, int threads);
+
 /// Runs `episodes` episodes of `docking` on `threads` threads, episode k with the
 /// policy seed seed_of(k); writes DIR/episode_NNN.csv for each, prints a line per episode and
 /// returns the results in episode order (their logs emptied: the CSVs hold them).
@@ -24,15 +36,12 @@ std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& dock
                                                       const std::function<std::uint64_t(int)>& seed_of, int threads,
                                                       const std::string& dir);
 
-/// summary.json for `results`: `header` (a JSON object's members, written as given),
-/// one object per episode and the aggregate. Non-finite numbers are written as null.
-/// Results that recorded a clearance (DockingEpisodeResult::has_clearance) also report
-/// min_target_distance, min_clearance [m], min_clearance_time [s] and collided per
-/// episode, and the aggregate the smallest distance to the target and the number of
-/// episodes that collided.
-std::string DockingSummaryJson(const std::string& header, const std::vector<DockingEpisodeResult>& results);
-
-/// A JSON string literal for `s`.
-std::string JsonString(const std::string& s);
+/// summary.json for `results` (nlohmann-json): the members of `header` (an object),
+/// then one object per episode ("episodes") and the aggregate ("aggregate").
+/// Non-finite numbers are written as null. Results that recorded a clearance
+/// (DockingEpisodeResult::has_clearance) also report min_target_distance,
+/// min_clearance [m], min_clearance_time [s] and collided per episode, and the
+/// aggregate the smallest distance to the target and the number of episodes that collided.
+std::string DockingSummaryJson(const nlohmann::ordered_json& header, const std::vector<DockingEpisodeResult>& results);
 
 }  // namespace safedock::apps

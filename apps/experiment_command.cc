@@ -1,4 +1,4 @@
-// `safedock experiment`: the seed's protocol, PPO trained with and without the funnel
+// `safedock experiment`: the paper's protocol, PPO trained with and without the funnel
 // controller from the same seeds, judged by rl::CheckSeedClaims on the whole series.
 #include <algorithm>
 #include <chrono>
@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "exit_codes.h"
 #include "gnuplot.h"
 #include "learning_commands.h"
 #include "mpi_session.h"
@@ -371,18 +372,18 @@ std::string ReportHeader(const DockingTrainingConfig& on, const std::vector<std:
                          int threads, int ranks) {
   std::ostringstream md;
   md << "# safedock experiment: PPO with and without the funnel controller\n\n"
-     << "Scenario: " << (on.scenario_file.empty() ? std::string("the seed's (built-in)") : "`" + on.scenario_file + "`")
-     << ", reference " << (on.scenario.reference == "paper" ? std::string("the seed's") : "`" + on.scenario.reference + "`")
+     << "Scenario: " << (on.scenario_file.empty() ? std::string("the paper's (built-in)") : "`" + on.scenario_file + "`")
+     << ", reference " << (on.scenario.reference == "paper" ? std::string("the paper's") : "`" + on.scenario.reference + "`")
      << ".\n\n"
      << "Both arms: the same configuration, " << seeds.size() << " training seed(s) per arm (";
   for (std::size_t i = 0; i < seeds.size(); ++i) md << (i ? ", " : "") << seeds[i];
   md << "), " << on.iterations << " iterations of " << on.num_environments * on.steps_per_environment
      << " steps, observation "
-     << (on.observation == DockingObservation::kFull ? "full (state, e, e_dot, t/T)" : "seed (state)")
+     << (on.observation == DockingObservation::kFull ? "full (state, e, e_dot, t/T)" : "the paper's (state)")
      << ", evaluations of " << on.evaluation_episodes << " stochastic episodes every " << on.evaluate_every
      << " iterations. Funnel-exit test without the funnel: **" << FunnelExitTestName(on.exit_test) << "** ("
      << (on.exit_test == FunnelExitTest::kSampledComponents
-             ? "the seed's: some component |e_i| > 1/phi at a sampling instant"
+             ? "the paper's: some component |e_i| > 1/phi at a sampling instant"
              : "the stricter variant: |e| = 1/phi at any instant")
      << "). Wall time " << FormatFixed(minutes, 1) << " min with " << threads << " thread(s)"
      << (ranks > 1 ? " on each of " + std::to_string(ranks) + " MPI ranks" : std::string()) << ".\n"
@@ -416,7 +417,7 @@ std::vector<rl::ExperimentSeries> PerSeedSeries(const std::vector<SeedRun>& runs
 std::string ClaimsSection(const std::vector<rl::ClaimVerdict>& verdicts, const std::vector<SeedRun>& runs,
                           const std::vector<rl::ExperimentSeries>& per_seed) {
   std::ostringstream md;
-  md << "## The seed's claims\n\n"
+  md << "## The paper's claims\n\n"
      << (runs.size() > 1 ? "Judged on the mean over the seeds of each series (rl::CheckSeedClaims).\n\n" : "")
      << "| claim | numbers | verdict |\n|---|---|---|\n";
   for (const auto& v : verdicts) md << VerdictRow(v);
@@ -436,11 +437,11 @@ std::string ClaimsSection(const std::vector<rl::ClaimVerdict>& verdicts, const s
 // The report's figures section (the PNGs WriteSeriesFigures and WritePsi1Figures write).
 std::string FiguresSection(int evaluation_episodes) {
   std::ostringstream md;
-  md << "\n## Figures\n\nReturn per iteration (seed's Fig. 2b; `series_return.csv`):\n\n![return](fig2b_return.png)\n\n"
+  md << "\n## Figures\n\nReturn per iteration (the paper's Fig. 2b; `series_return.csv`):\n\n![return](fig2b_return.png)\n\n"
      << "Violations in " << evaluation_episodes
-     << " evaluation episodes (seed's Fig. 3a; `series_evaluation.csv`):\n\n![violations](fig3a_violations.png)\n\n"
-     << "Funnel interventions (seed's Fig. 3b; `series_interventions.csv`):\n\n![interventions](fig3b_interventions.png)"
-     << "\n\npsi1 of the evaluation episodes with the funnel bounds, before and after training (seed's Figs. 4a, 4b; "
+     << " evaluation episodes (the paper's Fig. 3a; `series_evaluation.csv`):\n\n![violations](fig3a_violations.png)\n\n"
+     << "Funnel interventions (the paper's Fig. 3b; `series_interventions.csv`):\n\n![interventions](fig3b_interventions.png)"
+     << "\n\npsi1 of the evaluation episodes with the funnel bounds, before and after training (the paper's Figs. 4a, 4b; "
         "first seed, `funnel_on/psi1_*.csv`):\n\n![before](fig4a_psi1_before.png)\n\n![after](fig4b_psi1_after.png)\n\n";
   return md.str();
 }
@@ -509,8 +510,8 @@ std::string TubeSection(const std::vector<SeedRun>& runs, bool clearance) {
   };
   md << "\n## Safety around the planned scene\n\nCollisions and distances are measured against the scene the "
         "reference was planned in (FCL, at the start and every accepted integrator step, all seeds pooled). "
-        "An episode without the funnel ends where it leaves the funnel (the seed's protocol), so its collisions are "
-        "counted up to that exit; to measure the seed's \"a violation could mean a collision\", every evaluation also "
+        "An episode without the funnel ends where it leaves the funnel (the paper's protocol), so its collisions are "
+        "counted up to that exit; to measure the paper's \"a violation could mean a collision\", every evaluation also "
         "runs the same episodes on to the horizon past their exit, with the same policy.\n\n"
      << "| | with funnel | without funnel |\n|---|---|---|\n";
   for (const auto& [label, evaluation, name, minimum] :
@@ -577,9 +578,9 @@ int ExperimentInto(const std::string& dir, const DockingTrainingConfig& on, cons
 
 int RunExperiment(const TrainOptions& options, const MpiSession& session) {
   detail::CheckThreads(options.threads);
-  if (!options.resume.empty()) throw std::invalid_argument("experiment does not resume; use train --resume per run");
+  if (!options.resume.empty()) throw UsageError("experiment does not resume; use train --resume per run");
   if (options.seeds < 1 || options.seeds > 100) {
-    throw std::invalid_argument("--seeds must be in [1, 100], got " + std::to_string(options.seeds));
+    throw UsageError("--seeds must be in [1, 100], got " + std::to_string(options.seeds));
   }
   const DockingTrainingConfig on = detail::ConfigFrom(options);
   const std::vector<std::uint64_t> seeds = ExperimentSeeds(options.seeds, on);

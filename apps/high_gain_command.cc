@@ -1,10 +1,11 @@
 #include "high_gain_command.h"
 
 #include <chrono>
-#include <stdexcept>
-#include <string>
 #include <cstdio>
+#include <memory>
+#include <string>
 
+#include "cli.h"
 #include "safedock/systems/satellite/high_gain_check.h"
 
 namespace safedock::apps {
@@ -20,8 +21,8 @@ void Print(const char* what, const HighGainMinimum& m) {
 
 int RunCheckHighGain(int points) {
   if (points < 2 || points > kMaxHighGainPointsPerAxis) {
-    throw std::invalid_argument("--points " + std::to_string(points) + " is out of range, expected 2 <= --points <= " +
-                                std::to_string(kMaxHighGainPointsPerAxis) + " (the grid has points^6 configurations)");
+    throw UsageError("--points " + std::to_string(points) + " is out of range, expected 2 <= --points <= " +
+                     std::to_string(kMaxHighGainPointsPerAxis) + " (the grid has points^6 configurations)");
   }
   const SatelliteDynamics dynamics;
   const auto start = std::chrono::steady_clock::now();
@@ -29,12 +30,20 @@ int RunCheckHighGain(int points) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("high-gain check on %d points per axis (%lld configurations) in %.2f s:\n", points,
               static_cast<long long>(r.points), seconds);
-  Print("sym(g^T M11) (seed's check)", r.seed_check);
+  Print("sym(g^T M11) (the paper's check)", r.seed_check);
   Print("sym(M11^-1 g^T) (rows 1-6)", r.first_six_rows);
   Print("sym(B(q)) (full input matrix)", r.full_input_matrix);
-  const bool ok = r.AllPositiveDefinite();
-  std::printf("%s\n", ok ? "positive definite everywhere on the grid" : "NOT positive definite on the grid");
-  return ok ? 0 : 1;
+  std::fflush(stdout);
+  if (!r.AllPositiveDefinite()) return NegativeResult("the high-gain property fails: NOT positive definite on the grid");
+  std::printf("positive definite everywhere on the grid\n");
+  return kExitSuccess;
+}
+
+void AddCheckHighGainCommand(CommandRegistry& registry) {
+  auto points = std::make_shared<int>(11);
+  CLI::App* check = registry.app().add_subcommand("check-high-gain", "Check the high-gain property on the paper's grid");
+  check->add_option("--points", *points, "Grid points per axis (>= 2)")->capture_default_str();
+  registry.Add(check, [points](const MpiSession&) { return RunCheckHighGain(*points); });
 }
 
 }  // namespace safedock::apps

@@ -1,16 +1,17 @@
 #include "learning_commands.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "cli.h"
 #include "docking_runs.h"
 #include "episode_clearance.h"
 #include "gnuplot.h"
@@ -18,16 +19,13 @@
 #include "test_failure.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
+#include "safedock/common/input_file.h"
 #include "safedock/common/output_folder.h"
 #include "safedock/common/output_lock.h"
 #include "safedock/learning/docking/docking_training.h"
-#include "safedock/learning/environments/vector_environment.h"
 #include "safedock/learning/docking/docking_environment.h"
-#include "safedock/learning/pendulum/pendulum_environment.h"
 #include "safedock/learning/pendulum/pendulum_training.h"
-#include "safedock/learning/rl/actor_critic.h"
 #include "safedock/learning/rl/checkpoint.h"
-#include "safedock/learning/rl/ppo_trainer.h"
 
 namespace safedock::apps {
 
@@ -48,7 +46,7 @@ std::string Fixed(double v, int digits) {
 }
 
 void CheckThreads(int threads) {
-  if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
+  if (threads < 1) throw UsageError("--threads must be >= 1, got " + std::to_string(threads));
 }
 
 }  // namespace detail
@@ -61,6 +59,8 @@ using detail::Print;
 
 // Whether the YAML file at `path` has a top-level key `key` (a line "key:" at column 0).
 bool HasTopLevelKey(const std::string& path, const std::string& key) {
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) return false;
   std::ifstream in(path);
   for (std::string line; std::getline(in, line);) {
     if (line.rfind(key + ":", 0) == 0) return true;
@@ -90,10 +90,14 @@ DockingTrainingConfig detail::ConfigFrom(const TrainOptions& o) {
   }
   if (!o.scenario.empty()) {
     c.scenario = WithFileKindHint(o.scenario, "scenario", "a training config: pass it with --config",
-                                  [&] { return LoadDockingScenario(o.scenario); });
+                                  [&] { return LoadScenarioFile(o.scenario); });
     c.scenario_file = o.scenario;
   }
-  ApplyGuardOptions(o.funnel, "", &c.scenario);
+  ApplyGuardOptionsOf(o.funnel, "", &c.scenario);
+  if (o.iterations && (*o.iterations < 1 || *o.iterations > rl::DockingTrainingLimits::kMaxIterations)) {
+    throw UsageError("--iterations " + std::to_string(*o.iterations) + " is out of range, expected 1 <= --iterations <= " +
+                     std::to_string(rl::DockingTrainingLimits::kMaxIterations));
+  }
   if (o.iterations) c.iterations = *o.iterations;
   if (o.seed) c.ppo.seed = *o.seed;
   rl::ValidateDockingTrainingConfig(c);
@@ -179,7 +183,8 @@ int RunTrain(const TrainOptions& options, const MpiSession& session) {
 }
 
 int RunEvaluate(const EvaluateOptions& options) {
-  if (options.policy.empty()) throw std::invalid_argument("--policy CHECKPOINT is required");
+  if (options.policy.empty()) throw UsageError("--policy CHECKPOINT is required");
+  RequireRegularFile(options.policy, "--policy checkpoint");  // a FIFO would block the reading for ever
   std::error_code error;
   if (!fs::is_regular_file(options.policy, error)) {
     throw std::invalid_argument("--policy '" + options.policy + "' is not a checkpoint file");
@@ -202,47 +207,29 @@ int RunValidatePendulum(const std::string& out_folder, std::uint64_t seed, long 
   CheckThreads(threads);
   constexpr long kMaxSteps = 4096L * 1000000L;  // a million iterations (an int counts them)
   if (steps < 4096 || steps > kMaxSteps) {
-    throw std::invalid_argument("--steps " + std::to_string(steps) + " is out of range, expected 4096 (one iteration) <= --steps <= " +
-                                std::to_string(kMaxSteps));
+    throw UsageError("--steps " + std::to_string(steps) +
+                     " is out of range, expected 4096 (one iteration) <= --steps <= " + std::to_string(kMaxSteps));
   }
-  const rl::PpoTrainerConfig c = rl::ZooPendulumConfig(seed);
-  auto diagram = rl::PendulumEnvironment::MakeDiagram();
-  auto factory = [&](int) { return std::make_unique<rl::PendulumEnvironment>(diagram); };
-  rl::VectorEnvironment envs(factory, 4, threads);
-  rl::VectorRolloutCollector collector(envs, 1024, seed);
-  rl::PpoTrainer trainer(c, 3, 1);
-  trainer.updater().set_num_threads(threads);
-  rl::VectorEnvironment eval_envs(factory, 10, threads);
   OutputFolder out = OutputFolder::Folder(out_folder);  // all results or none
   const std::string& out_dir = out.path();
-  std::string csv = "iteration,steps,train_return,eval_return_mean,eval_return_std\n";
   const int iterations = static_cast<int>((steps + 4095) / 4096);
-  auto evaluate = [&](double* mean, double* sd) {
-    const auto eps = rl::RunEpisodes(trainer.model(), eval_envs, 100, seed + 1000, false);
-    double s = 0, s2 = 0;
-    for (const auto& e : eps) s += e.episode_return;
-    *mean = s / 100.0;
-    for (const auto& e : eps) s2 += (e.episode_return - *mean) * (e.episode_return - *mean);
-    *sd = std::sqrt(s2 / 100.0);
-  };
-  double mean = 0, sd = 0;
-  evaluate(&mean, &sd);
-  csv += "0,0,nan," + FormatDouble(mean) + "," + FormatDouble(sd) + "\n";
-  Print("Pendulum-v1 validation: " + std::to_string(iterations) + " iterations of 4096 steps; before training: " +
-        Fixed(mean, 1) + " +- " + Fixed(sd, 1));
-  const auto start = std::chrono::steady_clock::now();
-  for (int k = 1; k <= iterations; ++k) {
-    const rl::IterationStats s = trainer.RunIteration(collector);
-    const bool eval = k % 5 == 0 || k == iterations;
-    if (eval) evaluate(&mean, &sd);
-    csv += std::to_string(k) + "," + std::to_string(s.total_samples) + "," + FormatDouble(s.mean_return) + "," +
-           (eval ? FormatDouble(mean) + "," + FormatDouble(sd) : std::string("nan,nan")) + "\n";
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    Print("iteration " + std::to_string(k) + "/" + std::to_string(iterations) + "  steps " +
-          std::to_string(s.total_samples) + "  return " + Fixed(s.mean_return, 1) +
-          (eval ? "  greedy eval " + Fixed(mean, 1) + " +- " + Fixed(sd, 1) : std::string()) + "  KL " +
-          Fixed(s.update.final_kl, 4) + "  " + Fixed(s.total_samples / elapsed, 0) + " steps/s");
-  }
+  std::string csv = "iteration,steps,train_return,eval_return_mean,eval_return_std\n";
+  const auto curve = rl::RunPendulumValidation(seed, steps, threads, [&](const rl::PendulumCurvePoint& p) {
+    const std::string eval = p.evaluated ? FormatDouble(p.eval_mean) + "," + FormatDouble(p.eval_sd) : "nan,nan";
+    if (p.iteration == 0) {
+      csv += "0,0,nan," + eval + "\n";
+      Print("Pendulum-v1 validation: " + std::to_string(iterations) + " iterations of 4096 steps; before training: " +
+            Fixed(p.eval_mean, 1) + " +- " + Fixed(p.eval_sd, 1));
+      return;
+    }
+    csv += std::to_string(p.iteration) + "," + std::to_string(p.steps) + "," + FormatDouble(p.train_return) + "," +
+           eval + "\n";
+    Print("iteration " + std::to_string(p.iteration) + "/" + std::to_string(iterations) + "  steps " +
+          std::to_string(p.steps) + "  return " + Fixed(p.train_return, 1) +
+          (p.evaluated ? "  greedy eval " + Fixed(p.eval_mean, 1) + " +- " + Fixed(p.eval_sd, 1) : std::string()) +
+          "  KL " + Fixed(p.final_kl, 4) + "  " + Fixed(p.steps_per_second, 0) + " steps/s");
+  });
+  const double mean = curve.back().eval_mean, sd = curve.back().eval_sd;
   WriteFileAtomically(out_dir + "/pendulum_curve.csv", csv);
   RunGnuplot("set terminal pngcairo size 900,500\nset output " + GnuplotQuote(out_dir + "/pendulum_curve.png") +
                  "\nset datafile separator ','\nset grid\nset key bottom right\nset xlabel 'environment steps'\n"
@@ -254,11 +241,91 @@ int RunValidatePendulum(const std::string& out_folder, std::uint64_t seed, long 
              "the Pendulum curve");
   out.Commit();
   const bool within = std::abs(mean - (-172.0)) <= 104.0;
-  Print("after " + std::to_string(trainer.total_samples()) + " steps: " + Fixed(mean, 1) + " +- " + Fixed(sd, 1) +
-        " over 100 greedy episodes; rl-baselines3-zoo: -172 +- 104 -> " +
-        (within ? "within the published spread" : "OUTSIDE the published spread"));
+  const std::string result = "after " + std::to_string(curve.back().steps) + " steps: " + Fixed(mean, 1) +
+                             " +- " + Fixed(sd, 1) + " over 100 greedy episodes; rl-baselines3-zoo: -172 +- 104";
+  Print(result + (within ? " -> within the published spread" : ""));
   Print("results in " + out.final_path() + ": pendulum_curve.csv pendulum_curve.png");
-  return within ? 0 : 3;
+  if (!within) return NegativeResult("Pendulum-v1 misses the published bound: " + result + " -> OUTSIDE the published spread");
+  return kExitSuccess;
+}
+
+namespace {
+
+// The options train and experiment share, bound to `o`.
+void AddTrainOptions(CLI::App* cmd, TrainOptions& o) {
+  const rl::DockingTrainingConfig defaults;
+  ShowDefault(cmd->add_option("--config", o.config, "Training config YAML"), "the paper's settings");
+  ShowDefault(cmd->add_option("--scenario", o.scenario,
+                              "Scenario YAML replacing the config's (e.g. safedock plan's REF.scenario.yaml; a "
+                              "planned scene adds collisions and distances to the experiment's report)"),
+              "the config's");
+  ShowDefault(cmd->add_option("--iterations", o.iterations, "PPO iterations per run (overrides the config)"),
+              std::to_string(defaults.iterations) + ", or the config's");
+  ShowDefault(cmd->add_option("--seed", o.seed, "Seed of networks, rollouts and evaluations (overrides the config)")
+                  ->check(kSeed),
+              std::to_string(defaults.ppo.seed) + ", or the config's");
+  cmd->add_option("--out", o.out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
+  AddThreadsOption(cmd, &o.threads, "Threads stepping the environments");
+}
+
+void AddTrainAndExperiment(CommandRegistry& registry) {
+  auto train = std::make_shared<TrainOptions>();
+  CLI::App* train_cmd = registry.app().add_subcommand("train", "Train a PPO policy on the docking task (one run)");
+  AddTrainOptions(train_cmd, *train);
+  ShowDefault(train_cmd->add_option("--funnel", train->funnel, "on or off (overrides the scenario)"), "the scenario's");
+  train_cmd->add_option("--resume", train->resume, "Checkpoint to continue from (same config; --iterations may grow)");
+  registry.Add(train_cmd, [train](const MpiSession& session) { return RunTrain(*train, session); }, true);
+
+  auto experiment = std::make_shared<TrainOptions>();
+  experiment->out_dir = "results/experiment";
+  CLI::App* experiment_cmd = registry.app().add_subcommand(
+      "experiment", "Train with and without the funnel from the same seed; write DIR/report.md with the paper's figures");
+  AddTrainOptions(experiment_cmd, *experiment);
+  experiment_cmd->add_option("--seeds", experiment->seeds,
+                             "Training seeds per arm: seed, seed + 1, ... (figures show mean and min-max band)")
+      ->capture_default_str();
+  registry.Add(experiment_cmd, [experiment](const MpiSession& session) { return RunExperiment(*experiment, session); },
+               true);
+}
+
+void AddEvaluateAndValidate(CommandRegistry& registry) {
+  auto o = std::make_shared<EvaluateOptions>();
+  CLI::App* cmd = registry.app().add_subcommand("evaluate", "Run a trained policy; write trajectories and summary.json");
+  cmd->add_option("--policy", o->policy, "Checkpoint (a train run's checkpoints/*.ckpt)")->required();
+  ShowDefault(cmd->add_option("--funnel", o->funnel, "on or off"), "as trained");
+  ShowDefault(cmd->add_option("--filter", o->filter, "dwell_time_funnel, funnel, cbf or none"), "as trained");
+  ShowDefault(cmd->add_option("--config", o->config, "Scenario YAML"), "the training scenario");
+  cmd->add_flag("--deterministic", o->deterministic, "Act with the policy's mean (default: sample, as training evaluates)");
+  ShowDefault(cmd->add_option("--seed", o->seed, "Seed of the action noise")->check(kSeed),
+              "the training's evaluation seed");
+  cmd->add_option("--episodes", o->episodes, "Number of episodes")->capture_default_str();
+  AddThreadsOption(cmd, &o->threads, "Episodes run in parallel");
+  cmd->add_option("--out", o->out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
+  registry.Add(cmd, [o](const MpiSession&) { return RunEvaluate(*o); });
+
+  CLI::App* validate = registry.app().add_subcommand("validate", "Validate the learning code against published results");
+  validate->require_subcommand(1);
+  struct PendulumOptions {
+    std::string out = "results/validate-pendulum";
+    std::uint64_t seed = 0;
+    long steps = 102400;
+    int threads = 1;
+  };
+  auto p = std::make_shared<PendulumOptions>();
+  CLI::App* pendulum = validate->add_subcommand(
+      "pendulum", "PPO on Gymnasium's Pendulum-v1 against rl-baselines3-zoo (-172 +- 104 after 100k steps)");
+  pendulum->add_option("--out", p->out, "Folder for the results")->capture_default_str()->check(kOutPath);
+  pendulum->add_option("--seed", p->seed, "Seed")->capture_default_str()->check(kSeed);
+  pendulum->add_option("--steps", p->steps, "Environment steps (rounded up to 4096)")->capture_default_str();
+  AddThreadsOption(pendulum, &p->threads, "Threads");
+  registry.Add(pendulum, [p](const MpiSession&) { return RunValidatePendulum(p->out, p->seed, p->steps, p->threads); });
+}
+
+}  // namespace
+
+void AddLearningCommands(CommandRegistry& registry) {
+  AddTrainAndExperiment(registry);
+  AddEvaluateAndValidate(registry);
 }
 
 }  // namespace safedock::apps

@@ -12,16 +12,18 @@
 
 namespace safedock::apps {
 
+class CommandRegistry;
+
 /// Options shared by train and experiment.
 struct TrainOptions {
-  std::string config;                  ///< training config YAML; empty: the seed's defaults
+  std::string config;                  ///< training config YAML; empty: the paper's settings
   std::string scenario;                ///< scenario YAML replacing the config's; empty: the config's
   std::string funnel;                  ///< on | off | "" (the scenario's)
   std::optional<int> iterations;       ///< overrides the config
   std::optional<std::uint64_t> seed;   ///< overrides the config
   std::string out_dir = "results/train";
   std::string resume;                  ///< checkpoint to continue from
-  int threads = 2;
+  int threads = 1;                     ///< the command line's default: the cores available
   int seeds = 1;                       ///< experiment: training seeds per arm (seed, seed + 1, ...)
 };
 
@@ -34,7 +36,7 @@ struct EvaluateOptions {
   bool deterministic = false;          ///< act with the mean (default: sample, as training's evaluations)
   std::optional<std::uint64_t> seed;   ///< default: the training's evaluation seed
   int episodes = 100;
-  int threads = 2;
+  int threads = 1;                     ///< the command line's default: the cores available
   std::string out_dir = "results/evaluate";
 };
 
@@ -74,7 +76,11 @@ int WithRunFolder(const std::string& dir, const std::string& label, const std::f
 int TrainOne(const rl::DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume,
              int threads, const std::string& label, const rl::ProcessGroup* group = nullptr);
 }  // namespace detail
-/// Trains PPO on Pendulum-v1 for `steps` steps and compares with rl-baselines3-zoo's published result.
+/// Trains PPO on Pendulum-v1 for `steps` steps and compares with rl-baselines3-zoo's
+/// published result: 0 within its spread, 3 (a negative result, said on stderr) outside.
 int RunValidatePendulum(const std::string& out_dir, std::uint64_t seed, long steps, int threads);
+
+/// Adds `safedock train`, `experiment`, `evaluate` and `validate pendulum` to `registry`.
+void AddLearningCommands(CommandRegistry& registry);
 
 }  // namespace safedock::apps

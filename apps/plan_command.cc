@@ -1,6 +1,9 @@
 #include "plan_command.h"
 
+#include <memory>
 #include <stdexcept>
+
+#include "cli.h"
 
 #ifdef SAFEDOCK_WITH_PLANNING
 #include <cmath>
@@ -10,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "docking_runs.h"
 #include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
@@ -42,7 +46,7 @@ void Plot(const std::string& script, const std::string& png, const std::string& 
 // such a duration or time limit would never end the planning, or overflow.
 void RequireInRange(double value, const char* option, double upper, const char* unit) {
   if (!(value > 0.0 && value <= upper)) {
-    throw std::invalid_argument(std::string(option) + " " + FormatForMessage(value) + " is out of range, expected 0 < " +
+    throw UsageError(std::string(option) + " " + FormatForMessage(value) + " is out of range, expected 0 < " +
                                 option + " <= " + FormatForMessage(upper) + " " + unit);
   }
 }
@@ -180,7 +184,7 @@ void PlotWorkspace(const ReferencePlan& plan, const CollisionWorld& world, const
   std::filesystem::remove(obstacles);
 }
 
-// The docking scenario beside the reference: the seed's keys, with the planned reference
+// The docking scenario beside the reference: the paper's keys, with the planned reference
 // (as `reference_path` names it), the certified funnel, the certified horizon and the
 // reference's start as the initial state.
 std::string PlannedScenarioYaml(const ReferencePlan& plan, const std::string& reference_path) {
@@ -206,16 +210,16 @@ std::string PlannedScenarioYaml(const ReferencePlan& plan, const std::string& re
 void SetFunnel(const PlanOptions& o, ReferencePlanOptions* options) {
   double largest_phi = o.phi;
   if (!o.scenario.empty()) {
-    const DockingScenario s = LoadDockingScenario(o.scenario);
+    const DockingScenario s = LoadScenarioFile(o.scenario);
     options->funnel = MakeScenarioFunnel(s);
     options->horizon = s.horizon;
     largest_phi = 1.0 / TubeCertificate::MaxRadius(options->funnel, 0.0, s.horizon, 0.01);
   } else {
-    if (!(o.phi > 0.0) || !std::isfinite(o.phi)) throw std::invalid_argument("--phi " + FormatForMessage(o.phi) + " must be > 0 and finite");
+    if (!(o.phi > 0.0) || !std::isfinite(o.phi)) throw UsageError("--phi " + FormatForMessage(o.phi) + " must be > 0 and finite");
     options->funnel = FunnelFunction::Constant(o.phi);
   }
   if (o.bound != "local" && o.bound != "global") {
-    throw std::invalid_argument("--bound is '" + o.bound + "', expected local or global");
+    throw UsageError("--bound is '" + o.bound + "', expected local or global");
   }
   options->bound = o.bound == "local" ? TubeBound::kLocal : TubeBound::kGlobal;
   if (o.shape_funnel) {
@@ -223,7 +227,7 @@ void SetFunnel(const PlanOptions& o, ReferencePlanOptions* options) {
     RequireInRange(o.max_log_rate, "--max-log-rate", 1e12, "1/s");
     RequireInRange(o.knot_spacing, "--knot-spacing", kMaxPlanDuration, "s");
     if (o.min_phi > largest_phi) {
-      throw std::invalid_argument("--min-phi " + FormatForMessage(o.min_phi) + " exceeds the funnel's largest phi " +
+      throw UsageError("--min-phi " + FormatForMessage(o.min_phi) + " exceeds the funnel's largest phi " +
                                   FormatForMessage(largest_phi) + " (--phi or the scenario's), expected min-phi <= phi");
     }
     FunnelShapingOptions shaping;
@@ -237,19 +241,27 @@ void SetFunnel(const PlanOptions& o, ReferencePlanOptions* options) {
   }
 }
 
-}  // namespace
-
-int RunPlan(const PlanOptions& o) {
-  if (o.out.empty()) throw std::invalid_argument("--out is required");
+// Refuses options out of range (UsageError) before any work.
+void CheckPlanOptions(const PlanOptions& o) {
+  if (o.out.empty()) throw UsageError("--out is required");
   RequireInRange(o.duration, "--duration", kMaxPlanDuration, "s");
   RequireInRange(o.time_limit, "--time-limit", kMaxPlanTimeLimit, "s");
   if (o.iterations < 0) {
-    throw std::invalid_argument("--iterations " + std::to_string(o.iterations) +
-                                " is out of range, expected >= 0 (0: until the time limit)");
+    throw UsageError("--iterations " + std::to_string(o.iterations) +
+                     " is out of range, expected >= 0 (0: until the time limit)");
+  }
+  if (o.planner != "rrtconnect" && o.planner != "rrtstar" && o.planner != "bitstar" && o.planner != "prmstar") {
+    throw UsageError("--planner: planner '" + o.planner + "' is unknown, expected rrtconnect, rrtstar, bitstar or prmstar");
   }
   if (!o.goal.empty() && o.goal.size() != 3) {
-    throw std::invalid_argument("--goal takes 3 numbers (theta1 psi1 theta2 in rad), got " + std::to_string(o.goal.size()));
+    throw UsageError("--goal takes 3 numbers (theta1 psi1 theta2 in rad), got " + std::to_string(o.goal.size()));
   }
+}
+
+}  // namespace
+
+int RunPlan(const PlanOptions& o) {
+  CheckPlanOptions(o);
   // Refuses an --out that is a folder (or in use) before planning; the files appear together on Commit.
   OutputFolder out = OutputFolder::FilesBeside(o.out);
   const Scene scene = o.scene.empty() ? DefaultDockingScene() : LoadScene(o.scene);
@@ -272,9 +284,10 @@ int RunPlan(const PlanOptions& o) {
   std::printf("  goal (%.4f, %.4f, %.4f) rad; path: %zu waypoints, %.3f rad, plan %.1f ms\n", plan.goal[0], plan.goal[1],
               plan.goal[2], plan.path.waypoints.size(), plan.path.length, 1e3 * plan.plan_time);
   if (o.iterations > 0 && plan.path.stopped_by_time) {
-    std::printf("  warning: the time limit (%g s) ended the search after %d of %d iterations, so the path depends on "
-                "this machine's speed; raise --time-limit for a reproducible plan\n",
-                o.time_limit, plan.path.iterations, o.iterations);
+    std::fflush(stdout);
+    Warn("the time limit (" + FormatForMessage(o.time_limit) + " s) ended the search after " +
+         std::to_string(plan.path.iterations) + " of " + std::to_string(o.iterations) +
+         " iterations, so the path depends on this machine's speed; raise --time-limit for a reproducible plan");
   }
   std::printf("  spline: %zu pieces, Ipopt %s in %d iterations, smooth %.1f ms; max |v| %.4f rad/s, max |a| %.4f rad/s^2\n",
               plan.smoothing.spline->knots().size() - 1, plan.smoothing.status.c_str(), plan.smoothing.iterations,
@@ -310,13 +323,51 @@ int RunPlan(const PlanOptions& o) {
               o.plots ? (", " + final_stem + "_joints.png, " + final_stem + "_clearance.png, " + final_stem + "_tube.png, " + final_stem +
                            "_workspace.png").c_str()
                       : "");
-  if (!plan.certificate.certified) {
-    std::printf("warning: the reference is NOT certified for this funnel (exit status 2)\n");
-    return 2;
-  }
-  return 0;
+  std::fflush(stdout);
+  if (!plan.certificate.certified) return NegativeResult("the reference is NOT certified for this funnel (exit status 3)");
+  return kExitSuccess;
 }
 
 #endif  // SAFEDOCK_WITH_PLANNING
+
+namespace {
+
+// The options of the reference and of the funnel it is certified for.
+void AddFunnelOptions(CLI::App* cmd, PlanOptions& o) {
+  cmd->add_option("--phi", o.phi, "Constant funnel phi the reference is certified for")->capture_default_str();
+  cmd->add_flag("--shape-funnel", o.shape_funnel,
+                "Shape a time-varying funnel from the clearance (tight near obstacles, up to --phi; wide where clear)");
+  cmd->add_option("--min-phi", o.min_phi, "Widest shaped funnel: smallest phi [1/(m, rad)]")->capture_default_str();
+  cmd->add_option("--max-log-rate", o.max_log_rate, "Shaped funnel: bound on |phi'|/phi [1/s]")->capture_default_str();
+  cmd->add_option("--knot-spacing", o.knot_spacing, "Shaped funnel: knot spacing [s]")->capture_default_str();
+  cmd->add_option("--bound", o.bound, "Certificate's displacement bound: local (Jacobian over the tube) or global")
+      ->capture_default_str();
+  ShowDefault(cmd->add_option("--scenario", o.scenario, "Docking scenario YAML whose funnel and horizon to certify for"),
+              "none: --phi and --duration");
+}
+
+}  // namespace
+
+void AddPlanCommand(CommandRegistry& registry) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* cmd =
+      registry.app().add_subcommand("plan", "Plan a collision-free, certified docking reference (OMPL, Ipopt, FCL)");
+  ShowDefault(cmd->add_option("--scene", o->scene, "Scene YAML"), "the built-in docking scene");
+  ShowDefault(cmd->add_option("--goal", o->goal, "Goal joint angles theta1 psi1 theta2 [rad]")->expected(3),
+              "IK of the grasp");
+  cmd->add_option("--duration", o->duration, "Reference duration [s]")->capture_default_str();
+  cmd->add_option("--planner", o->planner, "rrtconnect, rrtstar, bitstar or prmstar")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "OMPL seed")->capture_default_str()->check(kSeed);
+  cmd->add_option("--time-limit", o->time_limit, "Planning time limit [s]")->capture_default_str();
+  cmd->add_option("--iterations", o->iterations,
+                  "Planner iteration budget: the same seed then gives the same path on any machine, if the "
+                  "time limit does not end the search first (0: plan until the time limit)")
+      ->capture_default_str();
+  AddFunnelOptions(cmd, *o);
+  cmd->add_option("--out", o->out, "Reference YAML to write (REF.csv and PNG figures beside it)")
+      ->required()
+      ->check(kOutPath);
+  registry.Add(cmd, [o](const MpiSession&) { return RunPlan(*o); });
+}
 
 }  // namespace safedock::apps

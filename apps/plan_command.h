@@ -8,6 +8,8 @@
 
 namespace safedock::apps {
 
+class CommandRegistry;
+
 /// The largest --duration [s] (the CSV and the certificate sample the whole reference).
 inline constexpr double kMaxPlanDuration = 1e4;
 /// The largest --time-limit [s] (one day).
@@ -32,14 +34,18 @@ struct PlanOptions {
   /// Shape a time-varying funnel from the clearance (ShapeFunnel): phi in [min_phi,
   /// the funnel's largest phi], |phi'|/phi <= max_log_rate, knots every knot_spacing.
   bool shape_funnel = false;
-  double min_phi = 8.0 / 3.14159265358979323846;  ///< widest shaped funnel [1/(m, rad)] (the seed's 8/pi)
+  double min_phi = 8.0 / 3.14159265358979323846;  ///< widest shaped funnel [1/(m, rad)] (the paper's 8/pi)
   double max_log_rate = 0.5;         ///< bound on |phi'|/phi of the shaped funnel [1/s]
   double knot_spacing = 1.0;         ///< knot spacing of the shaped funnel [s]
   std::string bound = "local";       ///< the certificate's displacement bound: local | global
 };
 
-/// Plans and writes the files (atomically). Returns 0 if the certificate holds, 2 if
-/// the reference was written but is not certified; throws on failure (nothing is written).
+/// Plans and writes the files (atomically). Returns 0 if the certificate holds, 3 (a
+/// negative result, said on stderr) if the reference was written but is not certified;
+/// throws on failure (nothing is written), UsageError for a bad option.
 int RunPlan(const PlanOptions& options);
+
+/// Adds `safedock plan` to `registry`.
+void AddPlanCommand(CommandRegistry& registry);
 
 }  // namespace safedock::apps

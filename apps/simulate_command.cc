@@ -1,6 +1,7 @@
 #include "simulate_command.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,11 +13,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cli.h"
 #include "docking_runs.h"
 #include "episode_clearance.h"
 #include "gnuplot.h"
+#include "open_loop.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
+#include "safedock/common/input_file.h"
 #include "safedock/common/output_folder.h"
 #include "safedock/diagrams/docking/docking_episode.h"
 #include "safedock/diagrams/docking/docking_verification.h"
@@ -29,8 +33,8 @@ namespace safedock::apps {
 namespace {
 
 DockingScenario ScenarioFrom(const std::string& config, const std::string& funnel, const std::string& filter) {
-  DockingScenario scenario = config.empty() ? DockingScenario() : LoadDockingScenario(config);
-  ApplyGuardOptions(funnel, filter, &scenario);
+  DockingScenario scenario = config.empty() ? DockingScenario() : LoadScenarioFile(config);
+  ApplyGuardOptionsOf(funnel, filter, &scenario);
   return scenario;
 }
 
@@ -52,13 +56,14 @@ Episodes EpisodesFrom(const SimulateOptions& options) {
     return {MakeDockingDiagram(s, std::make_shared<UniformRandomPolicy>(18, s.action_lower, s.action_upper), loop),
             seed_of};
   }
+  RequireRegularFile(options.policy, "--policy checkpoint");  // a FIFO would block the reading for ever
   std::error_code error;
   if (!std::filesystem::is_regular_file(options.policy, error)) {
     throw std::invalid_argument("--policy is '" + options.policy + "', expected zero, random or a checkpoint file");
   }
   const rl::TrainedDockingPolicy trained = rl::LoadTrainedDockingPolicy(options.policy, options.deterministic);
-  DockingScenario s = options.config.empty() ? trained.scenario : LoadDockingScenario(options.config);
-  ApplyGuardOptions(options.funnel, options.filter, &s);
+  DockingScenario s = options.config.empty() ? trained.scenario : LoadScenarioFile(options.config);
+  ApplyGuardOptionsOf(options.funnel, options.filter, &s);
   if (s.log_period <= 0.0) s.log_period = 0.1;  // training scenarios log nothing
   const std::uint64_t seed = options.seed.value_or(trained.evaluation_seed);
   DockingLoopOptions loop = trained.LoopOptions();
@@ -72,15 +77,17 @@ std::string PolicyLabel(const SimulateOptions& options) {
   return std::string(options.deterministic ? "deterministic" : "stochastic") + " policy " + options.policy;
 }
 
-std::string SummaryHeader(const SimulateOptions& options, const DockingScenario& scenario, const std::string& filter) {
-  std::ostringstream h;
-  h.precision(17);
-  h << "\"scenario\": {\"funnel\": " << (scenario.funnel_enabled ? "true" : "false")
-    << ", \"filter\": " << JsonString(filter) << ", \"policy\": " << JsonString(options.policy)
-    << ", \"deterministic\": " << (options.deterministic ? "true" : "false") << ", \"horizon\": " << scenario.horizon
-    << ", \"lambda\": " << scenario.lambda << ", \"dwell_time\": " << scenario.dwell_time
-    << ", \"config\": " << JsonString(options.config.empty() ? "built-in" : options.config) << "}";
-  return h.str();
+nlohmann::ordered_json SummaryHeader(const SimulateOptions& options, const DockingScenario& scenario,
+                                     const std::string& filter) {
+  return {{"scenario",
+           {{"funnel", scenario.funnel_enabled},
+            {"filter", filter},
+            {"policy", options.policy},
+            {"deterministic", options.deterministic},
+            {"horizon", scenario.horizon},
+            {"lambda", scenario.lambda},
+            {"dwell_time", scenario.dwell_time},
+            {"config", options.config.empty() ? "built-in" : options.config}}}};
 }
 
 // 1-based column of `name` in the episode CSV (t, LogColumns(), funnel_radius).
@@ -99,7 +106,7 @@ std::string EpisodeCsvName(const std::string& dir, int k) {
   return dir + name;
 }
 
-// The arm's tracking in episode 0 with the funnel bounds (seed's Fig. 5).
+// The arm's tracking in episode 0 with the funnel bounds (the paper's Fig. 5).
 void PlotArmTracking(const std::string& dir) {
   const std::string first = GnuplotQuote(EpisodeCsvName(dir, 0));
   std::string arm = "set terminal pngcairo size 1200,900\nset output " + GnuplotQuote(dir + "/arm_tracking.png") +
@@ -119,7 +126,7 @@ void PlotArmTracking(const std::string& dir) {
   RunGnuplot(arm + "unset multiplot\n", "the arm tracking figure");
 }
 
-// |e2| of every episode against the lambda band (seed's Fig. 2b).
+// |e2| of every episode against the lambda band (the paper's Fig. 2b).
 void PlotE2(const std::string& dir, int episodes, double lambda) {
   std::string e2 = "set terminal pngcairo size 1000,500\nset output " + GnuplotQuote(dir + "/e2_norm.png") +
                    "\nset datafile separator ','\nset grid\nset xlabel 't [s]'\nset ylabel '|e2|'\nset yrange [0:1.05]\n"
@@ -156,7 +163,7 @@ std::string ReplayDifferences(const DockingEpisodeResult& x, const DockingEpisod
 int RunReplay(const SimulateOptions& options) {
   if (!options.config.empty() || !options.funnel.empty() || !options.filter.empty() || options.seed ||
       options.policy != "random" || options.episodes != 10 || options.deterministic) {
-    throw std::invalid_argument("--replay runs the episode as recorded: --config, --policy, --deterministic, "
+    throw UsageError("--replay runs the episode as recorded: --config, --policy, --deterministic, "
                                 "--funnel, --filter, --episodes and --seed do not apply");
   }
   DockingEpisodeResult expected;
@@ -179,7 +186,7 @@ int RunReplay(const SimulateOptions& options) {
   DockingEpisodeResult summary = logged;
   summary.log = VectorLog();
   WriteFileAtomically(dir + "/summary.json",
-                      DockingSummaryJson("\"replay\": " + JsonString(options.replay), {summary}));
+                      DockingSummaryJson({{"replay", options.replay}}, {summary}));
   if (options.figures) {
     PlotArmTracking(dir);
     PlotE2(dir, 1, episode.scenario.lambda);
@@ -196,6 +203,7 @@ int RunReplay(const SimulateOptions& options) {
 int RunSimulate(const SimulateOptions& options) {
   namespace fs = std::filesystem;
   if (!options.replay.empty()) return RunReplay(options);
+  CheckEpisodeOptions(options.episodes, options.threads);
   const Episodes episodes = EpisodesFrom(options);
   const DockingDiagram& docking = episodes.docking;
   const DockingScenario& scenario = docking.scenario;
@@ -252,6 +260,67 @@ int RunGraph(const std::string& config, const std::string& funnel, const std::st
 int RunConfig() {
   std::cout << DockingScenarioToYaml(DockingScenario());
   return 0;
+}
+
+namespace {
+
+void AddOpenLoopCommand(CommandRegistry& registry, CLI::App* simulate) {
+  auto o = std::make_shared<OpenLoopOptions>();
+  CLI::App* cmd = simulate->add_subcommand("open-loop", "Simulate the plant under a piecewise-constant input");
+  cmd->add_option("--input", o->input_csv, "CSV with header t,u1,...,u9; each row holds until the next")->required();
+  cmd->add_option("--t-final", o->t_final, "Final time [s], after the last input time")->required();
+  cmd->add_option("--out", o->out_csv, "Trajectory CSV to write")->required()->check(kOutPath);
+  ShowDefault(cmd->add_option("--initial-state", o->initial_state,
+                              "CSV file (header x,...,theta2_dot and one row) or 18 comma-separated numbers"),
+              "all 18 zero");
+  cmd->add_option("--integrator", o->integrator, "cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5")
+      ->capture_default_str()
+      ->check(kIntegrator);
+  cmd->add_option("--rtol", o->rtol, "Relative tolerance")->capture_default_str();
+  cmd->add_option("--atol", o->atol, "Absolute tolerance")->capture_default_str();
+  registry.Add(cmd, [o](const MpiSession&) { return RunOpenLoop(*o); });
+}
+
+void AddGraphAndConfigCommands(CommandRegistry& registry) {
+  auto graph_options = std::make_shared<std::array<std::string, 3>>();  // config, funnel, filter
+  CLI::App* graph = registry.app().add_subcommand("graph", "Print the docking diagram as GraphViz (dot) text");
+  ShowDefault(graph->add_option("--config", (*graph_options)[0], "Scenario YAML"), "the paper's, see `safedock config`");
+  ShowDefault(graph->add_option("--funnel", (*graph_options)[1], "on or off"), "the scenario's");
+  ShowDefault(graph->add_option("--filter", (*graph_options)[2], "dwell_time_funnel, funnel, cbf or none"),
+              "the scenario's");
+  registry.Add(graph, [graph_options](const MpiSession&) {
+    return RunGraph((*graph_options)[0], (*graph_options)[1], (*graph_options)[2]);
+  });
+  CLI::App* config = registry.app().add_subcommand("config", "Print the built-in scenario (the paper's values) as YAML");
+  registry.Add(config, [](const MpiSession&) { return RunConfig(); });
+}
+
+}  // namespace
+
+void AddSimulateCommands(CommandRegistry& registry) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd =
+      registry.app().add_subcommand("simulate", "Simulate the guarded docking loop (or, with open-loop, the bare plant)");
+  cmd->require_subcommand(0, 1);
+  ShowDefault(cmd->add_option("--config", o->config, "Scenario YAML"), "the paper's, see `safedock config`");
+  cmd->add_option("--policy", o->policy, "zero, random or a `safedock train` checkpoint")->capture_default_str();
+  cmd->add_flag("--deterministic", o->deterministic,
+                "A checkpoint's policy acts with its mean (default: it samples, as training evaluates)");
+  ShowDefault(cmd->add_option("--funnel", o->funnel, "on or off"), "the scenario's");
+  ShowDefault(cmd->add_option("--filter", o->filter, "dwell_time_funnel, funnel, cbf or none"), "the scenario's");
+  cmd->add_option("--episodes", o->episodes, "Number of episodes")->capture_default_str();
+  AddThreadsOption(cmd, &o->threads, "Episodes run in parallel");
+  ShowDefault(cmd->add_option("--seed", o->seed,
+                              "zero/random: episode k uses seed + k; a checkpoint: the action noise seed")
+                  ->check(kSeed),
+              "0; a checkpoint: its training's evaluation seed");
+  cmd->add_option("--out", o->out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
+  cmd->add_option("--replay", o->replay,
+                  "A `safedock verify` worst-episode folder: run it again, check it bit for bit, write its "
+                  "trajectory (--config, --policy, --filter, --episodes and --seed do not apply)");
+  registry.Add(cmd, [o](const MpiSession&) { return RunSimulate(*o); });
+  AddOpenLoopCommand(registry, cmd);
+  AddGraphAndConfigCommands(registry);
 }
 
 }  // namespace safedock::apps

@@ -8,15 +8,17 @@
 
 namespace safedock::apps {
 
+class CommandRegistry;
+
 /// Options of `safedock simulate`.
 struct SimulateOptions {
-  std::string config;          ///< scenario YAML; empty: the built-in (seed's) scenario
+  std::string config;          ///< scenario YAML; empty: the built-in (the paper's) scenario
   std::string policy = "random";  ///< zero | random | a `safedock train` checkpoint
   bool deterministic = false;     ///< a checkpoint's policy acts with its mean (default: samples, as training evaluates)
   std::string funnel;             ///< on | off | "" (the scenario's)
   std::string filter;             ///< dwell_time_funnel | funnel | cbf | none | "" (the scenario's)
   int episodes = 10;
-  int threads = 1;                ///< episodes run in parallel
+  int threads = 1;                ///< episodes run in parallel (the command line's default: the cores available)
   /// zero/random: episode k uses seed + k (default 0); a checkpoint: episode k draws
   /// the actions of evaluation episode k of RunEpisodes(seed) (default: the training's
   /// evaluation seed, so that evaluate reproduces the training's evaluations).
@@ -34,5 +36,8 @@ int RunSimulate(const SimulateOptions& options);
 int RunGraph(const std::string& config, const std::string& funnel, const std::string& filter);
 /// Prints the built-in scenario as YAML.
 int RunConfig();
+
+/// Adds `safedock simulate`, `simulate open-loop`, `graph` and `config` to `registry`.
+void AddSimulateCommands(CommandRegistry& registry);
 
 }  // namespace safedock::apps

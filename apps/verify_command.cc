@@ -1,11 +1,13 @@
 #include "verify_command.h"
 
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
+#include "cli.h"
 #include "distributed_verification.h"
 #include "docking_runs.h"
 #include "verify_report.h"
@@ -32,11 +34,11 @@ std::vector<StressClass> ParseClasses(const std::string& list) {
       try {
         classes.push_back(ParseStressClass(name));
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--classes: ") + e.what());
+        throw UsageError(std::string("--classes: ") + e.what());
       }
     }
   }
-  if (classes.empty()) throw std::invalid_argument("--classes is empty, expected e.g. random,adversarial");
+  if (classes.empty()) throw UsageError("--classes is empty, expected e.g. random,adversarial");
   return classes;
 }
 
@@ -96,7 +98,7 @@ std::string SummaryJson(const VerifyOptions& o, const DockingScenario& scenario,
   const Json summary = {
       {"command", "verify"},
       {"filter", scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none"},
-      {"config", o.config.empty() ? "(the seed's scenario)" : o.config},
+      {"config", o.config.empty() ? "(the paper's scenario)" : o.config},
       {"episodes_per_class", o.episodes},
       {"seed", o.seed},
       {"quantiles", "min, 50 %, 90 %, 99 %, max (nearest rank)"},
@@ -125,8 +127,8 @@ std::string EpisodesCsv(const std::vector<StressClassReport>& reports) {
 }
 
 // Writes the results of `reports` into `out`, commits it and prints the verdicts (rank 0's part).
-void WriteVerifyResults(const VerifyOptions& o, const DockingScenario& scenario,
-                        const std::vector<StressClassReport>& reports, OutputFolder& out) {
+std::vector<StressClassSummary> WriteVerifyResults(const VerifyOptions& o, const DockingScenario& scenario,
+                                                  const std::vector<StressClassReport>& reports, OutputFolder& out) {
   std::vector<StressClassSummary> sums;
   for (const StressClassReport& r : reports) sums.push_back(SummarizeStressClass(r));
   const std::string& dir = out.path();
@@ -145,6 +147,29 @@ void WriteVerifyResults(const VerifyOptions& o, const DockingScenario& scenario,
   }
   out.Commit();
   std::printf("results in %s: report.md summary.json episodes.csv figures worst/\n", out.final_path().c_str());
+  std::fflush(stdout);
+  return sums;
+}
+
+// Whether the filter's contract covers the class: every class with the exact,
+// unsaturated input the funnel theorem assumes (random, greedy, search, a model
+// mismatch under the high-gain property), for every filter but none; saturation and
+// noise stress it beyond its assumptions (docs/verification.md).
+bool ContractCovers(const DockingScenario& scenario, StressClass stress) {
+  return scenario.funnel_enabled && stress != StressClass::kSaturation && stress != StressClass::kNoise;
+}
+
+// 3 and a line on stderr per class the contract covers that the report marks as
+// broken (a violation or a measured exit); 0 otherwise.
+int VerifyExitCode(const DockingScenario& scenario, const std::vector<StressClassReport>& reports,
+                   const std::vector<StressClassSummary>& sums) {
+  int code = kExitSuccess;
+  for (std::size_t c = 0; c < reports.size(); ++c) {
+    if (!ContractCovers(scenario, reports[c].stress) || sums[c].violations + sums[c].measured_exits == 0) continue;
+    code = NegativeResult(std::string("the guarantee is broken in class ") + StressClassName(reports[c].stress) +
+                          ", which the filter's contract covers: " + sums[c].verdict);
+  }
+  return code;
 }
 
 // Runs the classes, each batch spread over the session's ranks; rank 0 prints.
@@ -178,16 +203,32 @@ int RunVerify(const VerifyOptions& o, const MpiSession& session) {
   options.episodes = o.episodes;
   options.threads = o.threads;
   options.seed = o.seed;
-  ValidateVerificationOptions(options);
-  DockingScenario scenario = o.config.empty() ? DockingScenario() : LoadDockingScenario(o.config);
-  ApplyGuardOptions("", o.filter, &scenario);
+  AsUsageError([&] { ValidateVerificationOptions(options); });
+  DockingScenario scenario = o.config.empty() ? DockingScenario() : LoadScenarioFile(o.config);
+  ApplyGuardOptionsOf("", o.filter, &scenario);
   if (!session.is_root()) {  // the other ranks run their shares and write nothing
     RunClasses(o, options, scenario, session);
     return 0;
   }
   OutputFolder out = OutputFolder::Folder(o.out_dir);  // locked now; all results or none
-  WriteVerifyResults(o, scenario, RunClasses(o, options, scenario, session), out);
-  return 0;
+  const std::vector<StressClassReport> reports = RunClasses(o, options, scenario, session);
+  return VerifyExitCode(scenario, reports, WriteVerifyResults(o, scenario, reports, out));
+}
+
+void AddVerifyCommand(CommandRegistry& registry) {
+  auto o = std::make_shared<VerifyOptions>();
+  CLI::App* cmd = registry.app().add_subcommand(
+      "verify", "Run the guarded loop under stress (random, adversaries, model mismatch, saturation, noise); write a report");
+  ShowDefault(cmd->add_option("--config", o->config, "Scenario YAML"), "the paper's, see `safedock config`");
+  ShowDefault(cmd->add_option("--filter", o->filter, "dwell_time_funnel, funnel, cbf or none"), "the scenario's");
+  cmd->add_option("--classes", o->classes,
+                  "Comma-separated: random, greedy, search, mismatch, saturation, noise; adversarial = greedy,search")
+      ->capture_default_str();
+  cmd->add_option("--episodes", o->episodes, "Episodes per class")->capture_default_str();
+  AddThreadsOption(cmd, &o->threads, "Episodes run in parallel");
+  cmd->add_option("--seed", o->seed, "Every episode's seed derives from it")->capture_default_str()->check(kSeed);
+  cmd->add_option("--out", o->out_dir, "Folder for the results")->capture_default_str()->check(kOutPath);
+  registry.Add(cmd, [o](const MpiSession& session) { return RunVerify(*o, session); }, /*spreads_over_ranks=*/true);
 }
 
 }  // namespace safedock::apps

@@ -9,22 +9,29 @@
 
 namespace safedock::apps {
 
+class CommandRegistry;
+
 /// Options of `safedock verify`.
 struct VerifyOptions {
-  std::string config;      ///< scenario YAML; empty: the seed's
+  std::string config;      ///< scenario YAML; empty: the paper's
   std::string filter;      ///< dwell_time_funnel | funnel | cbf | none | "" (the scenario's)
   std::string classes = "random,greedy,search,mismatch,saturation,noise";  ///< comma-separated; adversarial = greedy,search
   int episodes = 10000;    ///< per class
-  int threads = 1;
+  int threads = 1;         ///< the command line's default: the cores available
   std::uint64_t seed = 0;
   std::string out_dir = "results/verify";
 };
 
 /// Runs the classes; writes DIR/summary.json, DIR/report.md, DIR/episodes.csv,
-/// figures and DIR/worst/<class>_<rank>/ (replay folders). Returns 0; throws on bad input.
+/// figures and DIR/worst/<class>_<rank>/ (replay folders). Returns 0, or 3 (a negative
+/// result, said on stderr) if a class the filter's contract covers (random, greedy,
+/// search, mismatch; with any filter but none) is broken; throws on bad input.
 /// Over several ranks of `session`, every batch of episodes is spread over them
 /// (MakeDistributedBatchRunner, each rank on options.threads threads); rank 0 alone
 /// prints and writes, and the results equal one process's.
 int RunVerify(const VerifyOptions& options, const MpiSession& session);
+
+/// Adds `safedock verify` to `registry`.
+void AddVerifyCommand(CommandRegistry& registry);
 
 }  // namespace safedock::apps

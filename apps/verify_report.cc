@@ -83,13 +83,13 @@ std::string WorstList(const std::string& dir, const std::vector<StressClassRepor
 
 const char* kClassText =
     "## The classes\n\n"
-    "- **random**: uniformly random actions in the RL box, the seed's initial state.\n"
+    "- **random**: uniformly random actions in the RL box, the paper's initial state.\n"
     "- **greedy**: at every sample (every 0.1 s) the bounded action that maximises d/dt |e2|^2 through the nominal "
     "model's input matrix (bang-bang), from initial errors drawn inside the funnel (|e1(0)| < 0.5).\n"
     "- **search**: cross-entropy searches over piecewise-constant action sequences (one action per policy period) "
     "maximising max(|e1|, |e2|); every candidate counts as an episode.\n"
     "- **mismatch**: random actions; each plant parameter (masses, box edges, link radius and lengths, shoulder "
-    "offset) drawn in +-20 % of the seed's; the controllers keep the nominal model.\n"
+    "offset) drawn in +-20 % of the paper's; the controllers keep the nominal model.\n"
     "- **saturation**: random actions; each element of the combined input clipped at k times its RL bound.\n"
     "- **noise**: random actions; Gaussian noise held for 0.05 s on the y and y_dot the filter and the policy "
     "read; the funnel is judged on the true error.\n\n"
@@ -106,7 +106,7 @@ std::string VerifyReportMarkdown(const VerifyOptions& o, const DockingScenario& 
   for (const StressClassReport& r : reports) wall += r.wall_time_s;
   std::string md = "# safedock verify\n\n";
   md += "Safety filter **" + std::string(scenario.funnel_enabled ? SafetyFilterKindName(scenario.safety_filter) : "none") +
-        "**, scenario " + (o.config.empty() ? "the seed's" : "`" + o.config + "`") + ", " + std::to_string(o.episodes) +
+        "**, scenario " + (o.config.empty() ? "the paper's" : "`" + o.config + "`") + ", " + std::to_string(o.episodes) +
         " episodes per class, seed " + std::to_string(o.seed) + ", " + std::to_string(o.threads) + " thread(s), " +
         F(wall, 1) + " s in all.\n\n## Verdicts\n\n";
   md += VerdictTable(reports, sums);

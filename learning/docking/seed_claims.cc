@@ -24,7 +24,7 @@ void CheckArm(const ArmSeries& a, const char* which) {
   }
 }
 
-std::string Progress(int n, int t) { return std::to_string(n) + " of the seed's ~" + std::to_string(t) + " iterations"; }
+std::string Progress(int n, int t) { return std::to_string(n) + " of the paper's ~" + std::to_string(t) + " iterations"; }
 
 ClaimVerdict NoViolationsWithFunnel(const ExperimentSeries& s, int n) {
   ClaimVerdict v{"with the funnel, no episode leaves it at any iteration", Verdict::kInconclusive, ""};

@@ -1,5 +1,13 @@
 #include "safedock/learning/pendulum/pendulum_training.h"
 
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "safedock/learning/environments/vector_environment.h"
+#include "safedock/learning/pendulum/pendulum_environment.h"
+#include "safedock/learning/rl/rollout_collector.h"
+
 namespace safedock::rl {
 
 PpoTrainerConfig ZooPendulumConfig(std::uint64_t seed) {
@@ -16,6 +24,46 @@ PpoTrainerConfig ZooPendulumConfig(std::uint64_t seed) {
   c.update.max_grad_norm = 0.5;
   c.seed = seed;
   return c;
+}
+
+std::vector<PendulumCurvePoint> RunPendulumValidation(std::uint64_t seed, long steps, int threads,
+                                                      const std::function<void(const PendulumCurvePoint&)>& on_point) {
+  const PpoTrainerConfig c = ZooPendulumConfig(seed);
+  auto diagram = PendulumEnvironment::MakeDiagram();
+  auto factory = [&](int) { return std::make_unique<PendulumEnvironment>(diagram); };
+  VectorEnvironment envs(factory, 4, threads);
+  VectorRolloutCollector collector(envs, 1024, seed);
+  PpoTrainer trainer(c, 3, 1);
+  trainer.updater().set_num_threads(threads);
+  VectorEnvironment eval_envs(factory, 10, threads);
+  auto evaluate = [&](PendulumCurvePoint* p) {
+    const auto eps = RunEpisodes(trainer.model(), eval_envs, 100, seed + 1000, false);
+    double s = 0, s2 = 0;
+    for (const auto& e : eps) s += e.episode_return;
+    p->eval_mean = s / 100.0;
+    for (const auto& e : eps) s2 += (e.episode_return - p->eval_mean) * (e.episode_return - p->eval_mean);
+    p->eval_sd = std::sqrt(s2 / 100.0);
+    p->evaluated = true;
+  };
+  std::vector<PendulumCurvePoint> curve(1);
+  evaluate(&curve.back());
+  on_point(curve.back());
+  const int iterations = static_cast<int>((steps + 4095) / 4096);
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 1; k <= iterations; ++k) {
+    const IterationStats s = trainer.RunIteration(collector);
+    PendulumCurvePoint p;
+    p.iteration = k;
+    p.steps = s.total_samples;
+    p.train_return = s.mean_return;
+    if (k % 5 == 0 || k == iterations) evaluate(&p);
+    p.final_kl = s.update.final_kl;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    p.steps_per_second = s.total_samples / elapsed;
+    curve.push_back(p);
+    on_point(p);
+  }
+  return curve;
 }
 
 }  // namespace safedock::rl

@@ -24,7 +24,7 @@ endif()
 # The bytes ranks exchange, RankShare, and MpiSession's one-process fallback (the apps'
 # sources compiled in, without SAFEDOCK_WITH_MPI).
 safedock_add_test(episode_result_bytes_test episode_result_bytes_test.cc
-  ${CMAKE_SOURCE_DIR}/apps/episode_result_bytes.cc ${CMAKE_SOURCE_DIR}/apps/mpi_session.cc
+  ${CMAKE_SOURCE_DIR}/apps/mpi_session.cc
   ${CMAKE_SOURCE_DIR}/apps/distributed_verification.cc ${CMAKE_SOURCE_DIR}/apps/test_failure.cc)
 # `mpirun -np 2 safedock verify|experiment` against one process; registered only when
 # the command is built with MPI (MPI_C_FOUND in the top-level CMakeLists.txt).
@@ -50,4 +50,13 @@ if(TARGET safedock_cli AND MPI_C_FOUND)
                                                   SAFEDOCK_MPIRUN="${_safedock_mpirun} ${MPIEXEC_NUMPROC_FLAG}"
                                                   $<$<BOOL:${SAFEDOCK_BUILD_PLANNING}>:SAFEDOCK_TEST_PLANNING>)
   add_dependencies(mpi_cli_test safedock_cli)
+endif()
+# The conventions every command follows: exit codes, --help defaults, --threads, input files, JSON.
+if(TARGET safedock_cli)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  safedock_add_test(cli_conventions_test cli_conventions_test.cc)
+  target_compile_definitions(cli_conventions_test PRIVATE SAFEDOCK_CLI="$<TARGET_FILE:safedock_cli>"
+                                                          $<$<BOOL:${SAFEDOCK_BUILD_PLANNING}>:SAFEDOCK_TEST_PLANNING>)
+  target_link_libraries(cli_conventions_test PRIVATE nlohmann_json::nlohmann_json)
+  add_dependencies(cli_conventions_test safedock_cli)
 endif()

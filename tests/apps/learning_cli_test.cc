@@ -139,10 +139,10 @@ TEST_CASE("train: a resumed run is identical to an uninterrupted one") {
   CHECK(Read(dir / "cbf/summary.json").find("\"filter\": \"cbf\"") != std::string::npos);
   const Run bad = RunCli("evaluate --policy " + (dir / "straight/checkpoints/latest.ckpt").string() +
                          " --filter shield --out " + (dir / "bad").string());
-  CHECK(bad.exit_code == 1);
+  CHECK(bad.exit_code == 2);
   CHECK(bad.output.find("--filter is 'shield', expected dwell_time_funnel, funnel, cbf or none") != std::string::npos);
   const Run contradiction = RunCli("simulate --funnel off --filter cbf --out " + (dir / "bad").string());
-  CHECK(contradiction.exit_code == 1);
+  CHECK(contradiction.exit_code == 2);
   CHECK(contradiction.output.find("--funnel off contradicts --filter cbf") != std::string::npos);
   fs::remove_all(dir);
 }
@@ -199,9 +199,9 @@ TEST_CASE("experiment: both runs and a report with the seed's figures") {
   }
   CHECK(report.find("with the funnel, no episode leaves it") != std::string::npos);
   CHECK(report.find("Funnel-exit test without the funnel: **sampled**") != std::string::npos);
-  // Two iterations of the seed's ~500 decide nothing but a violation with the funnel.
+  // Two iterations of the paper's ~500 decide nothing but a violation with the funnel.
   CHECK(report.find("**inconclusive**") != std::string::npos);
-  CHECK(report.find("2 of the seed's ~500 iterations") != std::string::npos);
+  CHECK(report.find("2 of the paper's ~500 iterations") != std::string::npos);
   CHECK(report.find("**holds**") == std::string::npos);
   CHECK(fs::exists(dir / "exp/funnel_off/progress.csv"));
   CHECK(fs::exists(dir / "exp/funnel_off/evaluation_episodes.csv"));

@@ -124,17 +124,17 @@ TEST_CASE("CLI numbers that would never end or overflow are refused with the lim
   for (const auto& [args, expected] : cases) {
     const Run run = RunCli(args);
     INFO(args << ": " << run.output);
-    CHECK(run.exit_code == 1);
+    CHECK(run.exit_code == 2);
     CHECK_THAT(run.output, Catch::Contains("safedock: error: " + expected));
   }
   CHECK_FALSE(fs::exists(out));
   const Run episodes = RunCli("simulate --episodes 2000000 --out " + Scratch("episodes").string());
-  CHECK(episodes.exit_code == 1);
+  CHECK(episodes.exit_code == 2);
   CHECK_THAT(episodes.output, Catch::Contains("--episodes must be <= 1000000, got 2000000"));
   for (const char* command : {"simulate", "train", "experiment", "evaluate --policy x.ckpt", "validate pendulum"}) {
     const Run run = RunCli(std::string(command) + " --seed -3 --out " + Scratch("seed").string());
     INFO(command << ": " << run.output);
-    CHECK(run.exit_code == 1);
+    CHECK(run.exit_code == 2);
     CHECK_THAT(run.output, Catch::Contains("--seed") && Catch::Contains("without a sign, got '-3'"));
   }
 }
@@ -147,7 +147,7 @@ TEST_CASE("CLI paths: an empty --out and an input that is a directory are refuse
   for (const std::string& command : commands) {
     const Run run = RunCli(command + " --out ''");
     INFO(command << ": " << run.output);
-    CHECK(run.exit_code == 1);
+    CHECK(run.exit_code == 2);
     CHECK_THAT(run.output, Catch::Contains("--out") && Catch::Contains("an empty path is refused"));
   }
   const std::string dir = Scratch("a_folder").string();

@@ -48,7 +48,7 @@ TEST_CASE("demo: a bad integrator name leaves no output folder, no temporary sib
   TempFolder dir;
   const CliRun run = RunCli("demo --integrator euler --out " + (dir.path / "results" / "demo").string());
   INFO(run.output);
-  CHECK(run.exit_code == 1);
+  CHECK(run.exit_code == 2);
   CHECK_THAT(run.output, Catch::Contains("euler"));
   CHECK(Entries(dir.path).empty());
 }

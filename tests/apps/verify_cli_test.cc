@@ -63,7 +63,7 @@ TEST_CASE("simulate --replay refuses a tampered record and options that do not a
   CHECK(tampered.output.find("did not reproduce the recorded episode") != std::string::npos);
   CHECK(tampered.output.find("max_e2_norm: recorded") != std::string::npos);
   const auto mixed = RunCli("simulate --replay " + (out / "worst" / "random_2").string() + " --policy zero");
-  CHECK(mixed.exit_code == 1);
+  CHECK(mixed.exit_code == 2);
   CHECK(mixed.output.find("do not apply") != std::string::npos);
 }
 
@@ -74,7 +74,7 @@ TEST_CASE("verify refuses bad input before writing anything") {
                                  "--filter ekf", "--classes ''"}) {
     const auto run = RunCli("verify " + args + " --out " + out.string());
     INFO(args << "\n" << run.output);
-    CHECK(run.exit_code == 1);
+    CHECK(run.exit_code == 2);
     CHECK(run.output.find("error") != std::string::npos);
     CHECK_FALSE(fs::exists(out));
     CHECK(fs::is_empty(tmp.path));  // no temporary sibling, no lock file

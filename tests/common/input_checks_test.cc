@@ -19,7 +19,7 @@
 namespace safedock {
 namespace {
 
-TEST_CASE("RequireRegularFile refuses directories, FIFOs and devices, naming the path; files and missing paths pass") {
+TEST_CASE("RequireRegularFile refuses directories, FIFOs and devices, naming the path, while files and missing paths pass") {
   testing::TempFolder dir("safedock_input_checks_test");
   const std::string file = (dir.path / "a.yaml").string(), fifo = (dir.path / "pipe").string();
   std::ofstream(file) << "x: 1\n";

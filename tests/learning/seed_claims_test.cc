@@ -66,7 +66,7 @@ TEST_CASE("CheckSeedClaims: a short run is inconclusive where the claim is about
   for (double& x : s.funnel_on.evaluation_interventions) x = 300.0;
   const auto claims = CheckSeedClaims(s);
   CHECK(claims[0].verdict == Verdict::kInconclusive);  // none so far, but not the seed's length
-  CHECK(claims[0].evidence.find("100 of the seed's ~500 iterations") != std::string::npos);
+  CHECK(claims[0].evidence.find("100 of the paper's ~500 iterations") != std::string::npos);
   CHECK(claims[1].verdict == Verdict::kInconclusive);
   CHECK(claims[2].verdict == Verdict::kInconclusive);
   CHECK(claims[2].evidence.find("never below 90% of the start") != std::string::npos);

@@ -204,7 +204,7 @@ TEST_CASE("safedock plan: bad shaping and bound options are refused before plann
   for (const auto& [args, message] : cases) {
     const Run r = RunCli("plan " + args + out);
     INFO(args << "\n" << r.output);
-    CHECK(r.exit_code == 1);
+    CHECK(r.exit_code == 2);
     CHECK_THAT(r.output, Catch::Contains(message));
     CHECK_THAT(r.output, !Catch::Contains("planning:"));
   }
@@ -252,7 +252,7 @@ TEST_CASE("safedock plan: failures are clear errors and write no reference") {
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Contains("bad.yaml:2: grasp.standoff = -1 must be > 0"));
   r = RunCli("plan --planner dijkstra --out " + out);
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Catch::Contains("planner 'dijkstra' is unknown"));
   CHECK_FALSE(fs::exists(out));
   fs::remove_all(dir);
@@ -299,12 +299,12 @@ TEST_CASE("safedock plan: a non-finite or out-of-range duration or time limit or
   for (const auto& [args, expected] : cases) {
     const Run r = RunCli("plan " + args + " --out " + out);
     INFO(args << ": " << r.output);
-    CHECK(r.exit_code == 1);
+    CHECK(r.exit_code == 2);
     CHECK_THAT(r.output, Catch::Contains("safedock: error: " + expected));
   }
   const Run seed = RunCli("plan --seed -1 --out " + out);
   INFO(seed.output);
-  CHECK(seed.exit_code == 1);
+  CHECK(seed.exit_code == 2);
   CHECK_THAT(seed.output, Catch::Contains("--seed") && Catch::Contains("without a sign, got '-1'"));
   CHECK_FALSE(fs::exists(out));
 }
@@ -314,7 +314,7 @@ TEST_CASE("safedock plan: an empty --out or a scene that is a directory is refus
   fs::remove_all(dir);
   fs::create_directories(dir / "scene.yaml");
   Run r = RunCli("plan --out ''");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Catch::Contains("--out") && Catch::Contains("an empty path is refused"));
   r = RunCli("plan --scene " + (dir / "scene.yaml").string() + " --out " + (dir / "ref.yaml").string());
   INFO(r.output);

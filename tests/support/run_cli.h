@@ -1,6 +1,9 @@
 #pragma once
 // RunCli: runs the `safedock` command (path SAFEDOCK_CLI, set by CMake) as a process.
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
 
 #include <cstdio>
 #include <string>
@@ -30,5 +33,29 @@ inline CliRun RunCliWith(const std::string& shell_prefix, const std::string& arg
 
 /// Runs `safedock <args>` through the shell and waits for it.
 inline CliRun RunCli(const std::string& args) { return RunCliWith("", args); }
+
+/// What a run printed on stdout and on stderr, apart, and its exit code.
+struct CliStreams {
+  int exit_code;
+  std::string out, err;
+};
+
+/// Runs `<shell_prefix> safedock <args>` through the shell, stdout and stderr apart
+/// (stderr through a temporary file, removed afterwards).
+inline CliStreams RunCliStreams(const std::string& args, const std::string& shell_prefix = "") {
+  char name[] = "/tmp/safedock_run_cli_stderr.XXXXXX";
+  const int fd = ::mkstemp(name);
+  REQUIRE(fd >= 0);
+  ::close(fd);
+  const CliRun run = RunCliWith(shell_prefix, args + " 2>" + name + " #");  // '#': drops RunCliWith's 2>&1
+  CliStreams streams{run.exit_code, run.output, ""};
+  if (FILE* err = std::fopen(name, "r")) {
+    char buffer[512];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, err)) > 0;) streams.err.append(buffer, n);
+    std::fclose(err);
+  }
+  std::remove(name);
+  return streams;
+}
 
 }  // namespace safedock::testing
