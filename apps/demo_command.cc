@@ -7,6 +7,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "cli.h"
 #include "gnuplot.h"
 #include "open_loop.h"
@@ -93,16 +95,17 @@ int RunDemo(const DemoOptions& options) {
   WriteFileAtomically(dir + "/trajectory.csv", SatelliteTrajectoryCsv(rows));
   WriteFileAtomically(dir + "/momentum.csv", momentum);
   const Eigen::VectorXd& last = rows.back().state;
-  const auto num = [](double v) { return FormatJsonNumber(v); };  // null if not finite
-  std::ostringstream json;
-  json << "{\n  \"scenario\": \"arm rest-to-rest manoeuvre, no body force or torque\",\n"
-       << "  \"t_final\": " << num(t_final) << ",\n  \"integrator\": \"" << options.integrator << "\",\n"
-       << "  \"wall_time_s\": " << num(seconds) << ",\n"
-       << "  \"final_arm\": [" << num(last[6]) << ", " << num(last[7]) << ", " << num(last[8]) << "],\n"
-       << "  \"final_body_attitude\": [" << num(last[3]) << ", " << num(last[4]) << ", " << num(last[5]) << "],\n"
-       << "  \"max_linear_momentum\": " << num(max_p) << ",\n  \"max_angular_momentum\": " << num(max_l) << ",\n"
-       << "  \"max_center_of_mass_displacement\": " << num(max_com) << "\n}\n";
-  WriteFileAtomically(dir + "/summary.json", json.str());
+  const nlohmann::ordered_json json = {  // non-finite numbers are written as null
+      {"scenario", "arm rest-to-rest manoeuvre, no body force or torque"},
+      {"t_final", t_final},
+      {"integrator", options.integrator},
+      {"wall_time_s", seconds},
+      {"final_arm", {last[6], last[7], last[8]}},
+      {"final_body_attitude", {last[3], last[4], last[5]}},
+      {"max_linear_momentum", max_p},
+      {"max_angular_momentum", max_l},
+      {"max_center_of_mass_displacement", max_com}};
+  WriteFileAtomically(dir + "/summary.json", json.dump(2) + "\n");
 
   PlotDemo(dir);
   out.Commit();
