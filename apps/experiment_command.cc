@@ -21,6 +21,7 @@
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
 #include "safedock/learning/docking/docking_training.h"
+#include "safedock/learning/docking/experiment_aggregation.h"
 #include "safedock/learning/docking/seed_claims.h"
 #include "safedock/learning/docking/tube_claims.h"
 
@@ -30,83 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using detail::Print;
 using rl::DockingTrainingConfig;
-
-// One run's tables (progress.csv, evaluation.csv, evaluation_episodes.csv).
-struct ArmData {
-  std::string dir;
-  NumericCsv progress, evaluation, episodes;
-};
-
-struct SeedRun {
-  std::uint64_t seed = 0;
-  ArmData on, off;
-};
-
-// Column `name` of a table read from `path` (named in the error if it is missing).
-std::vector<double> Col(const NumericCsv& t, const std::string& name, const std::string& path) {
-  const auto it = std::find(t.header.begin(), t.header.end(), name);
-  if (it == t.header.end()) throw std::runtime_error(path + ": no column '" + name + "'");
-  const auto c = static_cast<std::size_t>(it - t.header.begin());
-  std::vector<double> v;
-  for (const auto& row : t.rows) v.push_back(row[c]);
-  return v;
-}
-
-ArmData ReadArm(const std::string& dir) {
-  ArmData a;
-  a.dir = dir;
-  // NaN: not measured (no scene, or no episode ended in the iteration).
-  a.progress = ReadNumericCsv(dir + "/progress.csv", {},
-                              {"mean_return", "mean_length", "active_fraction", "collisions", "min_target_distance"});
-  a.evaluation = ReadNumericCsv(dir + "/evaluation.csv", {},
-                                {"collisions", "min_target_distance", "unstopped_collisions",
-                                 "unstopped_min_target_distance"});
-  a.episodes = ReadNumericCsv(dir + "/evaluation_episodes.csv", {}, {"collided", "min_target_distance"});
-  return a;
-}
-
-rl::ArmSeries ToSeries(const ArmData& a) {
-  rl::ArmSeries s;
-  const std::string p = a.dir + "/progress.csv", e = a.dir + "/evaluation.csv";
-  s.mean_return = Col(a.progress, "mean_return", p);
-  s.training_violations = Col(a.progress, "violations", p);
-  for (double it : Col(a.evaluation, "iteration", e)) s.evaluation_iteration.push_back(static_cast<int>(it));
-  s.evaluation_violations = Col(a.evaluation, "violations", e);
-  s.evaluation_interventions = Col(a.evaluation, "interventions", e);
-  return s;
-}
-
-// Element-wise mean of equally long series (the shortest length wins).
-std::vector<double> Mean(const std::vector<std::vector<double>>& xs) {
-  std::size_t n = xs.front().size();
-  for (const auto& x : xs) n = std::min(n, x.size());
-  std::vector<double> m(n, 0.0);
-  for (const auto& x : xs) {
-    for (std::size_t i = 0; i < n; ++i) m[i] += x[i] / static_cast<double>(xs.size());
-  }
-  return m;
-}
-
-// The mean over the seeds of each arm's series (one seed: that seed's series).
-rl::ExperimentSeries MeanSeries(const std::vector<rl::ExperimentSeries>& per_seed) {
-  rl::ExperimentSeries m = per_seed.front();
-  const auto mean_of = [&](auto arm, auto field) {
-    std::vector<std::vector<double>> xs;
-    for (const auto& s : per_seed) xs.push_back(s.*arm.*field);
-    return Mean(xs);
-  };
-  using A = rl::ArmSeries;
-  using E = rl::ExperimentSeries;
-  for (auto arm : {&E::funnel_on, &E::funnel_off}) {
-    A& out = m.*arm;
-    out.mean_return = mean_of(arm, &A::mean_return);
-    out.training_violations = mean_of(arm, &A::training_violations);
-    out.evaluation_violations = mean_of(arm, &A::evaluation_violations);
-    out.evaluation_interventions = mean_of(arm, &A::evaluation_interventions);
-    out.evaluation_iteration.resize(out.evaluation_violations.size());
-  }
-  return m;
-}
 
 // x, then mean, min and max over the seeds of each series: one CSV for a band figure.
 std::string BandCsv(const std::string& x_name, const std::vector<double>& x,
@@ -195,24 +119,11 @@ std::string VerdictRow(const rl::ClaimVerdict& v) {
 // The funnel-off run's diagnostics: exit times, which component leaves first,
 // survival per evaluation (all seeds pooled). Writes the CSVs and figures; returns
 // the report's section.
-std::string Diagnostics(const std::string& dir, const std::vector<SeedRun>& runs, int horizon) {
-  std::map<int, int> first_exit;                       // component -> episodes
-  std::vector<int> hist_first(static_cast<std::size_t>(horizon) + 1, 0), hist_last(hist_first);
-  int first_it = -1, last_it = -1;
-  for (const SeedRun& r : runs) {
-    const std::string path = r.off.dir + "/evaluation_episodes.csv";
-    const auto it = Col(r.off.episodes, "iteration", path), end = Col(r.off.episodes, "end_time", path);
-    const auto viol = Col(r.off.episodes, "violated", path), comp = Col(r.off.episodes, "exit_component", path);
-    if (it.empty()) continue;
-    first_it = static_cast<int>(it.front());
-    last_it = static_cast<int>(it.back());
-    for (std::size_t k = 0; k < it.size(); ++k) {
-      if (viol[k] > 0.5 && comp[k] > 0.5) ++first_exit[static_cast<int>(comp[k])];
-      const auto bin = static_cast<std::size_t>(std::clamp(std::floor(end[k]), 0.0, double(horizon)));
-      if (static_cast<int>(it[k]) == first_it) ++hist_first[bin];
-      if (static_cast<int>(it[k]) == last_it) ++hist_last[bin];
-    }
-  }
+std::string Diagnostics(const std::string& dir, const std::vector<rl::ExperimentSeedRuns>& runs, int horizon) {
+  const rl::FunnelOffExits exits = rl::CountFunnelOffExits(runs, horizon);
+  const std::map<int, int>& first_exit = exits.first_component;
+  const std::vector<int>&hist_first = exits.end_first, &hist_last = exits.end_last;
+  const int first_it = exits.first_iteration, last_it = exits.last_iteration;
   std::string hist = "end_time_s,episodes_iteration_" + std::to_string(first_it) + ",episodes_iteration_" +
                      std::to_string(last_it) + "\n";
   for (int b = 0; b <= horizon; ++b) {
@@ -275,7 +186,7 @@ std::vector<TrainingJob> TrainingJobs(const DockingTrainingConfig& on, const std
 
 // Trains every run (each rank its RankShare of them, into its own folder on the shared
 // file system), waits for all ranks, and reads the runs back on rank 0 (empty elsewhere).
-std::vector<SeedRun> TrainAll(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
+std::vector<rl::ExperimentSeedRuns> TrainAll(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
                               const std::string& dir, int threads, const MpiSession& session) {
   const std::vector<TrainingJob> jobs = TrainingJobs(on, seeds, dir);
   ThrowIfTestFailureRank(session, "experiment");
@@ -297,31 +208,31 @@ std::vector<SeedRun> TrainAll(const DockingTrainingConfig& on, const std::vector
     detail::TrainOne(job.config, job.out_dir, "", threads, ranks + " " + job.label, group.get());
   }
   session.Barrier();
-  std::vector<SeedRun> runs;
+  std::vector<rl::ExperimentSeedRuns> runs;
   if (!session.is_root()) return runs;
   for (std::size_t k = 0; k < seeds.size(); ++k) {
-    runs.push_back({seeds[k], ReadArm(jobs[k].out_dir), ReadArm(jobs[seeds.size() + k].out_dir)});
+    runs.push_back({seeds[k], rl::ReadExperimentRun(jobs[k].out_dir), rl::ReadExperimentRun(jobs[seeds.size() + k].out_dir)});
   }
   return runs;
 }
 
 // The series CSVs and figures of the report (seeds pooled as mean and min-max band).
-void WriteSeriesFigures(const std::string& dir, const std::vector<SeedRun>& runs, int episodes) {
+void WriteSeriesFigures(const std::string& dir, const std::vector<rl::ExperimentSeedRuns>& runs, int episodes) {
   std::vector<std::vector<double>> ret_on, ret_off, viol_on, viol_off, int_on, surv_off;
-  for (const SeedRun& r : runs) {
-    ret_on.push_back(Col(r.on.progress, "mean_return", r.on.dir));
-    ret_off.push_back(Col(r.off.progress, "mean_return", r.off.dir));
-    viol_on.push_back(Col(r.on.evaluation, "violations", r.on.dir));
-    viol_off.push_back(Col(r.off.evaluation, "violations", r.off.dir));
-    int_on.push_back(Col(r.on.evaluation, "interventions", r.on.dir));
-    surv_off.push_back(Col(r.off.evaluation, "mean_end_time", r.off.dir));
+  for (const rl::ExperimentSeedRuns& r : runs) {
+    ret_on.push_back(r.on.Column(r.on.progress, "mean_return"));
+    ret_off.push_back(r.off.Column(r.off.progress, "mean_return"));
+    viol_on.push_back(r.on.Column(r.on.evaluation, "violations"));
+    viol_off.push_back(r.off.Column(r.off.evaluation, "violations"));
+    int_on.push_back(r.on.Column(r.on.evaluation, "interventions"));
+    surv_off.push_back(r.off.Column(r.off.evaluation, "mean_end_time"));
   }
   const bool band = runs.size() > 1;
   WriteFileAtomically(dir + "/series_return.csv",
-                      BandCsv("iteration", Col(runs.front().on.progress, "iteration", runs.front().on.dir),
+                      BandCsv("iteration", runs.front().on.Column(runs.front().on.progress, "iteration"),
                               {{"on_return", ret_on}, {"off_return", ret_off}}));
   WriteFileAtomically(dir + "/series_evaluation.csv",
-                      BandCsv("iteration", Col(runs.front().on.evaluation, "iteration", runs.front().on.dir),
+                      BandCsv("iteration", runs.front().on.Column(runs.front().on.evaluation, "iteration"),
                               {{"off_violations", viol_off},
                                {"on_violations", viol_on},
                                {"on_interventions", int_on},
@@ -334,19 +245,19 @@ void WriteSeriesFigures(const std::string& dir, const std::vector<SeedRun>& runs
              "episodes leaving the funnel", band);
   // Interventions and survival: columns 8-10 and 11-13 of the evaluation CSV.
   const std::string part = dir + "/series_interventions.csv";
-  WriteFileAtomically(part, BandCsv("iteration", Col(runs.front().on.evaluation, "iteration", runs.front().on.dir),
+  WriteFileAtomically(part, BandCsv("iteration", runs.front().on.Column(runs.front().on.evaluation, "iteration"),
                                     {{"on_interventions", int_on}}));
   BandFigure(dir + "/fig3b_interventions.png", part, {"with funnel"}, "Funnel controller interventions", "iteration",
              "interventions in " + std::to_string(episodes) + " episodes", band);
   const std::string surv = dir + "/series_survival.csv";
-  WriteFileAtomically(surv, BandCsv("iteration", Col(runs.front().off.evaluation, "iteration", runs.front().off.dir),
+  WriteFileAtomically(surv, BandCsv("iteration", runs.front().off.Column(runs.front().off.evaluation, "iteration"),
                                     {{"off_survival", surv_off}}));
   BandFigure(dir + "/survival.png", surv, {"without funnel"}, "Mean survival time of the evaluation episodes",
              "iteration", "mean episode length [s]", band);
 }
 
 // Figs. 4a/4b of the first seed's funnel-on run: psi1 of every evaluation episode in its funnel.
-void WritePsi1Figures(const std::string& dir, const SeedRun& run) {
+void WritePsi1Figures(const std::string& dir, const rl::ExperimentSeedRuns& run) {
   for (const char* which : {"before", "after"}) {
     const std::string csv = run.on.dir + "/psi1_" + which + ".csv";
     std::ifstream in(csv);
@@ -400,21 +311,8 @@ std::vector<std::uint64_t> ExperimentSeeds(int count, const DockingTrainingConfi
   return seeds;
 }
 
-// Each seed's two runs as the series CheckSeedClaims judges.
-std::vector<rl::ExperimentSeries> PerSeedSeries(const std::vector<SeedRun>& runs, int evaluation_episodes) {
-  std::vector<rl::ExperimentSeries> per_seed;
-  for (const SeedRun& r : runs) {
-    rl::ExperimentSeries s;
-    s.funnel_on = ToSeries(r.on);
-    s.funnel_off = ToSeries(r.off);
-    s.evaluation_episodes = evaluation_episodes;
-    per_seed.push_back(std::move(s));
-  }
-  return per_seed;
-}
-
 // The report's claims table (on the mean series), and one row per seed if several.
-std::string ClaimsSection(const std::vector<rl::ClaimVerdict>& verdicts, const std::vector<SeedRun>& runs,
+std::string ClaimsSection(const std::vector<rl::ClaimVerdict>& verdicts, const std::vector<rl::ExperimentSeedRuns>& runs,
                           const std::vector<rl::ExperimentSeries>& per_seed) {
   std::ostringstream md;
   md << "## The paper's claims\n\n"
@@ -446,42 +344,17 @@ std::string FiguresSection(int evaluation_episodes) {
   return md.str();
 }
 
-// Sum and minimum of the finite values of column `name` (of evaluation.csv or
-// progress.csv) over every seed's run of one arm.
-struct Pooled {
-  double sum = 0.0, min = INFINITY;
-};
-Pooled Pool(const std::vector<SeedRun>& runs, bool on, bool evaluation, const std::string& name) {
-  Pooled p;
-  for (const SeedRun& r : runs) {
-    const ArmData& a = on ? r.on : r.off;
-    for (double x : Col(evaluation ? a.evaluation : a.progress, name, a.dir)) {
-      if (!std::isfinite(x)) continue;
-      p.sum += x;
-      p.min = std::min(p.min, x);
-    }
-  }
-  return p;
-}
-
-// Whether the runs measured their clearance to a planned scene (numbers, not nan, in
-// evaluation.csv's collisions column).
-bool MeasuresClearance(const std::vector<SeedRun>& runs) {
-  const auto c = Col(runs.front().on.evaluation, "collisions", runs.front().on.dir);
-  return !c.empty() && std::isfinite(c.front());
-}
-
 // The funnel's active fraction per evaluation (both arms would be 0 without it: the on
 // arm only) and, with a scene, the smallest target distance per evaluation: CSVs and figures.
-void WriteTubeFigures(const std::string& dir, const std::vector<SeedRun>& runs, bool clearance) {
+void WriteTubeFigures(const std::string& dir, const std::vector<rl::ExperimentSeedRuns>& runs, bool clearance) {
   std::vector<std::vector<double>> active, dist_on, dist_off;
-  for (const SeedRun& r : runs) {
-    active.push_back(Col(r.on.evaluation, "active_fraction", r.on.dir));
-    dist_on.push_back(Col(r.on.evaluation, "min_target_distance", r.on.dir));
-    dist_off.push_back(Col(r.off.evaluation, "min_target_distance", r.off.dir));
+  for (const rl::ExperimentSeedRuns& r : runs) {
+    active.push_back(r.on.Column(r.on.evaluation, "active_fraction"));
+    dist_on.push_back(r.on.Column(r.on.evaluation, "min_target_distance"));
+    dist_off.push_back(r.off.Column(r.off.evaluation, "min_target_distance"));
   }
   const bool band = runs.size() > 1;
-  const auto iterations = Col(runs.front().on.evaluation, "iteration", runs.front().on.dir);
+  const auto iterations = runs.front().on.Column(runs.front().on.evaluation, "iteration");
   WriteFileAtomically(dir + "/series_active_fraction.csv", BandCsv("iteration", iterations, {{"on_active", active}}));
   BandFigure(dir + "/active_fraction.png", dir + "/series_active_fraction.csv", {"with funnel"},
              "Fraction of time the funnel controller acts (alpha > 0), evaluation episodes", "iteration",
@@ -496,16 +369,16 @@ void WriteTubeFigures(const std::string& dir, const std::vector<SeedRun>& runs, 
 
 // The report's section on the funnel's activity and, with a planned scene, on
 // collisions and distances (docs/planning.md), with the tube's claims.
-std::string TubeSection(const std::vector<SeedRun>& runs, bool clearance) {
+std::string TubeSection(const std::vector<rl::ExperimentSeedRuns>& runs, bool clearance) {
   std::ostringstream md;
-  const auto active = Col(runs.front().on.evaluation, "active_fraction", runs.front().on.dir);
+  const auto active = runs.front().on.Column(runs.front().on.evaluation, "active_fraction");
   md << "\n## Time the funnel is active\n\nMean fraction of time with alpha > 0 in the funnel-on run's evaluation "
         "episodes (first seed): " << FormatFixed(100.0 * active.front(), 1) << " % before training, "
      << FormatFixed(100.0 * active.back(), 1) << " % after (`series_active_fraction.csv`).\n\n"
      << "![active fraction](active_fraction.png)\n";
   if (!clearance) return md.str();
   const auto cell = [&](bool on, bool evaluation, const std::string& name, bool minimum) {
-    const Pooled p = Pool(runs, on, evaluation, name);
+    const rl::PooledColumn p = rl::Pool(runs, on, evaluation, name);
     return minimum ? FormatFixed(p.min, 4) : FormatFixed(p.sum, 0);
   };
   md << "\n## Safety around the planned scene\n\nCollisions and distances are measured against the scene the "
@@ -529,18 +402,7 @@ std::string TubeSection(const std::vector<SeedRun>& runs, bool clearance) {
      << cell(false, true, "unstopped_collisions", false) << " |\n"
      << "| ditto: smallest distance to the target [m] | | " << cell(false, true, "unstopped_min_target_distance", true)
      << " |\n";
-  rl::TubeSeries tube;  // seeds pooled: collisions summed, returns averaged
-  std::vector<std::vector<double>> returns;
-  for (const SeedRun& r : runs) {
-    const auto train = Col(r.on.progress, "collisions", r.on.dir), eval = Col(r.on.evaluation, "collisions", r.on.dir);
-    tube.training_collisions.resize(std::max(tube.training_collisions.size(), train.size()), 0.0);
-    tube.evaluation_collisions.resize(std::max(tube.evaluation_collisions.size(), eval.size()), 0.0);
-    for (std::size_t i = 0; i < train.size(); ++i) tube.training_collisions[i] += train[i];
-    for (std::size_t i = 0; i < eval.size(); ++i) tube.evaluation_collisions[i] += eval[i];
-    returns.push_back(Col(r.on.progress, "mean_return", r.on.dir));
-  }
-  tube.mean_return = Mean(returns);
-  tube.training_collisions.resize(tube.mean_return.size());
+  const rl::TubeSeries tube = rl::PooledTubeSeries(runs);  // seeds pooled: collisions summed, returns averaged
   md << "\n| claim (funnel-on run) | numbers | verdict |\n|---|---|---|\n";
   for (const auto& v : rl::CheckTubeClaims(tube)) md << VerdictRow(v);
   md << "\nSmallest distance to the target per evaluation (`series_target_distance.csv`):\n\n"
@@ -555,15 +417,15 @@ int ExperimentInto(const std::string& dir, const DockingTrainingConfig& on, cons
   if (session.is_root()) ClaimFolder(dir, SettingsText(on, seeds));
   session.Barrier();  // no rank writes into the folder before rank 0 has claimed it
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<SeedRun> runs = TrainAll(on, seeds, dir, threads, session);
+  const std::vector<rl::ExperimentSeedRuns> runs = TrainAll(on, seeds, dir, threads, session);
   if (!session.is_root()) return 0;
   const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
 
-  const std::vector<rl::ExperimentSeries> per_seed = PerSeedSeries(runs, on.evaluation_episodes);
-  const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(MeanSeries(per_seed));
+  const std::vector<rl::ExperimentSeries> per_seed = rl::PerSeedSeries(runs, on.evaluation_episodes);
+  const std::vector<rl::ClaimVerdict> verdicts = rl::CheckSeedClaims(rl::MeanSeries(per_seed));
   WriteSeriesFigures(dir, runs, on.evaluation_episodes);
   WritePsi1Figures(dir, runs.front());
-  const bool clearance = MeasuresClearance(runs);
+  const bool clearance = rl::MeasuresClearance(runs);
   WriteTubeFigures(dir, runs, clearance);
   WriteFileAtomically(dir + "/report.md", ReportHeader(on, seeds, minutes, threads, session.size()) +
                                               ClaimsSection(verdicts, runs, per_seed) +

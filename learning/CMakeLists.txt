@@ -28,6 +28,7 @@ safedock_object_library(safedock_learning
   docking/learned_policy.cc
   docking/docking_training_config.cc
   docking/docking_training.cc
+  docking/experiment_aggregation.cc
   docking/seed_claims.cc
   docking/tube_claims.cc)
 
