@@ -18,6 +18,7 @@
 #include "mpi_session.h"
 #include "test_failure.h"
 #include "safedock/common/atomic_file.h"
+#include "safedock/common/byte_codec.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
 #include "safedock/learning/docking/docking_training.h"
@@ -184,18 +185,51 @@ std::vector<TrainingJob> TrainingJobs(const DockingTrainingConfig& on, const std
   return jobs;
 }
 
+// Every rank's trained runs as bytes: (job index, progress, evaluation, episodes) each.
+std::string EncodeRuns(const std::vector<std::pair<int, rl::ExperimentRun>>& mine) {
+  ByteWriter w;
+  w.U64(mine.size());
+  for (const auto& [job, run] : mine) {
+    w.U64(static_cast<std::uint64_t>(job));
+    for (const std::string* text : {&run.progress_text, &run.evaluation_text, &run.episodes_text}) w.Str(*text);
+  }
+  return w.Take();
+}
+
+// The runs of every job, in job order, from every rank's EncodeRuns (rank 0's work).
+std::vector<rl::ExperimentRun> DecodeRuns(const std::vector<std::string>& gathered, const std::vector<TrainingJob>& jobs) {
+  std::vector<rl::ExperimentRun> runs(jobs.size());
+  std::vector<bool> seen(jobs.size(), false);
+  for (const std::string& bytes : gathered) {
+    ByteReader r(bytes, "the experiment's runs");
+    for (std::size_t n = r.Count(jobs.size(), "runs"); n > 0; --n) {
+      const auto job = static_cast<std::size_t>(r.Count(jobs.size() - 1, "a job index"));
+      const std::string progress = r.Str(), evaluation = r.Str(), episodes = r.Str();
+      runs[job] = rl::ParseExperimentRun(jobs[job].out_dir, progress, evaluation, episodes);
+      seen[job] = true;
+    }
+    r.End();
+  }
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    if (!seen[j]) throw std::logic_error("no rank returned the experiment's run " + jobs[j].out_dir);
+  }
+  return runs;
+}
+
 // Trains every run (each rank its RankShare of them, into its own folder on the shared
-// file system), waits for all ranks, and reads the runs back on rank 0 (empty elsewhere).
+// file system) and gathers the runs' tables, in memory, on rank 0 (empty elsewhere).
 std::vector<rl::ExperimentSeedRuns> TrainAll(const DockingTrainingConfig& on, const std::vector<std::uint64_t>& seeds,
                               const std::string& dir, int threads, const MpiSession& session) {
   const std::vector<TrainingJob> jobs = TrainingJobs(on, seeds, dir);
   ThrowIfTestFailureRank(session, "experiment");
   const int num_jobs = static_cast<int>(jobs.size());
+  std::vector<std::pair<int, rl::ExperimentRun>> mine;  // the runs this rank reports: job index, tables
   if (session.size() <= num_jobs) {
     const std::string rank = session.size() > 1 ? "rank " + std::to_string(session.rank()) + " " : "";
     for (const int j : RankShare(num_jobs, session.rank(), session.size())) {
       const TrainingJob& job = jobs[static_cast<std::size_t>(j)];
-      detail::TrainOne(job.config, job.out_dir, "", threads, rank + job.label);
+      mine.emplace_back(j, rl::ExperimentRun{});
+      detail::TrainOne(job.config, job.out_dir, "", threads, rank + job.label, nullptr, &mine.back().second);
     }
   } else {
     // More ranks than runs: run j trains data-parallel on the ranks r with r mod 2K = j
@@ -205,14 +239,22 @@ std::vector<rl::ExperimentSeedRuns> TrainAll(const DockingTrainingConfig& on, co
     const TrainingJob& job = jobs[static_cast<std::size_t>(j)];
     std::string ranks = j + num_jobs < session.size() ? "ranks " : "rank ";
     for (int r = j; r < session.size(); r += num_jobs) ranks += (r == j ? "" : ",") + std::to_string(r);
-    detail::TrainOne(job.config, job.out_dir, "", threads, ranks + " " + job.label, group.get());
+    rl::ExperimentRun tables;
+    detail::TrainOne(job.config, job.out_dir, "", threads, ranks + " " + job.label, group.get(), &tables);
+    if (session.rank() == j) mine.emplace_back(j, std::move(tables));  // the group's first rank reports it
   }
-  session.Barrier();
+  // One process: the runs are here. Several: every rank's runs go to rank 0 (a collective,
+  // so it also waits for every rank).
+  std::vector<rl::ExperimentRun> all(jobs.size());
+  if (session.size() == 1) {
+    for (auto& [j, run] : mine) all[static_cast<std::size_t>(j)] = std::move(run);
+  } else {
+    const std::vector<std::string> gathered = session.AllGather(EncodeRuns(mine));
+    if (!session.is_root()) return {};
+    all = DecodeRuns(gathered, jobs);
+  }
   std::vector<rl::ExperimentSeedRuns> runs;
-  if (!session.is_root()) return runs;
-  for (std::size_t k = 0; k < seeds.size(); ++k) {
-    runs.push_back({seeds[k], rl::ReadExperimentRun(jobs[k].out_dir), rl::ReadExperimentRun(jobs[seeds.size() + k].out_dir)});
-  }
+  for (std::size_t k = 0; k < seeds.size(); ++k) runs.push_back({seeds[k], all[k], all[seeds.size() + k]});
   return runs;
 }
 

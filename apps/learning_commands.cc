@@ -24,6 +24,7 @@
 #include "safedock/common/output_lock.h"
 #include "safedock/learning/docking/docking_training.h"
 #include "safedock/learning/docking/docking_environment.h"
+#include "safedock/learning/docking/experiment_aggregation.h"
 #include "safedock/learning/pendulum/pendulum_training.h"
 #include "safedock/learning/rl/checkpoint.h"
 
@@ -116,7 +117,7 @@ bool HoldsCheckpoint(const std::string& dir) {
 }
 
 int TrainInto(const DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume, int threads,
-              const std::string& label, const rl::ProcessGroup* group) {
+              const std::string& label, const rl::ProcessGroup* group, rl::ExperimentRun* tables) {
   rl::DockingTrainingRun run(config, out_dir, threads, group, MakeScenarioClearance(config.scenario));
   const bool root = group == nullptr || group->is_root();
   auto print = [&](const std::string& line) {
@@ -139,6 +140,7 @@ int TrainInto(const DockingTrainingConfig& config, const std::string& out_dir, c
         (processes > 1 ? std::to_string(processes) + " processes x " : std::string()) + std::to_string(threads) +
         " thread(s), into " + out_dir);
   run.Run(print);
+  if (tables != nullptr) *tables = rl::ExperimentRunOf(run, out_dir);
   return 0;
 }
 
@@ -160,10 +162,12 @@ int detail::WithRunFolder(const std::string& dir, const std::string& label, cons
 }
 
 int detail::TrainOne(const DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume,
-                     int threads, const std::string& label, const rl::ProcessGroup* group) {
+                     int threads, const std::string& label, const rl::ProcessGroup* group,
+                     rl::ExperimentRun* tables) {
   // Rank 0 of the group owns the folder (lock, cleanup); the others write nothing.
-  if (group != nullptr && !group->is_root()) return TrainInto(config, out_dir, resume, threads, label, group);
-  return WithRunFolder(out_dir, label, [&] { return TrainInto(config, out_dir, resume, threads, label, group); });
+  if (group != nullptr && !group->is_root()) return TrainInto(config, out_dir, resume, threads, label, group, tables);
+  return WithRunFolder(out_dir, label,
+                       [&] { return TrainInto(config, out_dir, resume, threads, label, group, tables); });
 }
 
 

@@ -10,6 +10,10 @@
 #include "mpi_session.h"
 #include "safedock/learning/docking/docking_training_config.h"
 
+namespace safedock::rl {
+struct ExperimentRun;
+}  // namespace safedock::rl
+
 namespace safedock::apps {
 
 class CommandRegistry;
@@ -51,7 +55,8 @@ int RunEvaluate(const EvaluateOptions& options);
 /// (apps/experiment_command.cc). Over several ranks of `session` the 2 x seeds runs are
 /// spread over them (RankShare; ranks beyond the number of runs idle), each run writing
 /// its own folder on the shared file system; rank 0 claims the folder and, once every
-/// rank is done, writes the report, equal to one process's but for the wall time.
+/// rank is done and has sent it its runs' tables (in memory, no file read back), writes
+/// the report, equal to one process's but for the wall time.
 int RunExperiment(const TrainOptions& options, const MpiSession& session);
 
 /// Shared by the learning commands.
@@ -73,8 +78,10 @@ rl::DockingTrainingConfig ConfigFrom(const TrainOptions& options);
 int WithRunFolder(const std::string& dir, const std::string& label, const std::function<int()>& body);
 /// Trains (or resumes) one run into `out_dir` (in WithRunFolder), progress lines prefixed by `label`;
 /// data-parallel over `group` if it is not null (its rank 0 holds the folder and prints).
+/// If `tables` is not null, it receives the run's tables from memory (rl::ExperimentRunOf).
 int TrainOne(const rl::DockingTrainingConfig& config, const std::string& out_dir, const std::string& resume,
-             int threads, const std::string& label, const rl::ProcessGroup* group = nullptr);
+             int threads, const std::string& label, const rl::ProcessGroup* group = nullptr,
+             rl::ExperimentRun* tables = nullptr);
 }  // namespace detail
 /// Trains PPO on Pendulum-v1 for `steps` steps and compares with rl-baselines3-zoo's
 /// published result: 0 within its spread, 3 (a negative result, said on stderr) outside.

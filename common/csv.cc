@@ -43,6 +43,17 @@ NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string
   RequireRegularFile(path, "CSV file");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the file");
+  return ParseNumericCsv(in, path, expected_header, may_be_nan);
+}
+
+NumericCsv ParseNumericCsv(const std::string& text, const std::string& source,
+                           const std::vector<std::string>& expected_header, const std::vector<std::string>& may_be_nan) {
+  std::istringstream in(text);
+  return ParseNumericCsv(in, source, expected_header, may_be_nan);
+}
+
+NumericCsv ParseNumericCsv(std::istream& in, const std::string& path, const std::vector<std::string>& expected_header,
+                           const std::vector<std::string>& may_be_nan) {
   NumericCsv table;
   table.path = path;
   std::string line;

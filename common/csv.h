@@ -2,6 +2,7 @@
 /// @file
 /// ReadNumericCsv: a numeric CSV table with a header, checked cell by cell.
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -24,5 +25,12 @@ struct NumericCsv {
 /// columns named in `may_be_nan` may hold NaN ("not measured"; infinity is still refused).
 NumericCsv ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header = {},
                           const std::vector<std::string>& may_be_nan = {});
+/// As ReadNumericCsv, from `text` held in memory; messages name `source`:line.
+NumericCsv ParseNumericCsv(const std::string& text, const std::string& source,
+                           const std::vector<std::string>& expected_header = {},
+                           const std::vector<std::string>& may_be_nan = {});
+/// As ReadNumericCsv, from the stream `in`; messages name `source`:line.
+NumericCsv ParseNumericCsv(std::istream& in, const std::string& source, const std::vector<std::string>& expected_header,
+                           const std::vector<std::string>& may_be_nan);
 
 }  // namespace safedock

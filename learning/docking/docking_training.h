@@ -110,6 +110,11 @@ class DockingTrainingRun {
   const DockingTrainingConfig& config() const { return config_; }
   const std::vector<DockingEvaluation>& evaluations() const { return evaluations_; }
   PpoTrainer& trainer() { return *trainer_; }
+  /// The tables as written to progress.csv, evaluation.csv and evaluation_episodes.csv
+  /// (kept on every process of the group; rank 0 writes them).
+  const std::string& progress_csv() const { return progress_csv_; }
+  const std::string& evaluation_csv() const { return evaluation_csv_; }
+  const std::string& evaluation_episodes_csv() const { return episodes_csv_; }
   /// The progress.csv header.
   static const char* ProgressHeader();
   /// The evaluation.csv header.

@@ -16,17 +16,32 @@ std::vector<double> ExperimentRun::Column(const NumericCsv& table, const std::st
   return v;
 }
 
-ExperimentRun ReadExperimentRun(const std::string& dir) {
+namespace {
+
+// The columns that may hold NaN: not measured (no scene, or no episode ended in the iteration).
+const std::vector<std::string> kProgressNaN = {"mean_return", "mean_length", "active_fraction", "collisions",
+                                               "min_target_distance"};
+const std::vector<std::string> kEvaluationNaN = {"collisions", "min_target_distance", "unstopped_collisions",
+                                                 "unstopped_min_target_distance"};
+const std::vector<std::string> kEpisodesNaN = {"collided", "min_target_distance"};
+
+}  // namespace
+
+ExperimentRun ParseExperimentRun(const std::string& dir, const std::string& progress_csv,
+                                 const std::string& evaluation_csv, const std::string& episodes_csv) {
   ExperimentRun a;
   a.dir = dir;
-  // NaN: not measured (no scene, or no episode ended in the iteration).
-  a.progress = ReadNumericCsv(dir + "/progress.csv", {},
-                              {"mean_return", "mean_length", "active_fraction", "collisions", "min_target_distance"});
-  a.evaluation = ReadNumericCsv(dir + "/evaluation.csv", {},
-                                {"collisions", "min_target_distance", "unstopped_collisions",
-                                 "unstopped_min_target_distance"});
-  a.episodes = ReadNumericCsv(dir + "/evaluation_episodes.csv", {}, {"collided", "min_target_distance"});
+  a.progress = ParseNumericCsv(progress_csv, dir + "/progress.csv", {}, kProgressNaN);
+  a.evaluation = ParseNumericCsv(evaluation_csv, dir + "/evaluation.csv", {}, kEvaluationNaN);
+  a.episodes = ParseNumericCsv(episodes_csv, dir + "/evaluation_episodes.csv", {}, kEpisodesNaN);
+  a.progress_text = progress_csv;
+  a.evaluation_text = evaluation_csv;
+  a.episodes_text = episodes_csv;
   return a;
+}
+
+ExperimentRun ExperimentRunOf(const DockingTrainingRun& run, const std::string& dir) {
+  return ParseExperimentRun(dir, run.progress_csv(), run.evaluation_csv(), run.evaluation_episodes_csv());
 }
 
 ArmSeries ArmSeriesOf(const ExperimentRun& a) {

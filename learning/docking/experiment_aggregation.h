@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "safedock/common/csv.h"
+#include "safedock/learning/docking/docking_training.h"
 #include "safedock/learning/docking/seed_claims.h"
 #include "safedock/learning/docking/tube_claims.h"
 
@@ -21,6 +22,8 @@ namespace safedock::rl {
 struct ExperimentRun {
   std::string dir;  ///< the run's folder, for messages
   NumericCsv progress, evaluation, episodes;
+  /// The CSV texts they were parsed from (ParseExperimentRun), e.g. to send them to another process.
+  std::string progress_text, evaluation_text, episodes_text;
 
   /// Column `name` of `table` (one of the three); throws std::runtime_error naming the
   /// run's table and the column if there is none.
@@ -33,8 +36,13 @@ struct ExperimentSeedRuns {
   ExperimentRun on, off;
 };
 
-/// Reads a run's three tables from `dir` (NaN where a value was not measured).
-ExperimentRun ReadExperimentRun(const std::string& dir);
+/// The three tables of a run, from their CSV texts (as DockingTrainingRun keeps them:
+/// progress_csv(), evaluation_csv(), evaluation_episodes_csv()); `dir` names the run in
+/// messages. NaN where a value was not measured.
+ExperimentRun ParseExperimentRun(const std::string& dir, const std::string& progress_csv,
+                                 const std::string& evaluation_csv, const std::string& episodes_csv);
+/// The tables of `run`, in memory (ParseExperimentRun of its CSV texts).
+ExperimentRun ExperimentRunOf(const DockingTrainingRun& run, const std::string& dir);
 
 /// The run's series as CheckSeedClaims judges them.
 ArmSeries ArmSeriesOf(const ExperimentRun& run);

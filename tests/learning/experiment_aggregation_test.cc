@@ -88,5 +88,16 @@ TEST_CASE("PooledTubeSeries: the funnel-on runs' collisions summed, their return
   CHECK(std::isnan(tube.training_collisions[1]));  // not measured in that iteration: NaN stays NaN
 }
 
+TEST_CASE("ParseExperimentRun reads a run's tables from memory, NaN where not measured, errors naming the table") {
+  const ExperimentRun run = ParseExperimentRun("runs/on", "iteration,mean_return,collisions\n1,-3.5,nan\n",
+                                               "iteration,violations,collisions\n0,2,nan\n",
+                                               "iteration,end_time,violated,exit_component\n0,60,0,0\n");
+  CHECK(run.Column(run.progress, "mean_return") == std::vector<double>{-3.5});
+  CHECK(std::isnan(run.Column(run.evaluation, "collisions")[0]));
+  CHECK(run.progress_text == "iteration,mean_return,collisions\n1,-3.5,nan\n");  // kept for the exchange
+  CHECK_THROWS_WITH(ParseExperimentRun("runs/on", "iteration,violations\n1,nan\n", "iteration\n", "iteration\n"),
+                    Catch::Contains("runs/on/progress.csv:2: column 'violations' is 'nan'"));
+}
+
 }  // namespace
 }  // namespace safedock::rl
