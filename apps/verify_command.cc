@@ -15,6 +15,7 @@
 #include "safedock/common/format.h"
 #include "safedock/common/output_folder.h"
 #include "safedock/common/thread_pool.h"
+#include "safedock/diagrams/docking/safety_layer_registry.h"
 #include "safedock/diagrams/docking/docking_verification.h"
 
 #include <nlohmann/json.hpp>
@@ -151,12 +152,15 @@ std::vector<StressClassSummary> WriteVerifyResults(const VerifyOptions& o, const
   return sums;
 }
 
-// Whether the filter's contract covers the class: every class with the exact,
-// unsaturated input the funnel theorem assumes (random, greedy, search, a model
-// mismatch under the high-gain property), for every filter but none; saturation and
-// noise stress it beyond its assumptions (docs/verification.md).
-bool ContractCovers(const DockingScenario& scenario, StressClass stress) {
-  return scenario.funnel_enabled && stress != StressClass::kSaturation && stress != StressClass::kNoise;
+// Whether the filter's contract (SafetyContract) covers the class: a filter that
+// bounds |e1| promises it for exact measurements and unsaturated inputs (random,
+// greedy, search), and under a model mismatch if its guarantee is model-free (the
+// funnel's high-gain property); saturation and noise stress every filter of today
+// beyond its assumptions (docs/verification.md).
+bool ContractCovers(const SafetyContract& contract, StressClass stress) {
+  if (!contract.guarded || !contract.bounds_e1) return false;
+  if (stress == StressClass::kSaturation || stress == StressClass::kNoise) return false;
+  return stress != StressClass::kMismatch || contract.model_free;
 }
 
 // 3 and a line on stderr per class the contract covers that the report marks as
@@ -164,8 +168,9 @@ bool ContractCovers(const DockingScenario& scenario, StressClass stress) {
 int VerifyExitCode(const DockingScenario& scenario, const std::vector<StressClassReport>& reports,
                    const std::vector<StressClassSummary>& sums) {
   int code = kExitSuccess;
+  const SafetyContract contract = MakeSafetyLayer(scenario)->contract();
   for (std::size_t c = 0; c < reports.size(); ++c) {
-    if (!ContractCovers(scenario, reports[c].stress) || sums[c].violations + sums[c].measured_exits == 0) continue;
+    if (!ContractCovers(contract, reports[c].stress) || sums[c].violations + sums[c].measured_exits == 0) continue;
     code = NegativeResult(std::string("the guarantee is broken in class ") + StressClassName(reports[c].stress) +
                           ", which the filter's contract covers: " + sums[c].verdict);
   }
@@ -180,7 +185,7 @@ std::vector<StressClassReport> RunClasses(const VerifyOptions& o, const Verifica
     const std::string ranks = session.size() > 1 ? " on each of " + std::to_string(session.size()) + " MPI ranks" : "";
     std::printf("verify: %d episode(s) per class, classes %s, safety filter %s, %d thread(s)%s, into %s\n",
                 o.episodes, o.classes.c_str(),
-                scenario.safety_filter.kind, o.threads,
+                scenario.safety_filter.kind.c_str(), o.threads,
                 ranks.c_str(), o.out_dir.c_str());
     std::fflush(stdout);
   }

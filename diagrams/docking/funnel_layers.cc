@@ -26,6 +26,7 @@ class FunnelLayer final : public SafetyLayer {
     c.bounds_e1 = true;
     c.bounds_e2 = true;
     c.singular_at_boundary = true;
+    c.model_free = true;
     c.assumptions = "the nominal model (the funnel theorem's high-gain property), exact measurements of y and y_dot, "
                     "unsaturated inputs, an initial error inside the funnel";
     c.intervention = dwell_ ? "an onset of the activation alpha > 0 (|e2| reached lambda)"

@@ -62,6 +62,9 @@ struct SafetyContract {
   bool bounds_e1 = false;
   /// It keeps |e2| below 1 as well (the funnel controller's second transformed error).
   bool bounds_e2 = false;
+  /// Whether the guarantee needs no model of the plant (the funnel controller's
+  /// high-gain property holds for any parameters): it then covers a model mismatch.
+  bool model_free = false;
   /// Whether it runs a funnel controller whose law is singular at |e1| = 1 or
   /// |e2| = 1 (an integrator driven there cannot go on: the driver counts that as
   /// leaving the funnel, DockingEpisodeDriver).
