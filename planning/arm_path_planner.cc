@@ -263,29 +263,29 @@ Eigen::Vector3d ArmPathPlanner::GoalFromGrasp(const Eigen::Vector3d& start) cons
   return best;
 }
 
-PlannedPath ArmPathPlanner::Plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal) const {
-  const Scene& scene = world_.scene();
-  for (const auto& [q, what] : {std::pair{start, "start"}, std::pair{goal, "goal"}}) {
-    if (!q.allFinite() || (q.array() < scene.joint_lower.array()).any() || (q.array() > scene.joint_upper.array()).any()) {
-      throw std::invalid_argument(std::string("the ") + what + " " + Q(q) + " is outside the joint limits");
-    }
-    int pair = 0;
-    const double slack = world_.MinSlack(q, margins_, &pair);
-    if (slack < 0.0) {
-      const double d = slack + margins_[pair];
-      throw PlanningError(std::string(what) == "start" ? PlanningError::Kind::kStartInCollision
-                                                       : PlanningError::Kind::kGoalInCollision,
-                          std::string("the ") + what + " configuration " + Q(q) + " rad is " +
-                              (d < 0.0 ? "in collision" : "too close") + ": " + world_.pairs()[pair].name +
-                              " at signed distance " + FormatForMessage(d) + " m, margin " + FormatForMessage(margins_[pair]) + " m");
-    }
+namespace {
+
+// Refuses a start or goal outside the joint limits or the clearance margins.
+void CheckEndpoint(const CollisionWorld& world, const Eigen::VectorXd& margins, const Eigen::Vector3d& q,
+                   const char* what) {
+  const Scene& scene = world.scene();
+  if (!q.allFinite() || (q.array() < scene.joint_lower.array()).any() || (q.array() > scene.joint_upper.array()).any()) {
+    throw std::invalid_argument(std::string("the ") + what + " " + Q(q) + " is outside the joint limits");
   }
+  int pair = 0;
+  const double slack = world.MinSlack(q, margins, &pair);
+  if (slack < 0.0) {
+    const double d = slack + margins[pair];
+    throw PlanningError(std::string(what) == "start" ? PlanningError::Kind::kStartInCollision
+                                                     : PlanningError::Kind::kGoalInCollision,
+                        std::string("the ") + what + " configuration " + Q(q) + " rad is " +
+                            (d < 0.0 ? "in collision" : "too close") + ": " + world.pairs()[pair].name +
+                            " at signed distance " + FormatForMessage(d) + " m, margin " + FormatForMessage(margins[pair]) + " m");
+  }
+}
 
-  // Everything random in the plan has a local seed from `seeds` (OMPL's process-wide
-  // seed is left alone), and OMPL's info messages are silenced for the plan only.
-  const OmplLogLevelGuard quiet(ompl::msg::LOG_WARN);
-  auto seeds = std::make_shared<SeedStream>(options_.seed);
-
+// The joint space within the scene's limits, its samplers seeded from `seeds`.
+std::shared_ptr<ob::RealVectorStateSpace> JointSpace(const Scene& scene, const std::shared_ptr<SeedStream>& seeds) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
   for (int j = 0; j < 3; ++j) {
@@ -295,6 +295,34 @@ PlannedPath ArmPathPlanner::Plan(const Eigen::Vector3d& start, const Eigen::Vect
   space->setBounds(bounds);
   space->setStateSamplerAllocator(
       [seeds](const ob::StateSpace* sp) { return std::make_shared<SeededSampler>(sp, seeds->Next()); });
+  return space;
+}
+
+// The plan's waypoints, length and smallest slack along its segments.
+void ReadSolution(const og::PathGeometric& path, const CollisionWorld& world, const Eigen::VectorXd& margins,
+                  PlannedPath* out) {
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+    const auto* v = path.getState(i)->as<ob::RealVectorStateSpace::StateType>();
+    out->waypoints.emplace_back(v->values[0], v->values[1], v->values[2]);
+  }
+  out->min_slack = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < out->waypoints.size(); ++i) {
+    out->length += (out->waypoints[i + 1] - out->waypoints[i]).norm();
+    out->min_slack =
+        std::min(out->min_slack, SegmentSlack(world, margins, out->waypoints[i], out->waypoints[i + 1], 0.002));
+  }
+}
+
+}  // namespace
+
+PlannedPath ArmPathPlanner::Plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal) const {
+  CheckEndpoint(world_, margins_, start, "start");
+  CheckEndpoint(world_, margins_, goal, "goal");
+  // Everything random in the plan has a local seed from `seeds` (OMPL's process-wide
+  // seed is left alone), and OMPL's info messages are silenced for the plan only.
+  const OmplLogLevelGuard quiet(ompl::msg::LOG_WARN);
+  auto seeds = std::make_shared<SeedStream>(options_.seed);
+  const auto space = JointSpace(world_.scene(), seeds);
   og::SimpleSetup ss(space);
   const Eigen::VectorXd margins = margins_;
   const CollisionWorld& world = world_;
@@ -345,16 +373,7 @@ PlannedPath ArmPathPlanner::Plan(const Eigen::Vector3d& start, const Eigen::Vect
   const auto t2 = std::chrono::steady_clock::now();
   out.solve_time = std::chrono::duration<double>(t2 - t0).count();
   out.simplify_time = std::chrono::duration<double>(t2 - t1).count();
-  const og::PathGeometric& path = ss.getSolutionPath();
-  for (std::size_t i = 0; i < path.getStateCount(); ++i) {
-    const auto* v = path.getState(i)->as<ob::RealVectorStateSpace::StateType>();
-    out.waypoints.emplace_back(v->values[0], v->values[1], v->values[2]);
-  }
-  out.min_slack = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < out.waypoints.size(); ++i) {
-    out.length += (out.waypoints[i + 1] - out.waypoints[i]).norm();
-    out.min_slack = std::min(out.min_slack, SegmentSlack(world_, margins_, out.waypoints[i], out.waypoints[i + 1], 0.002));
-  }
+  ReadSolution(ss.getSolutionPath(), world_, margins_, &out);
   return out;
 }
 

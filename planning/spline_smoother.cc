@@ -533,19 +533,12 @@ Eigen::VectorXd SplineSmoother::MarginsAt(double t) const {
   return margins_ + options_.tube_gains * r;
 }
 
-SmoothingResult SplineSmoother::Smooth(const PlannedPath& path) const {
-  const auto t_begin = std::chrono::steady_clock::now();
-  if (path.waypoints.size() < 2) throw std::invalid_argument("SplineSmoother::Smooth: the path needs 2 waypoints");
-  const SmootherOptions& o = options_;
-  double length = 0.0;
-  for (size_t i = 0; i + 1 < path.waypoints.size(); ++i) length += (path.waypoints[i + 1] - path.waypoints[i]).norm();
-  Layout layout;
-  layout.segments = o.segments > 0 ? o.segments : std::clamp(static_cast<int>(std::ceil(length / 0.2)), 6, 24);
-  layout.h = o.duration / layout.segments;
-  layout.start = path.waypoints.front();
-  layout.goal = path.waypoints.back();
+namespace {
 
-  // Initial guess: the path under the minimum-jerk time law s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
+// The initial guess: the path under the minimum-jerk time law
+// s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, velocities clipped to 0.9 of the bound.
+std::vector<double> MinimumJerkGuess(const PlannedPath& path, double length, const Layout& layout,
+                                     const SmootherOptions& o) {
   std::vector<double> x(static_cast<size_t>(layout.NumVars()));
   for (int k = 1; k < layout.segments; ++k) {
     const double tau = static_cast<double>(k) / layout.segments;
@@ -562,19 +555,43 @@ SmoothingResult SplineSmoother::Smooth(const PlannedPath& path) const {
       x[layout.Var(k, 2, j)] = 0.0;
     }
   }
+  return x;
+}
+
+// An Ipopt application with the smoother's options.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> SmootherIpopt(const SmootherOptions& o) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", o.print_level);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  app->Options()->SetIntegerValue("max_iter", o.max_iterations);
+  app->Options()->SetNumericValue("tol", o.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", 1e-7);
+  app->Options()->SetNumericValue("acceptable_tol", 1e-4);
+  app->Options()->SetIntegerValue("acceptable_iter", 5);
+  return app;
+}
+
+}  // namespace
+
+SmoothingResult SplineSmoother::Smooth(const PlannedPath& path) const {
+  const auto t_begin = std::chrono::steady_clock::now();
+  if (path.waypoints.size() < 2) throw std::invalid_argument("SplineSmoother::Smooth: the path needs 2 waypoints");
+  const SmootherOptions& o = options_;
+  double length = 0.0;
+  for (size_t i = 0; i + 1 < path.waypoints.size(); ++i) length += (path.waypoints[i + 1] - path.waypoints[i]).norm();
+  Layout layout;
+  layout.segments = o.segments > 0 ? o.segments : std::clamp(static_cast<int>(std::ceil(length / 0.2)), 6, 24);
+  layout.h = o.duration / layout.segments;
+  layout.start = path.waypoints.front();
+  layout.goal = path.waypoints.back();
+
+  std::vector<double> x = MinimumJerkGuess(path, length, layout, o);
 
   SmoothingResult result;
   int samples = o.samples_per_segment;
   for (int attempt = 0;; ++attempt) {
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->Options()->SetIntegerValue("print_level", o.print_level);
-    app->Options()->SetStringValue("sb", "yes");
-    app->Options()->SetStringValue("mu_strategy", "adaptive");
-    app->Options()->SetIntegerValue("max_iter", o.max_iterations);
-    app->Options()->SetNumericValue("tol", o.tolerance);
-    app->Options()->SetNumericValue("constr_viol_tol", 1e-7);
-    app->Options()->SetNumericValue("acceptable_tol", 1e-4);
-    app->Options()->SetIntegerValue("acceptable_iter", 5);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = SmootherIpopt(o);
     Ipopt::ApplicationReturnStatus status = app->Initialize();
     if (status != Ipopt::Solve_Succeeded) {
       throw PlanningError(PlanningError::Kind::kSmoothingFailed, "Ipopt failed to initialise: " + StatusName(status));
