@@ -21,6 +21,7 @@
 #include "safedock/common/byte_codec.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
+#include "safedock/common/input_file.h"
 #include "safedock/learning/docking/docking_training.h"
 #include "safedock/learning/docking/experiment_aggregation.h"
 #include "safedock/learning/docking/seed_claims.h"
@@ -95,6 +96,7 @@ void ClaimFolder(const std::string& dir, const std::string& settings) {
   const std::string file = dir + "/experiment.yaml";
   if (fs::exists(dir) && !fs::is_directory(dir)) throw std::invalid_argument("--out " + dir + " is not a folder");
   if (fs::exists(file)) {
+    RequireRegularFile(file, "the experiment's settings");
     std::ifstream in(file);
     std::stringstream old;
     old << in.rdbuf();
