@@ -1,18 +1,18 @@
 #include "episode_clearance.h"
 
 #ifdef SAFEDOCK_WITH_PLANNING
-#include "safedock/planning/scene_clearance.h"
+#include "safedock/planning/docking/docking_planning.h"
 #endif
 
 namespace safedock::apps {
 
 std::shared_ptr<const ConfigurationClearance> MakeScenarioClearance(const DockingScenario& scenario) {
 #ifdef SAFEDOCK_WITH_PLANNING
-  if (scenario.reference != "paper") return LoadReferenceClearance(scenario.reference);
+  return ScenarioClearance(scenario);
 #else
   (void)scenario;
-#endif
   return nullptr;
+#endif
 }
 
 }  // namespace safedock::apps

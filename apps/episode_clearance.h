@@ -9,11 +9,8 @@
 
 namespace safedock::apps {
 
-/// The distance function of `scenario`'s planned reference: the scene stored in its
-/// reference file (`scene:` block), measured by planning's SceneClearance (FCL). Null
-/// (nothing to check) for the paper reference, a reference file without a scene, or a
-/// build without planning. Loops and training runs given it record the clearance at
-/// every accepted integrator step (DockingLoopOptions::clearance).
+/// ScenarioClearance (planning/docking/docking_planning.h) of `scenario`; null in a
+/// build without planning.
 std::shared_ptr<const ConfigurationClearance> MakeScenarioClearance(const DockingScenario& scenario);
 
 }  // namespace safedock::apps

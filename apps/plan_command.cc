@@ -20,6 +20,7 @@
 #include "safedock/common/output_folder.h"
 #include "safedock/diagrams/docking/docking_diagram.h"
 #include "safedock/diagrams/docking/docking_scenario.h"
+#include "safedock/planning/docking/docking_planning.h"
 #include "safedock/planning/reference_planner.h"
 #include "safedock/planning/scene.h"
 #endif
@@ -182,28 +183,6 @@ void PlotWorkspace(const ReferencePlan& plan, const CollisionWorld& world, const
        stem + "_workspace.png", "the workspace figure");
   std::filesystem::remove(data);
   std::filesystem::remove(obstacles);
-}
-
-// The docking scenario beside the reference: the paper's keys, with the planned reference
-// (as `reference_path` names it), the certified funnel, the certified horizon and the
-// reference's start as the initial state.
-std::string PlannedScenarioYaml(const ReferencePlan& plan, const std::string& reference_path) {
-  DockingScenario s;
-  s.reference = reference_path;
-  s.horizon = plan.certificate.t_end;
-  if (const FunnelProfile* profile = plan.funnel.profile()) {
-    s.funnel.kind = FunnelSpec::Kind::kProfile;
-    s.funnel.profile = std::make_shared<const FunnelProfile>(*profile);
-  } else {
-    s.funnel.kind = FunnelSpec::Kind::kConstant;
-    s.funnel.phi = plan.funnel.phi(0.0);
-  }
-  Eigen::VectorXd y(9), yd(9), ydd(9);
-  plan.smoothing.spline->Evaluate(plan.smoothing.spline->start_time(), y, yd, ydd);
-  s.initial_state.head<9>() = y;
-  s.initial_state.tail<9>() = yd;
-  return "# Written by `safedock plan` beside its reference: " + plan.certificate.Summary() + "\n" +
-         DockingScenarioToYaml(s);
 }
 
 // The funnel and the certificate's options from the command line.

@@ -21,5 +21,6 @@ safedock_object_library(safedock_planning
   tube_certificate.cc
   funnel_shaping.cc
   scene_clearance.cc
-  reference_planner.cc)
+  reference_planner.cc
+  docking/docking_planning.cc)  # planning joined to the docking application
 target_link_libraries(safedock_planning PRIVATE safedock_planning_deps)

@@ -30,6 +30,7 @@ declare -A allowed=(
   [diagrams/integrators]="common/ systems/framework/ diagrams/simulator_config.h diagrams/integrators/"
   [diagrams/docking]="common/ systems/ diagrams/"
   [planning]="common/ systems/framework/ systems/primitives/ systems/control/ systems/satellite/ planning/"
+  [planning/docking]="common/ systems/ diagrams/ planning/"
   [learning/nn]="learning/nn/"
   [learning/rl]="common/ learning/nn/ learning/rl/ learning/environments/environment.h learning/environments/vector_environment.h"
   [learning/environments]="common/ systems/framework/ diagrams/diagram diagrams/simulator learning/nn/ learning/environments/"

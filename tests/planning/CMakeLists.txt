@@ -11,6 +11,7 @@ safedock_add_test(planning_smoother_test spline_smoother_test.cc)
 safedock_add_test(planning_certificate_test tube_certificate_test.cc)
 safedock_add_test(planning_closed_loop_test closed_loop_test.cc)
 safedock_add_test(planning_shaped_tube_test shaped_tube_test.cc)
+safedock_add_test(planning_docking_test docking_planning_test.cc)
 # `safedock plan`, run as a user runs it.
 if(TARGET safedock_cli)
   safedock_add_test(planning_cli_test plan_cli_test.cc)
