@@ -62,13 +62,13 @@ Eigen::VectorXd ParseInitialState(const std::string& spec) {
       double v = 0.0;
       auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
       if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size() || !std::isfinite(v)) {
-        throw std::runtime_error("--initial-state: value " + std::to_string(index) + " is '" + cell +
+        throw UsageError("--initial-state: value " + std::to_string(index) + " is '" + cell +
                                  "', expected a finite number");
       }
       values.push_back(v);
     }
     if (values.size() != 18) {
-      throw std::runtime_error("--initial-state: got " + std::to_string(values.size()) +
+      throw UsageError("--initial-state: got " + std::to_string(values.size()) +
                                " values, expected 18 (" + StateNameList() + ")");
     }
   }
@@ -77,16 +77,16 @@ Eigen::VectorXd ParseInitialState(const std::string& spec) {
 }
 
 int RunOpenLoop(const OpenLoopOptions& options) {
-  const InputSchedule schedule = ReadSatelliteInputSchedule(options.input_csv);
   if (!(options.t_final <= kMaxOpenLoopTFinal)) {  // inf would never end
     throw UsageError("--t-final " + FormatForMessage(options.t_final) + " is out of range, expected at most " +
                      FormatForMessage(kMaxOpenLoopTFinal) + " s");
   }
+  const Eigen::VectorXd x0 = ParseInitialState(options.initial_state);  // options: checked before the files
+  const InputSchedule schedule = ReadSatelliteInputSchedule(options.input_csv);
   if (!(options.t_final > schedule.t.back())) {
     throw UsageError("--t-final " + FormatForMessage(options.t_final) + " must be after the last input time " +
                      FormatForMessage(schedule.t.back()) + " of " + options.input_csv);
   }
-  const Eigen::VectorXd x0 = ParseInitialState(options.initial_state);
   SimulatorConfig config;
   config.integrator = ParseIntegratorScheme(options.integrator);
   config.rtol = options.rtol;

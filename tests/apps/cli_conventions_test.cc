@@ -58,6 +58,7 @@ TEST_CASE("exit codes: a usage error exits 2 with the reason on stderr, --help a
       {"evaluate" + out, "--policy"},  // a required option missing
       {"simulate --seed -3" + out, "without a sign, got '-3'"},
       {"validate pendulum --steps 10" + out, "--steps 10 is out of range"},
+      {"simulate open-loop --t-final 4 --input /nonexistent.csv --initial-state 1,2,3" + out, "got 3 values, expected 18"},
   };
   for (const auto& [args, reason] : cases) {
     const CliStreams run = RunCliStreams(args);
