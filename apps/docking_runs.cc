@@ -17,6 +17,10 @@
 
 namespace safedock::apps {
 
+std::string FilterOptionHelp() {
+  return "the safety filter: " + SafetyLayerRegistry::Global().NamesText() + " (docs/control.md)";
+}
+
 void ApplyGuardOptions(const std::string& funnel, const std::string& filter, DockingScenario* scenario) {
   if (!funnel.empty() && funnel != "on" && funnel != "off") {
     throw std::invalid_argument("--funnel is '" + funnel + "', expected on or off");

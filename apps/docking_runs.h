@@ -19,6 +19,8 @@ namespace safedock::apps {
 /// unknown value or a contradiction (--funnel off with a guarding filter). A new
 /// filter takes its default settings.
 void ApplyGuardOptions(const std::string& funnel, const std::string& filter, DockingScenario* scenario);
+/// The help text of `--filter`: the registered names (SafetyLayerRegistry).
+std::string FilterOptionHelp();
 
 /// ApplyGuardOptions, its refusals as UsageError (they are refusals of options).
 void ApplyGuardOptionsOf(const std::string& funnel, const std::string& filter, DockingScenario* scenario);

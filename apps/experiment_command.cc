@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -91,6 +92,20 @@ std::string SettingsText(const DockingTrainingConfig& on, const std::vector<std:
   return text + "\n";
 }
 
+// An experiment.yaml written by an earlier safedock (whose writer commented the
+// settings differently), rewritten by today's: the same settings give the same text.
+// Nothing if it does not read as a training config and a list of seeds.
+std::optional<std::string> InTodaysFormat(const std::string& old, const std::string& file) {
+  const std::size_t seeds = old.rfind("seeds:");
+  if (seeds == std::string::npos) return std::nullopt;
+  try {
+    return rl::DockingTrainingConfigToYaml(rl::ParseDockingTrainingConfig(old.substr(0, seeds), file, ".")) +
+           old.substr(seeds);
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;  // other settings, or unreadable ones: refused below with the first differing line
+  }
+}
+
 // Refuses to mix runs: DIR must be new, empty, or hold an experiment of exactly these settings.
 void ClaimFolder(const std::string& dir, const std::string& settings) {
   const std::string file = dir + "/experiment.yaml";
@@ -100,7 +115,7 @@ void ClaimFolder(const std::string& dir, const std::string& settings) {
     std::ifstream in(file);
     std::stringstream old;
     old << in.rdbuf();
-    if (old.str() != settings) {
+    if (old.str() != settings && InTodaysFormat(old.str(), file) != settings) {
       std::istringstream a(old.str()), b(settings);
       std::string la, lb;
       while (std::getline(a, la) && std::getline(b, lb) && la == lb) {

@@ -17,6 +17,7 @@
 #include "gnuplot.h"
 #include "simulate_command.h"
 #include "test_failure.h"
+#include "safedock/diagrams/docking/safety_layer_registry.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/input_file.h"
@@ -297,7 +298,7 @@ void AddEvaluateAndValidate(CommandRegistry& registry) {
   CLI::App* cmd = registry.app().add_subcommand("evaluate", "Run a trained policy; write trajectories and summary.json");
   cmd->add_option("--policy", o->policy, "Checkpoint (a train run's checkpoints/*.ckpt)")->required();
   ShowDefault(cmd->add_option("--funnel", o->funnel, "on or off"), "as trained");
-  ShowDefault(cmd->add_option("--filter", o->filter, "dwell_time_funnel, funnel, cbf or none"), "as trained");
+  ShowDefault(cmd->add_option("--filter", o->filter, FilterOptionHelp()), "as trained");
   ShowDefault(cmd->add_option("--config", o->config, "Scenario YAML"), "the training scenario");
   cmd->add_flag("--deterministic", o->deterministic, "Act with the policy's mean (default: sample, as training evaluates)");
   ShowDefault(cmd->add_option("--seed", o->seed, "Seed of the action noise")->check(kSeed),

@@ -35,7 +35,7 @@ struct TrainOptions {
 struct EvaluateOptions {
   std::string policy;                  ///< checkpoint file
   std::string funnel;                  ///< on | off | "" (as trained)
-  std::string filter;                  ///< dwell_time_funnel | funnel | cbf | none | "" (as trained)
+  std::string filter;                  ///< a SafetyLayerRegistry name, or "" (as trained)
   std::string config;                  ///< scenario YAML; "" = the training scenario
   bool deterministic = false;          ///< act with the mean (default: sample, as training's evaluations)
   std::optional<std::uint64_t> seed;   ///< default: the training's evaluation seed

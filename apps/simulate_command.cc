@@ -18,6 +18,7 @@
 #include "episode_clearance.h"
 #include "gnuplot.h"
 #include "open_loop.h"
+#include "safedock/diagrams/docking/safety_layer_registry.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
 #include "safedock/common/input_file.h"
@@ -286,7 +287,7 @@ void AddGraphAndConfigCommands(CommandRegistry& registry) {
   CLI::App* graph = registry.app().add_subcommand("graph", "Print the docking diagram as GraphViz (dot) text");
   ShowDefault(graph->add_option("--config", (*graph_options)[0], "Scenario YAML"), "the paper's, see `safedock config`");
   ShowDefault(graph->add_option("--funnel", (*graph_options)[1], "on or off"), "the scenario's");
-  ShowDefault(graph->add_option("--filter", (*graph_options)[2], "dwell_time_funnel, funnel, cbf or none"),
+  ShowDefault(graph->add_option("--filter", (*graph_options)[2], FilterOptionHelp()),
               "the scenario's");
   registry.Add(graph, [graph_options](const MpiSession&) {
     return RunGraph((*graph_options)[0], (*graph_options)[1], (*graph_options)[2]);
@@ -307,7 +308,7 @@ void AddSimulateCommands(CommandRegistry& registry) {
   cmd->add_flag("--deterministic", o->deterministic,
                 "A checkpoint's policy acts with its mean (default: it samples, as training evaluates)");
   ShowDefault(cmd->add_option("--funnel", o->funnel, "on or off"), "the scenario's");
-  ShowDefault(cmd->add_option("--filter", o->filter, "dwell_time_funnel, funnel, cbf or none"), "the scenario's");
+  ShowDefault(cmd->add_option("--filter", o->filter, FilterOptionHelp()), "the scenario's");
   cmd->add_option("--episodes", o->episodes, "Number of episodes")->capture_default_str();
   AddThreadsOption(cmd, &o->threads, "Episodes run in parallel");
   ShowDefault(cmd->add_option("--seed", o->seed,

@@ -16,7 +16,7 @@ struct SimulateOptions {
   std::string policy = "random";  ///< zero | random | a `safedock train` checkpoint
   bool deterministic = false;     ///< a checkpoint's policy acts with its mean (default: samples, as training evaluates)
   std::string funnel;             ///< on | off | "" (the scenario's)
-  std::string filter;             ///< dwell_time_funnel | funnel | cbf | none | "" (the scenario's)
+  std::string filter;             ///< a SafetyLayerRegistry name, or "" (the scenario's)
   int episodes = 10;
   int threads = 1;                ///< episodes run in parallel (the command line's default: the cores available)
   /// zero/random: episode k uses seed + k (default 0); a checkpoint: episode k draws

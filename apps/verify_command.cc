@@ -225,7 +225,7 @@ void AddVerifyCommand(CommandRegistry& registry) {
   CLI::App* cmd = registry.app().add_subcommand(
       "verify", "Run the guarded loop under stress (random, adversaries, model mismatch, saturation, noise); write a report");
   ShowDefault(cmd->add_option("--config", o->config, "Scenario YAML"), "the paper's, see `safedock config`");
-  ShowDefault(cmd->add_option("--filter", o->filter, "dwell_time_funnel, funnel, cbf or none"), "the scenario's");
+  ShowDefault(cmd->add_option("--filter", o->filter, FilterOptionHelp()), "the scenario's");
   cmd->add_option("--classes", o->classes,
                   "Comma-separated: random, greedy, search, mismatch, saturation, noise; adversarial = greedy,search")
       ->capture_default_str();

@@ -14,7 +14,7 @@ class CommandRegistry;
 /// Options of `safedock verify`.
 struct VerifyOptions {
   std::string config;      ///< scenario YAML; empty: the paper's
-  std::string filter;      ///< dwell_time_funnel | funnel | cbf | none | "" (the scenario's)
+  std::string filter;      ///< a SafetyLayerRegistry name, or "" (the scenario's)
   std::string classes = "random,greedy,search,mismatch,saturation,noise";  ///< comma-separated; adversarial = greedy,search
   int episodes = 10000;    ///< per class
   int threads = 1;         ///< the command line's default: the cores available

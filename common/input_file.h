@@ -25,8 +25,4 @@ inline void RequireRegularFile(const std::string& path, const std::string& what)
   throw std::invalid_argument(what + " '" + path + "' is " + kind + ", expected a file");
 }
 
-/// The former name of RequireRegularFile (it refuses every non-regular file, not only
-/// directories); kept for the readers that still call it.
-inline void RequireNotDirectory(const std::string& path, const std::string& what) { RequireRegularFile(path, what); }
-
 }  // namespace safedock

@@ -25,7 +25,7 @@ const char* PolicyName(VerificationPolicy p) {
 }
 
 std::string ReadText(const std::string& path, const std::string& what) {
-  RequireNotDirectory(path, what);
+  RequireRegularFile(path, what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("cannot open " + what + " '" + path + "'");
   std::ostringstream text;
@@ -41,7 +41,7 @@ std::vector<std::string> ActionHeader() {
 }
 
 Eigen::MatrixXd ReadActions(const std::string& path) {
-  RequireNotDirectory(path, "actions file");
+  RequireRegularFile(path, "actions file");
   const NumericCsv csv = ReadNumericCsv(path, ActionHeader());
   if (csv.rows.empty()) throw std::invalid_argument(path + ": no actions, expected one row per policy period");
   Eigen::MatrixXd actions(9, static_cast<Eigen::Index>(csv.rows.size()));

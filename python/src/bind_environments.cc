@@ -31,7 +31,7 @@ std::shared_ptr<const rl::DockingTask> MakeTask(DockingTrainingConfig config, st
   if (funnel) config.scenario.safety_filter = FunnelSwitched(config.scenario.safety_filter, *funnel);
   rl::ValidateDockingTrainingConfig(config);
   return rl::DockingTask::Make(config.scenario, config.observation, config.exit_test,
-                               ScenarioClearance(config.scenario));
+                               ClearanceOf(config.scenario));
 }
 
 // Holds `busy` for one reset or step: the GIL is released inside, so two Python threads

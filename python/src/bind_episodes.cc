@@ -93,7 +93,7 @@ py::dict RunEpisode(std::optional<DockingScenario> scenario, py::handle policy, 
     cpp_policy = PolicyFromPython(policy, DockingDiagram::ObservationSize(options.observation), 9);
   }
   if (!scenario) scenario = DockingScenario();
-  options.clearance = ScenarioClearance(*scenario);
+  options.clearance = ClearanceOf(*scenario);
   DockingEpisodeResult result;
   {
     py::gil_scoped_release release;  // a Python policy takes it back for each action

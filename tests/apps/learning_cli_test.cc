@@ -213,6 +213,20 @@ TEST_CASE("experiment: both runs and a report with the seed's figures") {
   CHECK(other.exit_code != 0);
   CHECK(other.output.find("other settings") != std::string::npos);
   CHECK(!fs::exists(dir / "exp/seed_7"));
+  // The same settings written by an earlier safedock (other comments, the scenario in
+  // its old format) are the same experiment: it is resumed, not refused.
+  std::string old = Read(dir / "exp/experiment.yaml");
+  std::string stripped;
+  std::istringstream lines(old);
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t comment = line.find("  #");
+    stripped += (comment == std::string::npos ? line : line.substr(0, comment)) + "\n";
+  }
+  REQUIRE(stripped != old);
+  Write(dir / "exp/experiment.yaml", stripped);
+  const Run again = RunCli("experiment --config " + (dir / "tiny.yaml").string() + " --out " + (dir / "exp").string());
+  CHECK(again.exit_code == 0);
+  CHECK(Read(dir / "exp/experiment.yaml") == old);  // rewritten in today's format
   // A folder that is not an experiment's is refused too.
   const Run not_ours = RunCli("experiment --config " + (dir / "tiny.yaml").string() + " --out " +
                               (dir / "exp/funnel_on").string());
