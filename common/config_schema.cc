@@ -256,7 +256,8 @@ std::vector<std::string> Segments(const std::string& key) {
 }
 
 // The lines of the fields, nested maps opened as their keys require.
-std::vector<YamlLine> FieldLines(const std::vector<FieldSpec>& specs, const std::vector<FieldValue>& values) {
+std::vector<YamlLine> FieldLines(const std::vector<FieldSpec>& specs, const std::vector<FieldValue>& values,
+                                 const std::map<std::string, std::string>& map_comments) {
   std::vector<YamlLine> lines;
   std::vector<std::string> open;  // the maps the previous key is in
   std::set<std::string> closed;   // paths of maps already left
@@ -277,7 +278,8 @@ std::vector<YamlLine> FieldLines(const std::vector<FieldSpec>& specs, const std:
       if (closed.count(path) != 0) {
         throw std::logic_error("the fields of map '" + path + "' are not contiguous (at '" + specs[i].key + "')");
       }
-      lines.push_back({std::string(2 * d, ' ') + parts[d] + ":", ""});
+      const auto comment = map_comments.find(path);
+      lines.push_back({std::string(2 * d, ' ') + parts[d] + ":", comment == map_comments.end() ? "" : comment->second});
       open.push_back(parts[d]);
     }
     lines.push_back({std::string(2 * open.size(), ' ') + parts.back() + ": " + FormatFieldValue(specs[i], values.at(i)),
@@ -296,11 +298,11 @@ std::string Cell(const std::string& text) {
 }  // namespace
 
 std::string WriteYamlFields(const std::vector<FieldSpec>& specs, const std::vector<FieldValue>& values,
-                            const std::vector<std::string>& header) {
-  const std::vector<YamlLine> lines = FieldLines(specs, values);
+                            const std::vector<std::string>& header, const YamlLayout& layout) {
+  const std::vector<YamlLine> lines = FieldLines(specs, values, layout.map_comments);
   std::size_t width = 0;
   for (const YamlLine& line : lines) width = line.comment.empty() ? width : std::max(width, line.text.size());
-  width = std::min<std::size_t>(width, 32) + 2;
+  width = layout.align_comments ? std::min<std::size_t>(width, 32) + 2 : 0;
   std::ostringstream out;
   for (const std::string& h : header) out << "# " << h << "\n";
   for (const YamlLine& line : lines) {

@@ -48,6 +48,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -132,11 +133,17 @@ std::optional<std::string> CheckFieldValue(const FieldSpec& spec, const FieldVal
 std::optional<std::string> CheckFieldNumber(const FieldSpec& spec, const FieldValue& number);
 /// As CheckFieldValue, for a list's length only.
 std::optional<std::string> CheckFieldCount(const FieldSpec& spec, std::size_t count);
+/// How WriteYamlFields lays its YAML out beyond the fields' own lines.
+struct YamlLayout {
+  std::map<std::string, std::string> map_comments{};  ///< dotted path of a nested map -> its line's comment
+  bool align_comments = true;                         ///< comments in one column, else two spaces after the value
+};
 /// YAML of `values[i]` under `specs[i].key`, nested keys as nested maps, each line
-/// commented with its doc, units and range; `header` lines (without '#') come first.
-/// Throws std::logic_error if the fields of one map are not contiguous.
+/// commented with its doc, units and range (a map's line with its `layout` comment);
+/// `header` lines (without '#') come first. Throws std::logic_error if the fields of
+/// one map are not contiguous.
 std::string WriteYamlFields(const std::vector<FieldSpec>& specs, const std::vector<FieldValue>& values,
-                            const std::vector<std::string>& header);
+                            const std::vector<std::string>& header, const YamlLayout& layout = {});
 /// A Markdown table | key | default | range | units | meaning |, one row per spec,
 /// `defaults[i]` its default; ends with a newline.
 std::string RenderMarkdownTable(const std::vector<FieldSpec>& specs, const std::vector<FieldValue>& defaults);

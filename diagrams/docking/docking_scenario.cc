@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "safedock/common/format.h"
+#include "safedock/common/internal/config_schema_yaml.h"
 #include "safedock/common/internal/yaml_reader.h"
 #include "safedock/diagrams/docking/no_safety_layer.h"
 #include "safedock/diagrams/docking/safety_layer_registry.h"
@@ -35,37 +36,21 @@ DockingScenario::DockingScenario() {
 
 namespace {
 
-// Turns a check's message into the exception: `paths` name the keys the message is
-// about, most relevant first (the parser uses them to find a line).
-using Reporter = std::function<void(std::initializer_list<std::string> paths, const std::string& message)>;
+constexpr const char* kSchemes = "one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5";
 
-// Checks one value; `condition` is the expected range, as in "0 < lambda < 1".
-void Require(bool ok, double value, const std::string& path, const std::string& condition, const Reporter& fail) {
-  if (!ok) fail({path}, path + " = " + FormatDouble(value) + " is out of range, expected " + condition);
-}
-
-// The short name of a key path ("activation.lambda" -> "lambda").
-std::string Leaf(const std::string& path) {
-  return path.substr(path.rfind('.') + 1);
-}
-
-void RequirePositive(double value, const std::string& path, const Reporter& fail) {
-  Require(value > 0.0 && std::isfinite(value), value, path, "0 < " + Leaf(path) + " < inf", fail);
-}
-
-void RequireNonNegative(double value, const std::string& path, const Reporter& fail) {
-  Require(value >= 0.0 && std::isfinite(value), value, path, "0 <= " + Leaf(path) + " < inf", fail);
-}
-
-template <int N>
-void RequireFinite(const Eigen::Matrix<double, N, 1>& v, const std::string& path, const Reporter& fail) {
-  for (int i = 0; i < N; ++i) {
-    if (!std::isfinite(v[i])) {
-      const std::string element = path + "[" + std::to_string(i) + "]";
-      fail({element},
-           element + " = " + FormatDouble(v[i]) + " is not finite, expected " + std::to_string(N) + " finite numbers");
+// The integrator schemes by name, in kSchemes' order.
+using DockingScenarioSchemes = std::vector<std::pair<std::string, IntegratorScheme>>;
+const DockingScenarioSchemes& SchemeNames() {
+  static const DockingScenarioSchemes names = [] {
+    DockingScenarioSchemes out;
+    for (const IntegratorScheme scheme : {IntegratorScheme::kCvodeBdf, IntegratorScheme::kCvodeAdams,
+                                          IntegratorScheme::kArkodeErk, IntegratorScheme::kRk4,
+                                          IntegratorScheme::kDopri5}) {
+      out.emplace_back(to_string(scheme), scheme);
     }
-  }
+    return out;
+  }();
+  return names;
 }
 
 // Why the initial state breaks the funnel precondition against `reference` (named
@@ -87,97 +72,266 @@ std::optional<std::string> FunnelPreconditionFailure(const DockingScenario& s, c
          FormatForMessage(phi0) + ", e(0) = y(0) - y_ref(0) with " + name;
 }
 
-// The plant's parameters, the actuator limit and the measurement noise.
-void CheckPerturbations(const DockingScenario& s, const Reporter& fail) {
-  const SatelliteParameters& p = s.plant;
-  for (const auto& [value, key] : {std::pair{p.body_mass, "body_mass"}, {p.body_length, "body_length"},
-                                   {p.body_width, "body_width"}, {p.body_height, "body_height"},
-                                   {p.link1_mass, "link1_mass"}, {p.link2_mass, "link2_mass"},
-                                   {p.link_radius, "link_radius"}, {p.link1_length, "link1_length"},
-                                   {p.link2_length, "link2_length"}}) {
-    RequirePositive(value, std::string("plant.") + key, fail);
-  }
-  RequireFinite(Eigen::Matrix<double, 3, 1>(p.shoulder), "plant.shoulder", fail);
-  RequireNonNegative(s.input_limit, "actuators.input_limit", fail);
-  RequireNonNegative(s.measurement_noise.y_sigma, "measurement_noise.y_sigma", fail);
-  RequireNonNegative(s.measurement_noise.y_dot_sigma, "measurement_noise.y_dot_sigma", fail);
-  RequirePositive(s.measurement_noise.period, "measurement_noise.period", fail);
+}  // namespace
+
+namespace {
+
+using config::Bind;
+using config::BindChoice;
+using config::FieldRange;
+using config::FieldTable;
+using config::kInfinity;
+using S = DockingScenario;
+
+// The ranges of the scenario: positive, non-negative, each entry finite (all finite).
+FieldRange Positive() { return FieldRange().Above(0).Below(kInfinity); }
+FieldRange NonNegative() { return FieldRange().AtLeast(0).Below(kInfinity); }
+FieldRange Finite() { return FieldRange().Above(-kInfinity).Below(kInfinity); }
+
+// funnel.phi: the funnel function (its knots are read by hand).
+void AddFunnelFields(FieldTable<S>& t) {
+  t.push_back(BindChoice<S>(
+      {.key = "funnel.phi.type",
+       .doc = "constant: phi = value (the paper's); exponential: 1/phi = (r0 - r_inf) exp(-c t) + r_inf; profile: "
+              "C2 through the knots funnel.phi.times and funnel.phi.values"},
+      [](auto& s) -> auto& { return s.funnel.kind; },
+      std::vector<std::pair<std::string, FunnelSpec::Kind>>{{"constant", FunnelSpec::Kind::kConstant},
+                                                            {"exponential", FunnelSpec::Kind::kExponential},
+                                                            {"profile", FunnelSpec::Kind::kProfile}}));
+  t.push_back(Bind<S>({.key = "funnel.phi.value", .range = Positive(), .units = "1/(m, rad)",
+                       .doc = "constant: phi, the funnel radius is 1/phi (the paper's: 8/pi)"},
+                      [](auto& s) -> auto& { return s.funnel.phi; }));
+  t.push_back(Bind<S>({.key = "funnel.phi.r0", .range = Positive(), .units = "m, rad",
+                       .doc = "exponential: funnel radius at t = 0, >= r_inf"},
+                      [](auto& s) -> auto& { return s.funnel.r0; }));
+  t.push_back(Bind<S>({.key = "funnel.phi.r_inf", .range = Positive(), .units = "m, rad",
+                       .doc = "exponential: funnel radius as t -> inf"},
+                      [](auto& s) -> auto& { return s.funnel.r_inf; }));
+  t.push_back(Bind<S>({.key = "funnel.phi.c", .range = NonNegative(), .units = "1/s",
+                       .doc = "exponential: decay rate of the radius"},
+                      [](auto& s) -> auto& { return s.funnel.c; }));
 }
 
-// All value checks, shared by the parser (which adds lines) and ValidateDockingScenario.
-void Check(const DockingScenario& s, const Reporter& fail) {
+// The loop: activation, policy, episode, reference, initial state, log.
+void AddLoopFields(FieldTable<S>& t) {
+  t.push_back(Bind<S>({.key = "activation.lambda", .range = FieldRange().Above(0).Below(1),
+                       .doc = "threshold on |e2| of the dwell-time activation (the paper's)"},
+                      &S::lambda));
+  t.push_back(Bind<S>({.key = "activation.dwell_time", .range = Positive(), .units = "s",
+                       .doc = "dwell time t_d of the activation (the paper's)"},
+                      &S::dwell_time));
+  t.push_back(Bind<S>({.key = "policy.period", .range = Positive(), .units = "s",
+                       .doc = "sampling period Delta h of the RL policy (the paper's)"},
+                      &S::policy_period));
+  t.push_back(Bind<S>({.key = "policy.action_lower", .range = Finite(), .units = "plant input units",
+                       .doc = "lower bounds of u_RL: 6 body, 3 joint inputs (the paper's)"},
+                      &S::action_lower));
+  t.push_back(Bind<S>({.key = "policy.action_upper", .range = Finite(), .units = "plant input units",
+                       .doc = "upper bounds of u_RL, each >= its action_lower (the paper's)"},
+                      &S::action_upper));
+  t.push_back(Bind<S>({.key = "horizon", .range = Positive(), .units = "s",
+                       .doc = "episode length T, at most 1e7 policy periods (the paper's)"},
+                      &S::horizon));
+  t.push_back(Bind<S>({.key = "reference",
+                       .doc = "y_ref: paper (the paper's) or a planned reference file (relative to this file)"},
+                      &S::reference));
+  t.push_back(Bind<S>({.key = "initial_state", .range = Finite(), .units = "m, rad, m/s, rad/s",
+                       .doc = "q = (x, y, z, phi, theta, psi, theta1, psi1, theta2), then qdot; inside the funnel"},
+                      &S::initial_state));
+}
+
+// integrator: the method and its tolerances.
+void AddIntegratorFields(FieldTable<S>& t) {
+  t.push_back(BindChoice<S>({.key = "integrator.scheme", .doc = "integration method (ours: dopri5)"},
+                            [](auto& s) -> auto& { return s.integrator.integrator; }, SchemeNames()));
+  const auto add = [&t](const char* key, FieldRange range, const char* units, const char* doc, auto access) {
+    t.push_back(Bind<S>({.key = key, .range = range, .units = units, .doc = doc}, access));
+  };
+  add("integrator.rtol", Positive(), "", "relative tolerance (adaptive schemes)",
+      [](auto& s) -> auto& { return s.integrator.rtol; });
+  add("integrator.atol", Positive(), "", "absolute tolerance (adaptive schemes)",
+      [](auto& s) -> auto& { return s.integrator.atol; });
+  add("integrator.max_step", NonNegative(), "s", "largest step (adaptive schemes); 0: no limit",
+      [](auto& s) -> auto& { return s.integrator.max_step; });
+  add("integrator.min_step", NonNegative(), "s", "smallest step (adaptive schemes), <= max_step when max_step > 0",
+      [](auto& s) -> auto& { return s.integrator.min_step; });
+  add("integrator.fixed_step", Positive(), "s", "step of rk4",
+      [](auto& s) -> auto& { return s.integrator.fixed_step; });
+  add("integrator.witness_tolerance", Positive(), "s", "width of rk4's bracket of a witness crossing",
+      [](auto& s) -> auto& { return s.integrator.witness_tolerance; });
+  add("log_period", NonNegative(), "s", "trajectory CSV sample period; 0: no trajectory log (training)",
+      &S::log_period);
+}
+
+// What stresses the loop: the plant's true parameters, saturation, measurement noise.
+void AddPerturbationFields(FieldTable<S>& t) {
+  const auto plant = [&t](const char* key, const char* units, const char* doc, double SatelliteParameters::*member) {
+    t.push_back(Bind<S>({.key = std::string("plant.") + key, .range = Positive(), .units = units, .doc = doc},
+                        [member](auto& s) -> auto& { return s.plant.*member; }));
+  };
+  plant("body_mass", "kg", "mass of the body (the paper's Table 1)", &SatelliteParameters::body_mass);
+  plant("body_length", "m", "box edge along x_B", &SatelliteParameters::body_length);
+  plant("body_width", "m", "box edge along y_B", &SatelliteParameters::body_width);
+  plant("body_height", "m", "box edge along z_B", &SatelliteParameters::body_height);
+  plant("link1_mass", "kg", "mass of link 1", &SatelliteParameters::link1_mass);
+  plant("link2_mass", "kg", "mass of link 2", &SatelliteParameters::link2_mass);
+  plant("link_radius", "m", "radius of both links", &SatelliteParameters::link_radius);
+  plant("link1_length", "m", "length of link 1", &SatelliteParameters::link1_length);
+  plant("link2_length", "m", "length of link 2", &SatelliteParameters::link2_length);
+  t.push_back(Bind<S>({.key = "plant.shoulder", .range = Finite(), .units = "m",
+                       .doc = "shoulder joint from the body's centre of mass, in B"},
+                      [](auto& s) -> auto& { return s.plant.shoulder; }));
+  t.push_back(Bind<S>({.key = "actuators.input_limit", .range = NonNegative(),
+                       .doc = "0: unsaturated (the paper's); k > 0: each input clipped to k times its RL bound"},
+                      &S::input_limit));
+  t.push_back(Bind<S>({.key = "measurement_noise.y_sigma", .range = NonNegative(), .units = "m, rad",
+                       .doc = "standard deviation of the noise on y (0: exact, the paper's)"},
+                      [](auto& s) -> auto& { return s.measurement_noise.y_sigma; }));
+  t.push_back(Bind<S>({.key = "measurement_noise.y_dot_sigma", .range = NonNegative(), .units = "m/s, rad/s",
+                       .doc = "standard deviation of the noise on y_dot (0: exact, the paper's)"},
+                      [](auto& s) -> auto& { return s.measurement_noise.y_dot_sigma; }));
+  t.push_back(Bind<S>({.key = "measurement_noise.period", .range = Positive(), .units = "s",
+                       .doc = "sensor period: each noise sample is held for it"},
+                      [](auto& s) -> auto& { return s.measurement_noise.period; }));
+}
+
+FieldTable<S> MakeFields() {
+  FieldTable<S> table;
+  AddFunnelFields(table);
+  AddLoopFields(table);
+  AddIntegratorFields(table);
+  AddPerturbationFields(table);
+  return table;
+}
+
+// The fields of the funnel, first in the table: the safety_filter map follows them in the file.
+std::size_t FunnelFieldCount() {
+  static const std::size_t count = [] {
+    std::size_t n = 0;
+    while (DockingScenarioFields()[n].spec.key.rfind("funnel.", 0) == 0) ++n;
+    return n;
+  }();
+  return count;
+}
+
+}  // namespace
+
+const config::FieldTable<DockingScenario>& DockingScenarioFields() {
+  static const FieldTable<DockingScenario> table = MakeFields();
+  return table;
+}
+
+std::string DockingScenarioSettingsTable() { return config::FieldsMarkdownTable(DockingScenarioFields()); }
+
+namespace {
+
+// Turns a check's message into the exception: `paths` name the keys the message is
+// about, most relevant first (the parser uses them to find a line).
+using Reporter = std::function<void(std::initializer_list<std::string> paths, const std::string& message)>;
+
+// The short name of a key path ("activation.lambda" -> "lambda").
+std::string Leaf(const std::string& path) {
+  return path.substr(path.rfind('.') + 1);
+}
+
+// Whether a field's own check applies: a funnel's parameters only for its type; r0
+// only across fields (>= r_inf); names (choices) by the checks across fields.
+bool Checked(const DockingScenario& s, const config::FieldSpec& spec) {
+  if (spec.kind == config::FieldKind::kChoice || spec.kind == config::FieldKind::kString) return false;
+  if (spec.key == "funnel.phi.value") return s.funnel.kind == FunnelSpec::Kind::kConstant;
+  if (spec.key == "funnel.phi.r_inf" || spec.key == "funnel.phi.c") {
+    return s.funnel.kind == FunnelSpec::Kind::kExponential;
+  }
+  return spec.key != "funnel.phi.r0";
+}
+
+// A field's range check: "key = value is out of range, expected 0 < leaf < inf" for a
+// number, "key[i] = nan is not finite, expected N finite numbers" for a vector's entry.
+void CheckField(const config::Field<DockingScenario>& field, const DockingScenario& s, const Reporter& fail) {
+  config::FieldSpec named = field.spec;
+  named.key = Leaf(field.spec.key);
+  const std::string& key = field.spec.key;
+  const config::FieldValue value = field.get(s);
+  if (const double* x = std::get_if<double>(&value)) {
+    if (config::CheckFieldNumber(named, *x)) {
+      fail({key}, key + " = " + FormatDouble(*x) + " is out of range, expected " + config::DescribeRange(named));
+    }
+    return;
+  }
+  const std::vector<double>& v = std::get<std::vector<double>>(value);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (config::CheckFieldNumber(named, v[i])) {
+      const std::string element = key + "[" + std::to_string(i) + "]";
+      fail({element}, element + " = " + FormatDouble(v[i]) + " is not finite, expected " + std::to_string(v.size()) +
+                          " finite numbers");
+    }
+  }
+}
+
+// The funnel's checks across fields, after the field `key`: a type with its
+// parameters, r0 >= r_inf; and the safety filter's (its map follows the funnel).
+void CheckFunnelAfter(const std::string& key, const DockingScenario& s, const Reporter& fail) {
   const FunnelSpec& f = s.funnel;
-  if (f.kind == FunnelSpec::Kind::kConstant) {
-    RequirePositive(f.phi, "funnel.phi.value", fail);
-  } else if (f.kind == FunnelSpec::Kind::kExponential) {
-    // Only the parameters of the chosen type are checked; the others are unused.
-    RequirePositive(f.r_inf, "funnel.phi.r_inf", fail);
+  if (key == "funnel.phi.type") {
+    if (f.kind == FunnelSpec::Kind::kProfile && !f.profile) {
+      fail({"funnel.phi.type"}, "funnel.phi.type = profile needs funnel.phi.times and funnel.phi.values");
+    } else if (f.kind != FunnelSpec::Kind::kConstant && f.kind != FunnelSpec::Kind::kExponential &&
+               f.kind != FunnelSpec::Kind::kProfile) {
+      fail({"funnel.phi.type"}, "funnel.phi.type is not a valid type, expected constant, exponential or profile");
+    }
+  } else if (key == "funnel.phi.r_inf" && f.kind == FunnelSpec::Kind::kExponential) {
     if (!(f.r0 >= f.r_inf) || !std::isfinite(f.r0)) {
       fail({"funnel.phi.r0", "funnel.phi.r_inf"}, "funnel.phi.r0 = " + FormatDouble(f.r0) +
                                                       " is out of range, expected r_inf (" + FormatDouble(f.r_inf) +
                                                       ") <= r0 < inf");
     }
-    RequireNonNegative(f.c, "funnel.phi.c", fail);
-  } else if (f.kind == FunnelSpec::Kind::kProfile) {
-    if (!f.profile) fail({"funnel.phi.type"}, "funnel.phi.type = profile needs funnel.phi.times and funnel.phi.values");
-  } else {
-    fail({"funnel.phi.type"}, "funnel.phi.type is not a valid type, expected constant, exponential or profile");
+  } else if (key == "funnel.phi.c") {
+    if (const auto error = SafetyFilterChoiceError(s.safety_filter)) fail({error->path}, error->message);
   }
+}
 
-  if (const auto error = SafetyFilterChoiceError(s.safety_filter)) fail({error->path}, error->message);
-  Require(s.lambda > 0.0 && s.lambda < 1.0, s.lambda, "activation.lambda", "0 < lambda < 1", fail);
-  RequirePositive(s.dwell_time, "activation.dwell_time", fail);
-
-  RequirePositive(s.policy_period, "policy.period", fail);
-  RequireFinite(s.action_lower, "policy.action_lower", fail);
-  RequireFinite(s.action_upper, "policy.action_upper", fail);
-  for (int i = 0; i < 9; ++i) {
-    if (!(s.action_lower[i] <= s.action_upper[i])) {
+// The checks across the loop's fields, after the field `key`.
+void CheckLoopAfter(const std::string& key, const DockingScenario& s, const Reporter& fail) {
+  if (key == "policy.action_upper") {
+    for (int i = 0; i < 9; ++i) {
+      if (s.action_lower[i] <= s.action_upper[i]) continue;
       const std::string index = "[" + std::to_string(i) + "]";
       fail({"policy.action_lower" + index, "policy.action_upper" + index},
            "policy.action_lower" + index + " = " + FormatDouble(s.action_lower[i]) + " is above policy.action_upper" +
                index + " = " + FormatDouble(s.action_upper[i]) + ", expected action_lower <= action_upper elementwise");
     }
-  }
-
-  RequirePositive(s.horizon, "horizon", fail);
-  if (s.policy_period > 0.0 && !(s.horizon / s.policy_period <= kMaxPolicyStepsPerEpisode)) {
+  } else if (key == "horizon" && s.policy_period > 0.0 && !(s.horizon / s.policy_period <= kMaxPolicyStepsPerEpisode)) {
     fail({"horizon", "policy.period"},
          "horizon = " + FormatDouble(s.horizon) + " s is " + FormatForMessage(s.horizon / s.policy_period) +
              " policy periods of " + FormatDouble(s.policy_period) + " s, expected at most " +
              FormatForMessage(kMaxPolicyStepsPerEpisode) + " (horizon <= " +
              FormatForMessage(kMaxPolicyStepsPerEpisode * s.policy_period) + " s)");
+  } else if (key == "reference" && s.reference.empty()) {
+    fail({"reference"}, "reference is empty, expected 'paper' or the path of a reference file");
+  } else if (key == "integrator.scheme") {
+    const DockingScenarioSchemes& names = SchemeNames();
+    if (std::none_of(names.begin(), names.end(), [&](const auto& n) { return n.second == s.integrator.integrator; })) {
+      fail({"integrator.scheme"}, "integrator.scheme = " + std::to_string(static_cast<int>(s.integrator.integrator)) +
+                                      " is not a valid scheme, expected " + kSchemes);
+    }
+  } else if (key == "integrator.min_step") {
+    const SimulatorConfig& c = s.integrator;
+    if (c.max_step > 0.0 && c.min_step > c.max_step) {
+      fail({"integrator.min_step", "integrator.max_step"}, "integrator.min_step = " + FormatDouble(c.min_step) +
+                                                               " is out of range, expected min_step <= max_step (" +
+                                                               FormatDouble(c.max_step) + ") when max_step > 0");
+    }
   }
-  if (s.reference.empty()) fail({"reference"}, "reference is empty, expected 'paper' or the path of a reference file");
-  RequireFinite(s.initial_state, "initial_state", fail);
+}
 
-  const SimulatorConfig& c = s.integrator;
-  switch (c.integrator) {
-    case IntegratorScheme::kCvodeBdf:
-    case IntegratorScheme::kCvodeAdams:
-    case IntegratorScheme::kArkodeErk:
-    case IntegratorScheme::kRk4:
-    case IntegratorScheme::kDopri5: break;
-    default:
-      fail({"integrator.scheme"},
-           "integrator.scheme = " + std::to_string(static_cast<int>(c.integrator)) +
-               " is not a valid scheme, expected one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5");
+// All value checks, shared by the parser (which adds lines) and ValidateDockingScenario:
+// each field's range in table order, each check across fields after its last field.
+void Check(const DockingScenario& s, const Reporter& fail) {
+  for (const config::Field<DockingScenario>& field : DockingScenarioFields()) {
+    if (Checked(s, field.spec)) CheckField(field, s, fail);
+    CheckFunnelAfter(field.spec.key, s, fail);
+    CheckLoopAfter(field.spec.key, s, fail);
   }
-  RequirePositive(c.rtol, "integrator.rtol", fail);
-  RequirePositive(c.atol, "integrator.atol", fail);
-  RequireNonNegative(c.max_step, "integrator.max_step", fail);
-  RequireNonNegative(c.min_step, "integrator.min_step", fail);
-  if (c.max_step > 0.0 && c.min_step > c.max_step) {
-    fail({"integrator.min_step", "integrator.max_step"}, "integrator.min_step = " + FormatDouble(c.min_step) +
-                                                             " is out of range, expected min_step <= max_step (" +
-                                                             FormatDouble(c.max_step) + ") when max_step > 0");
-  }
-  RequirePositive(c.fixed_step, "integrator.fixed_step", fail);
-  RequirePositive(c.witness_tolerance, "integrator.witness_tolerance", fail);
-
-  RequireNonNegative(s.log_period, "log_period", fail);  // 0: no trajectory log
-  CheckPerturbations(s, fail);
-
   // The funnel theorem's precondition: the error starts inside the funnel. It is
   // checked even with the funnel off (pure RL): the error would then start outside
   // the funnel too, a violation at t = 0. A planned reference file is checked when
@@ -215,13 +369,6 @@ std::string YamlString(const std::string& text) {
   return out + "\"";
 }
 
-template <int N>
-std::string YamlVector(const Eigen::Matrix<double, N, 1>& v) {
-  std::string out = "[";
-  for (int i = 0; i < N; ++i) out += (i > 0 ? ", " : "") + FormatYamlDouble(v[i]);
-  return out + "]";
-}
-
 }  // namespace
 
 namespace {
@@ -229,10 +376,6 @@ namespace {
 using internal::YamlMapReader;
 using internal::YamlValue;
 
-constexpr const char* kSchemes = "one of cvode-bdf, cvode-adams, arkode-erk, rk4, dopri5";
-
-// Each Read* reads one map of the scenario into `s`: the keys it names, in the
-// order messages list them. Keys left out keep their values.
 // A list of finite numbers (any length), failing at the element's line.
 std::vector<double> ReadFiniteList(const YamlValue& v, const std::string& expected) {
   std::vector<double> out;
@@ -254,30 +397,6 @@ void ReadProfile(YamlMapReader& r, FunnelSpec* f) {
     if (std::string(e.what()).rfind("FunnelProfile", 0) != 0) throw;
     times->Fail(std::string("funnel.phi.times/values: ") + e.what());
   }
-}
-
-void ReadPhi(YamlMapReader r, FunnelSpec* f) {
-  if (const auto type = r.Find("type")) {
-    f->kind = type->Choice<FunnelSpec::Kind>({{"constant", FunnelSpec::Kind::kConstant},
-                                              {"exponential", FunnelSpec::Kind::kExponential},
-                                              {"profile", FunnelSpec::Kind::kProfile}},
-                                             "type", "constant, exponential or profile");
-  }
-  f->phi = r.Optional("value", f->phi);
-  f->r0 = r.Optional("r0", f->r0);
-  f->r_inf = r.Optional("r_inf", f->r_inf);
-  f->c = r.Optional("c", f->c);
-  ReadProfile(r, f);
-  r.RefuseUnknownKeys();
-}
-
-// `funnel.enabled` (the format before the filter registry, still read): false is
-// the unguarded loop. Returns the value if given.
-std::optional<YamlValue> ReadFunnel(YamlMapReader r, DockingScenario* s) {
-  std::optional<YamlValue> enabled = r.Find("enabled");
-  ReadPhi(r.Map("phi"), &s->funnel);
-  r.RefuseUnknownKeys();
-  return enabled;
 }
 
 // One number of `entry`'s settings at `value`, refused at its line out of range.
@@ -326,20 +445,9 @@ void ReadSafetyFilter(YamlMapReader r, SafetyFilterChoice* choice) {
   r.RefuseUnknownKeys();
 }
 
-void ReadActivation(YamlMapReader r, DockingScenario* s) {
-  s->lambda = r.Optional("lambda", s->lambda);
-  s->dwell_time = r.Optional("dwell_time", s->dwell_time);
-  r.RefuseUnknownKeys();
-}
 
-void ReadPolicy(YamlMapReader r, DockingScenario* s) {
-  s->policy_period = r.Optional("period", s->policy_period);
-  r.OptionalNumbers("action_lower", &s->action_lower);
-  r.OptionalNumbers("action_upper", &s->action_upper);
-  r.RefuseUnknownKeys();
-}
-
-void ReadIntegrator(YamlMapReader r, SimulatorConfig* c) {
+// The scheme, read by hand for its message ("... is not a valid scheme, expected one of ...").
+void ReadScheme(YamlMapReader& r, SimulatorConfig* c) {
   if (const auto scheme = r.Find("scheme")) {
     const std::string& name = scheme->Scalar(kSchemes);
     try {
@@ -348,71 +456,52 @@ void ReadIntegrator(YamlMapReader r, SimulatorConfig* c) {
       scheme->Fail(scheme->path() + " = '" + name + "' is not a valid scheme, expected " + kSchemes);
     }
   }
-  c->rtol = r.Optional("rtol", c->rtol);
-  c->atol = r.Optional("atol", c->atol);
-  c->max_step = r.Optional("max_step", c->max_step);
-  c->min_step = r.Optional("min_step", c->min_step);
-  c->fixed_step = r.Optional("fixed_step", c->fixed_step);
-  c->witness_tolerance = r.Optional("witness_tolerance", c->witness_tolerance);
-  r.RefuseUnknownKeys();
 }
 
-void ReadPlant(YamlMapReader r, SatelliteParameters* p) {
-  p->body_mass = r.Optional("body_mass", p->body_mass);
-  p->body_length = r.Optional("body_length", p->body_length);
-  p->body_width = r.Optional("body_width", p->body_width);
-  p->body_height = r.Optional("body_height", p->body_height);
-  p->link1_mass = r.Optional("link1_mass", p->link1_mass);
-  p->link2_mass = r.Optional("link2_mass", p->link2_mass);
-  p->link_radius = r.Optional("link_radius", p->link_radius);
-  p->link1_length = r.Optional("link1_length", p->link1_length);
-  p->link2_length = r.Optional("link2_length", p->link2_length);
-  r.OptionalNumbers("shoulder", &p->shoulder);
-  r.RefuseUnknownKeys();
+// Reads the fields [begin, end) of the table that the document has: types are checked
+// at their lines, ranges later by Check (as for a programmatic scenario).
+void ReadTableFields(internal::FieldReader& reader, std::size_t begin, std::size_t end, DockingScenario* s) {
+  const FieldTable<DockingScenario>& table = DockingScenarioFields();
+  for (std::size_t i = begin; i < end; ++i) {
+    const config::Field<DockingScenario>& field = table[i];
+    if (field.spec.key == "integrator.scheme") {
+      ReadScheme(reader.Map("integrator"), &s->integrator);
+      continue;
+    }
+    config::FieldSpec unchecked = field.spec;
+    unchecked.range.lower.reset();
+    unchecked.range.upper.reset();
+    if (const auto value = reader.Read(unchecked)) field.set(*s, *value);
+  }
 }
 
-void ReadActuators(YamlMapReader r, DockingScenario* s) {
-  s->input_limit = r.Optional("input_limit", s->input_limit);
-  r.RefuseUnknownKeys();
-}
-
-void ReadMeasurementNoise(YamlMapReader r, MeasurementNoise* n) {
-  n->y_sigma = r.Optional("y_sigma", n->y_sigma);
-  n->y_dot_sigma = r.Optional("y_dot_sigma", n->y_dot_sigma);
-  n->period = r.Optional("period", n->period);
-  r.RefuseUnknownKeys();
-}
-
-// The scenario's top-level keys. Numbers may be non-finite here: Check() refuses
-// them with their range.
-void ReadScenario(YamlMapReader r, DockingScenario* s) {
-  const std::optional<YamlValue> enabled = ReadFunnel(r.Map("funnel"), s);
-  ReadSafetyFilter(r.Map("safety_filter"), &s->safety_filter);
+// The scenario's keys, in the file's order: the funnel's fields (after `funnel.enabled`,
+// the format before the filter registry: false is the unguarded loop) and knots, the
+// safety filter, the rest of the table. Numbers may be non-finite here: Check()
+// refuses them with their range.
+void ReadScenario(internal::FieldReader& reader, DockingScenario* s) {
+  const std::optional<YamlValue> enabled = reader.Map("funnel").Find("enabled");
+  ReadTableFields(reader, 0, FunnelFieldCount(), s);
+  ReadProfile(reader.Map("funnel.phi"), &s->funnel);
+  ReadSafetyFilter(reader.Map("").Map("safety_filter"), &s->safety_filter);
   if (enabled && !enabled->Bool()) {
     s->safety_filter = FunnelSwitched(s->safety_filter, false);  // funnel.enabled: false, the unguarded loop
   } else if (enabled && !s->safety_filter.guarded()) {
     enabled->Fail("safety_filter.kind = " + s->safety_filter.kind + " contradicts funnel.enabled = true (" +
                   s->safety_filter.kind + " means the unguarded loop)");
   }
-  ReadActivation(r.Map("activation"), s);
-  ReadPolicy(r.Map("policy"), s);
-  s->horizon = r.Optional("horizon", s->horizon);
-  s->reference = r.Optional("reference", s->reference);
-  r.OptionalNumbers("initial_state", &s->initial_state);
-  ReadIntegrator(r.Map("integrator"), &s->integrator);
-  s->log_period = r.Optional("log_period", s->log_period);
-  ReadPlant(r.Map("plant"), &s->plant);
-  ReadActuators(r.Map("actuators"), s);
-  ReadMeasurementNoise(r.Map("measurement_noise"), &s->measurement_noise);
-  r.RefuseUnknownKeys();
+  ReadTableFields(reader, FunnelFieldCount(), DockingScenarioFields().size(), s);
 }
 
 }  // namespace
 
 DockingScenario ParseDockingScenario(const std::string& yaml, const std::string& source) {
   internal::YamlDocument document(source, "the scenario");
+  internal::YamlMapReader root = document.Root(yaml);
+  internal::FieldReader reader(&root);
   DockingScenario s;
-  ReadScenario(document.Root(yaml), &s);
+  ReadScenario(reader, &s);
+  reader.RefuseUnknownKeys();
   Check(s, [&document](std::initializer_list<std::string> paths, const std::string& message) {
     document.Fail(paths, message);
   });
@@ -443,40 +532,6 @@ DockingScenario LoadDockingScenario(const std::string& path) {
 
 namespace {
 
-// The keys that stress the loop: the plant's true parameters, saturation, noise.
-void PerturbationsToYaml(const DockingScenario& s, std::ostringstream& out) {
-  const SatelliteParameters& p = s.plant;
-  const MeasurementNoise& n = s.measurement_noise;
-  out << "plant:  # the simulated plant (docs/model.md); the controllers' models keep the seed's values\n"
-      << "  body_mass: " << FormatYamlDouble(p.body_mass) << "  # [kg], > 0\n"
-      << "  body_length: " << FormatYamlDouble(p.body_length) << "  # box edge along x_B [m], > 0\n"
-      << "  body_width: " << FormatYamlDouble(p.body_width) << "  # box edge along y_B [m], > 0\n"
-      << "  body_height: " << FormatYamlDouble(p.body_height) << "  # box edge along z_B [m], > 0\n"
-      << "  link1_mass: " << FormatYamlDouble(p.link1_mass) << "  # [kg], > 0\n"
-      << "  link2_mass: " << FormatYamlDouble(p.link2_mass) << "  # [kg], > 0\n"
-      << "  link_radius: " << FormatYamlDouble(p.link_radius) << "  # both links [m], > 0\n"
-      << "  link1_length: " << FormatYamlDouble(p.link1_length) << "  # [m], > 0\n"
-      << "  link2_length: " << FormatYamlDouble(p.link2_length) << "  # [m], > 0\n"
-      << "  shoulder: " << YamlVector(Eigen::Matrix<double, 3, 1>(p.shoulder))
-      << "  # shoulder joint from the body's centre of mass, in B [m]\n"
-      << "actuators:  # the plant input as the actuators deliver it\n"
-      << "  input_limit: " << FormatYamlDouble(s.input_limit)
-      << "  # 0: unsaturated (the seed's); k > 0: each input clipped to k times its RL bound\n"
-      << "measurement_noise:  # Gaussian, held for a sensor period, on what the filter and the policy read\n"
-      << "  y_sigma: " << FormatYamlDouble(n.y_sigma) << "  # on y [m, rad], >= 0 (0: exact)\n"
-      << "  y_dot_sigma: " << FormatYamlDouble(n.y_dot_sigma) << "  # on y_dot [m/s, rad/s], >= 0\n"
-      << "  period: " << FormatYamlDouble(n.period) << "  # sensor period [s], > 0\n";
-}
-
-const char* FunnelKindName(FunnelSpec::Kind kind) {
-  switch (kind) {
-    case FunnelSpec::Kind::kConstant: return "constant";
-    case FunnelSpec::Kind::kExponential: return "exponential";
-    case FunnelSpec::Kind::kProfile: return "profile";
-  }
-  return "constant";
-}
-
 // A number list in shortest round-trip form.
 std::string YamlList(const std::vector<double>& v) {
   std::string out = "[";
@@ -484,7 +539,7 @@ std::string YamlList(const std::vector<double>& v) {
   return out + "]";
 }
 
-// The profile's knots (only when there is one: the seed's scenario prints as before).
+// The profile's knots (only when there is one: the paper's scenario prints without them).
 std::string ProfileYaml(const FunnelSpec& f) {
   if (!f.profile) return "";
   return "    times: " + YamlList(f.profile->times()) + "  # profile: knot times [s], increasing\n" +
@@ -512,47 +567,34 @@ std::string SafetyFilterYaml(const SafetyFilterChoice& choice) {
   return out;
 }
 
+// The comments of the nested maps' lines.
+const std::map<std::string, std::string>& MapComments() {
+  static const std::map<std::string, std::string> comments = {
+      {"funnel", "the prescribed funnel (and the funnel controller's)"},
+      {"funnel.phi", "funnel function: |e(t)| < 1/phi(t), e = y - y_ref (m, rad)"},
+      {"activation", "dwell-time activation of the funnel controller"},
+      {"policy", "sampled RL policy"},
+      {"integrator", "integration method and tolerances"},
+      {"plant", "the simulated plant (docs/model.md); the controllers' models keep the paper's values"},
+      {"actuators", "the plant input as the actuators deliver it"},
+      {"measurement_noise", "Gaussian, held for a sensor period, on what the filter and the policy read"}};
+  return comments;
+}
+
 }  // namespace
 
 std::string DockingScenarioToYaml(const DockingScenario& s) {
-  const FunnelSpec& f = s.funnel;
-  const SimulatorConfig& c = s.integrator;
-  std::ostringstream out;
-  out << "# safedock docking scenario. Every key is optional (left out: the seed paper's value).\n"
-      << "funnel:  # the prescribed funnel (and the funnel controller's)\n"
-      << "  phi:  # funnel function: |e(t)| < 1/phi(t), e = y - y_ref (m, rad)\n"
-      << "    type: " << FunnelKindName(f.kind)
-      << "  # constant: phi = value; exponential: 1/phi = (r0 - r_inf) exp(-c t) + r_inf; profile: C2 through knots\n"
-      << "    value: " << FormatYamlDouble(f.phi) << "  # constant: phi [1/(m, rad)], > 0 (the seed: 8/pi)\n"
-      << "    r0: " << FormatYamlDouble(f.r0) << "  # exponential: funnel radius at t = 0 [m, rad], >= r_inf\n"
-      << "    r_inf: " << FormatYamlDouble(f.r_inf) << "  # exponential: funnel radius as t -> inf [m, rad], > 0\n"
-      << "    c: " << FormatYamlDouble(f.c) << "  # exponential: decay rate of the radius [1/s], >= 0\n"
-      << ProfileYaml(f)
-      << SafetyFilterYaml(s.safety_filter)
-      << "activation:  # dwell-time activation of the funnel controller\n"
-      << "  lambda: " << FormatYamlDouble(s.lambda) << "  # activation threshold on |e2|, in (0, 1)\n"
-      << "  dwell_time: " << FormatYamlDouble(s.dwell_time) << "  # dwell time t_d of the activation [s], > 0\n"
-      << "policy:  # sampled RL policy\n"
-      << "  period: " << FormatYamlDouble(s.policy_period) << "  # sampling period Delta h of the RL policy [s], > 0\n"
-      << "  action_lower: " << YamlVector(s.action_lower)
-      << "  # lower bounds of u_RL: 6 body, 3 joint inputs (plant input units)\n"
-      << "  action_upper: " << YamlVector(s.action_upper) << "  # upper bounds of u_RL, >= action_lower\n"
-      << "horizon: " << FormatYamlDouble(s.horizon) << "  # episode length T [s], > 0\n"
-      << "reference: " << YamlString(s.reference) << "  # y_ref: paper (the seed's) or a planned reference file (relative to this file)\n"
-      << "initial_state: " << YamlVector(s.initial_state)
-      << "  # q = (x, y, z [m], phi, theta, psi, theta1, psi1, theta2 [rad]), then qdot [m/s, rad/s]\n"
-      << "integrator:  # integration method and tolerances\n"
-      << "  scheme: " << to_string(c.integrator) << "  # cvode-bdf | cvode-adams | arkode-erk | rk4 | dopri5\n"
-      << "  rtol: " << FormatYamlDouble(c.rtol) << "  # relative tolerance (adaptive schemes), > 0\n"
-      << "  atol: " << FormatYamlDouble(c.atol) << "  # absolute tolerance (adaptive schemes), > 0\n"
-      << "  max_step: " << FormatYamlDouble(c.max_step) << "  # largest step [s] (adaptive schemes); 0 = no limit\n"
-      << "  min_step: " << FormatYamlDouble(c.min_step) << "  # smallest step [s] (adaptive schemes), >= 0\n"
-      << "  fixed_step: " << FormatYamlDouble(c.fixed_step) << "  # step of rk4 [s], > 0\n"
-      << "  witness_tolerance: " << FormatYamlDouble(c.witness_tolerance)
-      << "  # width of rk4's bracket of a witness crossing [s], > 0\n"
-      << "log_period: " << FormatYamlDouble(s.log_period) << "  # trajectory CSV sample period [s], >= 0 (0: no trajectory log, for training)\n";
-  PerturbationsToYaml(s, out);
-  return out.str();
+  const FieldTable<DockingScenario>& table = DockingScenarioFields();
+  const std::vector<config::FieldSpec> specs = config::Specs(table);
+  const std::vector<config::FieldValue> values = config::Values(table, s);
+  const auto funnel = static_cast<std::ptrdiff_t>(FunnelFieldCount());
+  const config::YamlLayout layout{.map_comments = MapComments(), .align_comments = false};
+  const std::string funnel_yaml = config::WriteYamlFields(
+      {specs.begin(), specs.begin() + funnel}, {values.begin(), values.begin() + funnel},
+      {"safedock docking scenario. Every key is optional (left out: the paper's value)."}, layout);
+  return funnel_yaml + ProfileYaml(s.funnel) + SafetyFilterYaml(s.safety_filter) +
+         config::WriteYamlFields({specs.begin() + funnel, specs.end()}, {values.begin() + funnel, values.end()}, {},
+                                 layout);
 }
 
 void ValidateDockingScenario(const DockingScenario& scenario) {

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "safedock/common/config_schema.h"
 #include "safedock/common/trajectories/trajectory.h"
 #include "safedock/diagrams/docking/safety_filter_choice.h"
 #include "safedock/diagrams/simulator_config.h"
@@ -80,6 +81,17 @@ struct DockingScenario {
     /// The paper's scenario (the default-constructed one).
   DockingScenario();
 };
+
+/// The scenario's schema: every key of its YAML file but the `safety_filter` map (its
+/// kind and settings come from SafetyLayerRegistry), `funnel.enabled` (the old switch,
+/// still read) and a profile funnel's knots (`funnel.phi.times`, `funnel.phi.values`),
+/// in file order. It drives ParseDockingScenario, DockingScenarioToYaml, the per-field
+/// checks of ValidateDockingScenario (before the checks across fields), the Python
+/// properties of safedock.DockingScenario and the settings table of docs/control.md.
+const config::FieldTable<DockingScenario>& DockingScenarioFields();
+/// The Markdown settings table of docs/control.md ("The scenario"): key, default, range,
+/// units and meaning of every field of DockingScenarioFields().
+std::string DockingScenarioSettingsTable();
 
 /// Reads a scenario from YAML text; keys left out keep their defaults. Throws
 /// std::invalid_argument naming the key and line for unknown keys, keys given twice

@@ -1,6 +1,6 @@
 // DockingScenario and DockingTrainingConfig in Python: the library's YAML readers and
-// writers, and the fields a user edits most as properties (everything else through
-// the YAML text, which round-trips exactly).
+// writers, and every key of their field tables as a property (the safety filter and a
+// profile funnel's knots through their own properties or the YAML text).
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -30,16 +30,46 @@ std::string CheckedFilterName(const std::string& name) {
   return name;
 }
 
-// A property of a fixed-size vector field, set from any array-like of that size.
-template <int N>
-void DefVectorField(py::class_<DockingScenario>& c, const char* name, Eigen::Matrix<double, N, 1> DockingScenario::*field,
-                    const char* doc) {
+// A property of a fixed-size vector field (reached by `access`), a numpy array, set
+// from any array-like of that size (ToFiniteVector's messages).
+template <int N, class Access>
+void DefVectorField(py::class_<DockingScenario>& c, const char* name, Access access, const std::string& doc) {
   c.def_property(
-      name, [field](const DockingScenario& s) { return ToArray(s.*field); },
-      [field, name](DockingScenario& s, py::handle value) {
-        s.*field = ToFiniteVector(value, N, std::string("DockingScenario.") + name);
+      name, [access](const DockingScenario& s) { return ToArray(Eigen::Matrix<double, N, 1>(access(s))); },
+      [access, name](DockingScenario& s, py::handle value) {
+        access(s) = ToFiniteVector(value, N, std::string("DockingScenario.") + name);
       },
-      doc);
+      doc.c_str());
+}
+
+// The Python names of the scenario's keys that are not the key with '_' for '.'.
+const std::map<std::string, std::string>& ScenarioRenames() {
+  static const std::map<std::string, std::string> renames = {
+      {"activation.lambda", "lambda_"},        {"activation.dwell_time", "dwell_time"},
+      {"policy.action_lower", "action_lower"}, {"policy.action_upper", "action_upper"},
+      {"integrator.scheme", "integrator"},     {"actuators.input_limit", "input_limit"}};
+  return renames;
+}
+
+// The docstring of the table's field `key`.
+std::string ScenarioFieldDoc(const std::string& key) {
+  return FieldDocstring(config::FindField(DockingScenarioFields(), key)->spec);
+}
+
+// The table's vectors: numpy arrays, checked finite when set.
+void BindScenarioVectors(py::class_<DockingScenario>& c) {
+  DefVectorField<9>(c, "action_lower", [](auto& s) -> auto& { return s.action_lower; },
+                    ScenarioFieldDoc("policy.action_lower"));
+  DefVectorField<9>(c, "action_upper", [](auto& s) -> auto& { return s.action_upper; },
+                    ScenarioFieldDoc("policy.action_upper"));
+  DefVectorField<18>(c, "initial_state", [](auto& s) -> auto& { return s.initial_state; },
+                     ScenarioFieldDoc("initial_state"));
+  DefVectorField<3>(c, "plant_shoulder", [](auto& s) -> auto& { return s.plant.shoulder; },
+                    ScenarioFieldDoc("plant.shoulder"));
+  // Every other key of the table: set values are range-checked by validate(), as when the scenario is used.
+  DefFieldProperties(c, DockingScenarioFields(), ScenarioRenames(), "DockingScenario",
+                     {"policy.action_lower", "policy.action_upper", "initial_state", "plant.shoulder"},
+                     /*check_ranges=*/false);
 }
 
 void BindScenarioFields(py::class_<DockingScenario>& c) {
@@ -69,29 +99,15 @@ void BindScenarioFields(py::class_<DockingScenario>& c) {
         s.safety_filter = choice;
       },
       "The filter's settings, every key of its schema (set: a dict of the keys to change from the defaults).");
-  c.def_readwrite("lambda_", &DockingScenario::lambda, "Activation threshold on |e2|, in (0, 1) (YAML key 'lambda').");
-  c.def_readwrite("dwell_time", &DockingScenario::dwell_time, "Dwell time t_d [s], > 0.");
-  c.def_readwrite("policy_period", &DockingScenario::policy_period, "Policy period Delta h [s], > 0.");
-  c.def_readwrite("horizon", &DockingScenario::horizon, "Episode length T [s], > 0.");
-  c.def_readwrite("reference", &DockingScenario::reference, "'paper' or the path of a planned reference file.");
-  c.def_readwrite("input_limit", &DockingScenario::input_limit,
-                  "Actuator saturation k (0: none; else |u_i| <= k b_i, b_i the RL bound).");
-  c.def_readwrite("log_period", &DockingScenario::log_period, "Trajectory log period [s]; 0: no log.");
   c.def_property(
       "funnel_phi", [](const DockingScenario& s) { return s.funnel.phi; },
       [](DockingScenario& s, double phi) {
         s.funnel.kind = FunnelSpec::Kind::kConstant;
         s.funnel.phi = phi;
       },
-      "phi of a constant funnel [1/rad] (radius 1/phi); setting it makes the funnel constant.");
-  c.def_property(
-      "integrator", [](const DockingScenario& s) { return to_string(s.integrator.integrator); },
-      [](DockingScenario& s, const std::string& name) { s.integrator.integrator = ParseIntegratorScheme(name); },
-      "Integration method: cvode-bdf, cvode-adams, arkode-erk, rk4 or dopri5.");
-  DefVectorField<9>(c, "action_lower", &DockingScenario::action_lower, "Lower bounds of u_RL (9, plant-input units).");
-  DefVectorField<9>(c, "action_upper", &DockingScenario::action_upper, "Upper bounds of u_RL (9, plant-input units).");
-  DefVectorField<18>(c, "initial_state", &DockingScenario::initial_state,
-                     "Initial plant state (q, q_dot), 18 [m, rad, m/s, rad/s].");
+      "phi of a constant funnel [1/rad] (radius 1/phi); setting it makes the funnel constant "
+      "(funnel_phi_value leaves the type alone).");
+  BindScenarioVectors(c);
 }
 
 // The registered safety filters, each with its settings' schema.

@@ -65,7 +65,7 @@ py::object FieldToPython(const FieldValue& value) {
   return std::visit([](const auto& v) { return py::cast(v); }, value);
 }
 
-FieldValue FieldFromPython(const FieldSpec& spec, py::handle value, const std::string& where) {
+FieldValue FieldFromPython(const FieldSpec& spec, py::handle value, const std::string& where, bool check_ranges) {
   // A str is a sequence too, and an int is not a bool: refuse both before casting.
   const bool is_str = py::isinstance<py::str>(value);
   const bool is_list = spec.kind == FieldKind::kDoubleVector || spec.kind == FieldKind::kIntList;
@@ -80,7 +80,12 @@ FieldValue FieldFromPython(const FieldSpec& spec, py::handle value, const std::s
   } catch (const py::cast_error&) {
     RefuseType(spec, value, where);
   }
-  if (const auto message = config::CheckFieldValue(spec, converted))
+  FieldSpec checked = spec;
+  if (!check_ranges) {
+    checked.range.lower.reset();
+    checked.range.upper.reset();
+  }
+  if (const auto message = config::CheckFieldValue(checked, converted))
     throw std::invalid_argument(where + ": " + *message);
   return converted;
 }
