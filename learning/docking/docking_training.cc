@@ -128,6 +128,20 @@ DockingTrainingRun::DockingTrainingRun(DockingTrainingConfig config, std::string
 
 DockingTrainingRun::~DockingTrainingRun() = default;
 
+namespace {
+
+// The checkpoint's scenario as this version writes it: compared by value, not by the
+// text an earlier version wrote (its comments and key order may differ).
+std::string SavedScenarioYaml(const Checkpoint& checkpoint, const std::string& path) {
+  try {
+    return DockingScenarioToYaml(ParseDockingScenario(checkpoint.Get("scenario"), path + " [scenario]"));
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("checkpoint's scenario is unreadable: ") + e.what());
+  }
+}
+
+}  // namespace
+
 void DockingTrainingRun::Resume(const std::string& checkpoint_path) {
   const Checkpoint checkpoint = Checkpoint::Load(checkpoint_path);
   checkpoint.RequireKind(kCheckpointKind);
@@ -141,7 +155,7 @@ void DockingTrainingRun::Resume(const std::string& checkpoint_path) {
   saved.scenario = config_.scenario;
   saved.scenario_file = config_.scenario_file;
   const std::string mine = Fingerprint(config_), theirs = Fingerprint(saved);
-  if (mine != theirs || DockingScenarioToYaml(config_.scenario) != checkpoint.Get("scenario")) {
+  if (mine != theirs || DockingScenarioToYaml(config_.scenario) != SavedScenarioYaml(checkpoint, checkpoint_path)) {
     std::istringstream a(mine), b(theirs);
     std::string la, lb;
     while (std::getline(a, la) && std::getline(b, lb) && la == lb) {
