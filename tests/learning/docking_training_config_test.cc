@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <numbers>
 #include <string>
 #include <unistd.h>
 
@@ -326,6 +327,22 @@ TEST_CASE("Training config: configs written by earlier versions (as checkpoints 
   for (const DockingTrainingConfig* c : {&a, &b}) {
     const DockingTrainingConfig back = Parse(DockingTrainingConfigToYaml(*c));
     CHECK(config::Values(DockingTrainingConfigFields(), back) == config::Values(DockingTrainingConfigFields(), *c));
+  }
+}
+
+TEST_CASE("Training config: the scenarios that committed checkpoints embed (the old format) read as the paper's") {
+  // Both were trained on the paper's scenario, logging nothing (funnel.enabled: true,
+  // a cbf map beside dwell_time_funnel: the format before the filter registry).
+  DockingScenario paper;
+  paper.log_period = 0.0;
+  for (const char* name : {"tiny_training.ckpt", "tiny_seed_observation.ckpt"}) {
+    INFO(name);
+    const Checkpoint c = Checkpoint::Load(std::string(SAFEDOCK_SOURCE_DIR) + "/tests/fuzz/corpus/checkpoint/" + name);
+    const DockingScenario s = ParseDockingScenario(c.Get("scenario"), name);
+    CHECK(config::Values(DockingScenarioFields(), s) == config::Values(DockingScenarioFields(), paper));
+    CHECK(s.safety_filter.kind == "dwell_time_funnel");
+    CHECK(s.safety_filter.settings.empty());
+    CHECK(s.funnel.phi == 8.0 / std::numbers::pi);
   }
 }
 

@@ -75,6 +75,44 @@ class ScenarioTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "horizon"):
             s.validate()
 
+    def test_every_yaml_key_of_the_scenario_is_a_property(self):
+        fields = safedock.DockingScenario.fields()
+        keys = [f["key"] for f in fields]
+        self.assertEqual(len(keys), 35)
+        self.assertEqual(keys[:2], ["funnel.phi.type", "funnel.phi.value"])
+        names = {f["key"]: f["name"] for f in fields if f["name"] != f["key"].replace(".", "_")}
+        self.assertEqual(names, {"activation.lambda": "lambda_", "activation.dwell_time": "dwell_time",
+                                 "policy.action_lower": "action_lower", "policy.action_upper": "action_upper",
+                                 "integrator.scheme": "integrator", "actuators.input_limit": "input_limit"})
+        s = safedock.DockingScenario()
+        for f in fields:
+            self.assertIn(f"YAML key '{f['key']}'", getattr(safedock.DockingScenario, f["name"]).__doc__)
+            value = getattr(s, f["name"])
+            if isinstance(value, np.ndarray):
+                np.testing.assert_array_equal(value, f["default"], f["key"])
+            else:
+                self.assertEqual(value, f["default"], f["key"])
+        s.integrator_rtol = 1e-9
+        s.plant_body_mass = 330.0
+        s.measurement_noise_period = 0.02
+        s.funnel_phi_type = "exponential"
+        s.plant_shoulder = [0.5, 0.0, 0.25]
+        text = s.to_yaml()
+        for line in ("  rtol: 1.0e-09  #", "  body_mass: 330.0  #", "  period: 0.02  #", "    type: exponential  #",
+                     "  shoulder: [0.5, 0.0, 0.25]  #"):
+            self.assertIn("\n" + line, text)
+        self.assertEqual(safedock.DockingScenario.from_yaml(text), s)
+
+    def test_scenario_properties_check_names_at_once_and_ranges_in_validate(self):
+        s = safedock.DockingScenario()
+        with self.assertRaisesRegex(ValueError, "integrator.scheme = 'euler' is not a valid scheme"):
+            s.integrator = "euler"
+        with self.assertRaisesRegex(TypeError, r"DockingScenario\.horizon takes a number, got str"):
+            s.horizon = "long"
+        s.plant_body_mass = -1.0  # as when the scenario is used: validate() refuses it
+        with self.assertRaisesRegex(ValueError, r"plant\.body_mass = -1 is out of range, expected 0 < body_mass < inf"):
+            s.validate()
+
     def test_training_config_round_trip_and_fields(self):
         c = safedock.TrainingConfig()
         c.observation = "seed"
