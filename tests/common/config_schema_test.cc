@@ -90,6 +90,21 @@ TEST_CASE("Config schema: nested keys are written as nested maps, commented, and
         "  phi:\n"
         "    r0: 1.0                 # initial radius; funnel.phi.r0 > 0\n"
         "  enabled: true             # guarded\n");
+  // A layout: the maps' lines commented, each comment two spaces after its value.
+  const YamlLayout layout{.map_comments = {{"integrator", "how"}, {"funnel.phi", "the funnel function"}},
+                          .align_comments = false};
+  CHECK(WriteYamlFields(Specs(SampleFields()), Values(SampleFields(), s), {}, layout) ==
+        "horizon: 60.0  # episode length [s]; 0 < horizon < inf\n"
+        "integrator:  # how\n"
+        "  scheme: rk4  # the method; rk4 or dopri5\n"
+        "  rtol: 0.3333333333333333  # relative tolerance; 0 < integrator.rtol <= 1\n"
+        "  max_steps: -1  # step budget; integrator.max_steps >= 1\n"
+        "x0: [0.1, 0.2, 0.3]  # initial state [m]; 3 numbers, each -10 <= x0 <= 10\n"
+        "note: plain/path.yaml  # free text\n"
+        "funnel:\n"
+        "  phi:  # the funnel function\n"
+        "    r0: 1.0  # initial radius; funnel.phi.r0 > 0\n"
+        "  enabled: true  # guarded\n");
   s.max_steps = 7'000'000'000;
   const Sample back = Read(FieldsToYaml(SampleFields(), s, {}));
   CHECK(Values(SampleFields(), back) == Values(SampleFields(), s));
