@@ -7,7 +7,6 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_executable(safedock_cli
   main.cc
   cli.cc
-  gnuplot.cc
   open_loop.cc
   demo_command.cc
   high_gain_command.cc

@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
-#include "gnuplot.h"
 #include "open_loop.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
+#include "safedock/common/gnuplot_figure.h"
 #include "safedock/common/output_folder.h"
 #include "safedock/systems/satellite/satellite_plant.h"
 

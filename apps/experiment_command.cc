@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "exit_codes.h"
-#include "gnuplot.h"
 #include "learning_commands.h"
 #include "mpi_session.h"
 #include "test_failure.h"
@@ -22,6 +21,7 @@
 #include "safedock/common/byte_codec.h"
 #include "safedock/common/csv.h"
 #include "safedock/common/format.h"
+#include "safedock/common/gnuplot_figure.h"
 #include "safedock/common/input_file.h"
 #include "safedock/learning/docking/docking_training.h"
 #include "safedock/learning/docking/experiment_aggregation.h"

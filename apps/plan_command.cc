@@ -14,9 +14,9 @@
 #include <string>
 
 #include "docking_runs.h"
-#include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
+#include "safedock/common/gnuplot_figure.h"
 #include "safedock/common/output_folder.h"
 #include "safedock/diagrams/docking/docking_diagram.h"
 #include "safedock/diagrams/docking/docking_scenario.h"

@@ -3,9 +3,9 @@
 #include <string>
 #include <vector>
 
-#include "gnuplot.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
+#include "safedock/common/gnuplot_figure.h"
 #include "safedock/diagrams/docking/docking_verification.h"
 #include "verify_report.h"
 

@@ -9,6 +9,7 @@ safedock_object_library(safedock_common
   format.cc
   cross_entropy_search.cc
   csv.cc
+  gnuplot_figure.cc
   thread_pool.cc
   available_cores.cc
   trajectories/quintic_spline.cc

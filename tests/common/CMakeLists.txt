@@ -6,6 +6,7 @@ safedock_add_test(common_test
   output_folder_test.cc
   format_test.cc
   cross_entropy_search_test.cc
+  gnuplot_figure_test.cc
   input_checks_test.cc)
 # common/trajectories/: the polynomial pieces and the quintic spline.
 safedock_add_test(trajectories_test

@@ -1,4 +1,4 @@
-#include "gnuplot.h"
+#include "safedock/common/gnuplot_figure.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,7 +14,7 @@
 
 #include "safedock/common/atomic_file.h"
 
-namespace safedock::apps {
+namespace safedock {
 
 namespace {
 
@@ -97,4 +97,4 @@ std::string GnuplotQuote(const std::string& text) {
   return q + "'";
 }
 
-}  // namespace safedock::apps
+}  // namespace safedock

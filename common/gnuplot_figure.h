@@ -1,10 +1,11 @@
 #pragma once
 /// @file
-/// RunGnuplot: draws figures by running the gnuplot program.
+/// RunGnuplot: draws figures (PNG files) by running the gnuplot program; the
+/// command's and any other room's figures (e.g. the Python module's) go through it.
 
 #include <string>
 
-namespace safedock::apps {
+namespace safedock {
 
 /// Runs gnuplot on `script` (which sets its own terminal and output). Throws
 /// std::runtime_error with gnuplot's messages if it is missing or fails, or if a PNG
@@ -15,4 +16,4 @@ void RunGnuplot(const std::string& script, const std::string& what);
 /// Quotes `text` for a gnuplot string literal.
 std::string GnuplotQuote(const std::string& text);
 
-}  // namespace safedock::apps
+}  // namespace safedock
