@@ -17,7 +17,6 @@ add_executable(safedock_cli
   learning_commands.cc
   experiment_command.cc
   verify_command.cc
-  verify_report.cc
   version.cc
   mpi_session.cc
   distributed_verification.cc

@@ -1,24 +1,18 @@
 #include "verify_command.h"
 
-#include <cmath>
-#include <memory>
 #include <cstdio>
-#include <filesystem>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
 #include "cli.h"
 #include "distributed_verification.h"
 #include "docking_runs.h"
-#include "verify_report.h"
-#include "safedock/common/atomic_file.h"
-#include "safedock/common/format.h"
 #include "safedock/common/output_folder.h"
 #include "safedock/common/thread_pool.h"
-#include "safedock/diagrams/docking/safety_layer_registry.h"
 #include "safedock/diagrams/docking/docking_verification.h"
-
-#include <nlohmann/json.hpp>
+#include "safedock/diagrams/docking/safety_layer_registry.h"
+#include "safedock/diagrams/docking/verification_report.h"
 
 namespace safedock::apps {
 
@@ -43,105 +37,13 @@ std::vector<StressClass> ParseClasses(const std::string& list) {
   return classes;
 }
 
-using Json = nlohmann::ordered_json;
-
-std::string WorstName(const StressClassReport& report, std::size_t rank) {
-  return std::string(StressClassName(report.stress)) + "_" + std::to_string(rank + 1);
-}
-
-Json LevelsJson(const StressClassSummary& s) {
-  Json levels = Json::array();
-  for (const auto& l : s.levels) {
-    levels.push_back({{"level", l.level}, {"episodes", l.episodes}, {"violations", l.violations},
-                      {"measured_exits", l.measured_exits}, {"max_e2_norm", l.max_e2}});
-  }
-  return levels;
-}
-
-Json WorstJson(const StressClassReport& report) {
-  Json worst = Json::array();
-  for (std::size_t k = 0; k < report.worst.size(); ++k) {
-    const DockingEpisodeResult& r = report.worst_results[k];
-    worst.push_back({{"replay", "worst/" + WorstName(report, k)},
-                     {"seed", report.worst[k].seed},
-                     {"level", report.worst[k].level},  // NaN (no level) is written as null
-                     {"max_e1_norm", r.max_e1_norm},
-                     {"max_e2_norm", r.max_e2_norm},
-                     {"left_funnel", TrueErrorLeftFunnel(r) || MeasuredErrorLeftFunnel(r)},
-                     {"message", r.violation_message}});
-  }
-  return worst;
-}
-
-Json ClassJson(const StressClassReport& report, const StressClassSummary& s) {
-  return {{"class", StressClassName(report.stress)},
-          {"episodes", s.episodes},
-          {"violations", s.violations},
-          {"measured_exits", s.measured_exits},
-          {"verdict", s.verdict},
-          {"max_e1_norm_quantiles", s.e1_quantiles},
-          {"max_e2_norm_quantiles", s.e2_quantiles},
-          {"min_margin", s.min_margin},
-          {"min_margin_e1", s.min_margin_e1},
-          {"peak_funnel_input", s.peak_correction},
-          {"mean_interventions", s.mean_interventions},
-          {"episodes_with_interventions", s.episodes_with_interventions},
-          {"levels", LevelsJson(s)},
-          {"worst", WorstJson(report)},
-          {"search_progress", report.search_progress},
-          {"wall_time_s", report.wall_time_s}};
-}
-
-std::string SummaryJson(const VerifyOptions& o, const DockingScenario& scenario,
-                        const std::vector<StressClassReport>& reports, const std::vector<StressClassSummary>& sums) {
-  Json classes = Json::array();
-  for (std::size_t c = 0; c < reports.size(); ++c) classes.push_back(ClassJson(reports[c], sums[c]));
-  const Json summary = {
-      {"command", "verify"},
-      {"filter", scenario.safety_filter.kind},
-      {"config", o.config.empty() ? "(the paper's scenario)" : o.config},
-      {"episodes_per_class", o.episodes},
-      {"seed", o.seed},
-      {"quantiles", "min, 50 %, 90 %, 99 %, max (nearest rank)"},
-      {"note", "violations: the true error left the funnel (|e1| or |e2| reached 1); measured_exits: the filter's "
-               "measured (noisy) error did, where the funnel law is undefined; min_margin = 1 - max |e2|"},
-      {"classes", classes}};
-  return summary.dump(2) + "\n";
-}
-
-// One row per episode: the data behind the figures.
-std::string EpisodesCsv(const std::vector<StressClassReport>& reports) {
-  std::string csv = "class,index,level,seed,max_e1_norm,max_e2_norm,violated,measured_exit,peak_funnel_input,"
-                    "interventions,end_time\n";
-  for (const StressClassReport& report : reports) {
-    for (std::size_t k = 0; k < report.results.size(); ++k) {
-      const DockingEpisodeResult& r = report.results[k];
-      csv += std::string(StressClassName(report.stress)) + "," + std::to_string(k) + "," +
-             (std::isnan(report.levels[k]) ? "" : FormatDouble(report.levels[k])) + "," + std::to_string(r.seed) +
-             "," + FormatDouble(r.max_e1_norm) + "," + FormatDouble(r.max_e2_norm) + "," +
-             (TrueErrorLeftFunnel(r) ? "1" : "0") + "," + (MeasuredErrorLeftFunnel(r) ? "1" : "0") + "," +
-             FormatDouble(r.peak_correction) + "," + std::to_string(r.onsets.size()) + "," +
-             FormatDouble(r.end_time) + "\n";
-    }
-  }
-  return csv;
-}
-
 // Writes the results of `reports` into `out`, commits it and prints the verdicts (rank 0's part).
 std::vector<StressClassSummary> WriteVerifyResults(const VerifyOptions& o, const DockingScenario& scenario,
                                                   const std::vector<StressClassReport>& reports, OutputFolder& out) {
   std::vector<StressClassSummary> sums;
   for (const StressClassReport& r : reports) sums.push_back(SummarizeStressClass(r));
-  const std::string& dir = out.path();
-  for (const StressClassReport& r : reports) {
-    for (std::size_t k = 0; k < r.worst.size(); ++k) {
-      WriteVerificationEpisode(dir + "/worst/" + WorstName(r, k), r.worst[k], r.worst_results[k]);
-    }
-  }
-  WriteFileAtomically(dir + "/episodes.csv", EpisodesCsv(reports));
-  WriteFileAtomically(dir + "/summary.json", SummaryJson(o, scenario, reports, sums));
-  PlotVerification(dir, reports, sums);
-  WriteFileAtomically(dir + "/report.md", VerifyReportMarkdown(o, scenario, reports, sums));
+  const VerificationRunSettings run{o.config, o.episodes, o.seed, o.threads, o.out_dir};
+  WriteVerificationReport(out.path(), run, scenario, reports, sums);
   for (std::size_t c = 0; c < reports.size(); ++c) {
     std::printf("  %-10s %6d episodes: %s\n", StressClassName(reports[c].stress), sums[c].episodes,
                 sums[c].verdict.c_str());
@@ -152,17 +54,6 @@ std::vector<StressClassSummary> WriteVerifyResults(const VerifyOptions& o, const
   return sums;
 }
 
-// Whether the filter's contract (SafetyContract) covers the class: a filter that
-// bounds |e1| promises it for exact measurements and unsaturated inputs (random,
-// greedy, search), and under a model mismatch if its guarantee is model-free (the
-// funnel's high-gain property); saturation and noise stress every filter of today
-// beyond its assumptions (docs/verification.md).
-bool ContractCovers(const SafetyContract& contract, StressClass stress) {
-  if (!contract.guarded || !contract.bounds_e1) return false;
-  if (stress == StressClass::kSaturation || stress == StressClass::kNoise) return false;
-  return stress != StressClass::kMismatch || contract.model_free;
-}
-
 // 3 and a line on stderr per class the contract covers that the report marks as
 // broken (a violation or a measured exit); 0 otherwise.
 int VerifyExitCode(const DockingScenario& scenario, const std::vector<StressClassReport>& reports,
@@ -170,7 +61,8 @@ int VerifyExitCode(const DockingScenario& scenario, const std::vector<StressClas
   int code = kExitSuccess;
   const SafetyContract contract = MakeSafetyLayer(scenario)->contract();
   for (std::size_t c = 0; c < reports.size(); ++c) {
-    if (!ContractCovers(contract, reports[c].stress) || sums[c].violations + sums[c].measured_exits == 0) continue;
+    if (!ContractCoversStressClass(contract, reports[c].stress)) continue;
+    if (sums[c].violations + sums[c].measured_exits == 0) continue;
     code = NegativeResult(std::string("the guarantee is broken in class ") + StressClassName(reports[c].stress) +
                           ", which the filter's contract covers: " + sums[c].verdict);
   }

@@ -3,6 +3,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)   # Boost.Graph is header-only
 find_package(yaml-cpp REQUIRED)     # scenario files
 find_package(Threads REQUIRED)      # the vectorised environment runner
+find_package(nlohmann_json 3.10 REQUIRED)  # summary.json of a verification (header-only, in .cc files)
 
 # SUNDIALS 6.4: Debian's CMake config drags in MPI/PETSc/hypre targets, so the
 # few libraries we use are found by name.
@@ -16,7 +17,7 @@ endforeach()
 # Everything the library uses privately; never part of the installed interface.
 add_library(safedock_private_deps INTERFACE)
 target_include_directories(safedock_private_deps SYSTEM INTERFACE ${SUNDIALS_INCLUDE_DIR})
-target_link_libraries(safedock_private_deps INTERFACE ${_safedock_sundials_libs} Boost::headers yaml-cpp Threads::Threads)
+target_link_libraries(safedock_private_deps INTERFACE ${_safedock_sundials_libs} Boost::headers yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 
 # Object libraries compile with the library's include layout.
 function(safedock_object_library name)

@@ -13,4 +13,5 @@ target_sources(safedock_diagrams PRIVATE
   docking_episode.cc
   docking_verification.cc
   verification_summary.cc
-  verification_episode_file.cc)
+  verification_episode_file.cc
+  verification_report.cc)

@@ -1,17 +1,24 @@
-// report.md and the figures of `safedock verify`.
+#include "safedock/diagrams/docking/verification_report.h"
+
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/format.h"
 #include "safedock/common/gnuplot_figure.h"
 #include "safedock/diagrams/docking/docking_verification.h"
-#include "verify_report.h"
 
-namespace safedock::apps {
+namespace safedock {
 
 namespace {
+
+// The replay folder's name of the worst episode `rank` (from 0) of a class.
+std::string WorstName(const StressClassReport& report, std::size_t rank) {
+  return std::string(StressClassName(report.stress)) + "_" + std::to_string(rank + 1);
+}
 
 // `v` with `decimals` decimals; a value that rounds to zero is written 0 (not -0.0000).
 std::string F(double v, int decimals = 4) {
@@ -70,7 +77,7 @@ std::string WorstList(const std::string& dir, const std::vector<StressClassRepor
   for (const StressClassReport& r : reports) {
     for (std::size_t k = 0; k < r.worst.size(); ++k) {
       const DockingEpisodeResult& x = r.worst_results[k];
-      const std::string name = std::string(StressClassName(r.stress)) + "_" + std::to_string(k + 1);
+      const std::string name = WorstName(r, k);
       md += "- `" + name + "`: max|e1| " + F(x.max_e1_norm) + ", max|e2| " + F(x.max_e2_norm) +
             (std::isnan(r.worst[k].level) ? "" : ", level " + FormatDouble(r.worst[k].level)) +
             (TrueErrorLeftFunnel(x) ? ", **the error left the funnel**" : "") +
@@ -99,9 +106,9 @@ const char* kClassText =
 
 }  // namespace
 
-std::string VerifyReportMarkdown(const VerifyOptions& o, const DockingScenario& scenario,
-                                 const std::vector<StressClassReport>& reports,
-                                 const std::vector<StressClassSummary>& sums) {
+std::string VerificationReportMarkdown(const VerificationRunSettings& o, const DockingScenario& scenario,
+                                       const std::vector<StressClassReport>& reports,
+                                       const std::vector<StressClassSummary>& sums) {
   double wall = 0.0;
   for (const StressClassReport& r : reports) wall += r.wall_time_s;
   std::string md = "# safedock verify\n\n";
@@ -188,4 +195,109 @@ void PlotVerification(const std::string& dir, const std::vector<StressClassRepor
   }
 }
 
-}  // namespace safedock::apps
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json LevelsJson(const StressClassSummary& s) {
+  Json levels = Json::array();
+  for (const auto& l : s.levels) {
+    levels.push_back({{"level", l.level}, {"episodes", l.episodes}, {"violations", l.violations},
+                      {"measured_exits", l.measured_exits}, {"max_e2_norm", l.max_e2}});
+  }
+  return levels;
+}
+
+Json WorstJson(const StressClassReport& report) {
+  Json worst = Json::array();
+  for (std::size_t k = 0; k < report.worst.size(); ++k) {
+    const DockingEpisodeResult& r = report.worst_results[k];
+    worst.push_back({{"replay", "worst/" + WorstName(report, k)},
+                     {"seed", report.worst[k].seed},
+                     {"level", report.worst[k].level},  // NaN (no level) is written as null
+                     {"max_e1_norm", r.max_e1_norm},
+                     {"max_e2_norm", r.max_e2_norm},
+                     {"left_funnel", TrueErrorLeftFunnel(r) || MeasuredErrorLeftFunnel(r)},
+                     {"message", r.violation_message}});
+  }
+  return worst;
+}
+
+Json ClassJson(const StressClassReport& report, const StressClassSummary& s) {
+  return {{"class", StressClassName(report.stress)},
+          {"episodes", s.episodes},
+          {"violations", s.violations},
+          {"measured_exits", s.measured_exits},
+          {"verdict", s.verdict},
+          {"max_e1_norm_quantiles", s.e1_quantiles},
+          {"max_e2_norm_quantiles", s.e2_quantiles},
+          {"min_margin", s.min_margin},
+          {"min_margin_e1", s.min_margin_e1},
+          {"peak_funnel_input", s.peak_correction},
+          {"mean_interventions", s.mean_interventions},
+          {"episodes_with_interventions", s.episodes_with_interventions},
+          {"levels", LevelsJson(s)},
+          {"worst", WorstJson(report)},
+          {"search_progress", report.search_progress},
+          {"wall_time_s", report.wall_time_s}};
+}
+
+}  // namespace
+
+std::string VerificationSummaryJson(const VerificationRunSettings& o, const DockingScenario& scenario,
+                                    const std::vector<StressClassReport>& reports,
+                                    const std::vector<StressClassSummary>& sums) {
+  Json classes = Json::array();
+  for (std::size_t c = 0; c < reports.size(); ++c) classes.push_back(ClassJson(reports[c], sums[c]));
+  const Json summary = {
+      {"command", "verify"},
+      {"filter", scenario.safety_filter.kind},
+      {"config", o.config.empty() ? "(the paper's scenario)" : o.config},
+      {"episodes_per_class", o.episodes},
+      {"seed", o.seed},
+      {"quantiles", "min, 50 %, 90 %, 99 %, max (nearest rank)"},
+      {"note", "violations: the true error left the funnel (|e1| or |e2| reached 1); measured_exits: the filter's "
+               "measured (noisy) error did, where the funnel law is undefined; min_margin = 1 - max |e2|"},
+      {"classes", classes}};
+  return summary.dump(2) + "\n";
+}
+
+std::string VerificationEpisodesCsv(const std::vector<StressClassReport>& reports) {
+  std::string csv = "class,index,level,seed,max_e1_norm,max_e2_norm,violated,measured_exit,peak_funnel_input,"
+                    "interventions,end_time\n";
+  for (const StressClassReport& report : reports) {
+    for (std::size_t k = 0; k < report.results.size(); ++k) {
+      const DockingEpisodeResult& r = report.results[k];
+      csv += std::string(StressClassName(report.stress)) + "," + std::to_string(k) + "," +
+             (std::isnan(report.levels[k]) ? "" : FormatDouble(report.levels[k])) + "," + std::to_string(r.seed) +
+             "," + FormatDouble(r.max_e1_norm) + "," + FormatDouble(r.max_e2_norm) + "," +
+             (TrueErrorLeftFunnel(r) ? "1" : "0") + "," + (MeasuredErrorLeftFunnel(r) ? "1" : "0") + "," +
+             FormatDouble(r.peak_correction) + "," + std::to_string(r.onsets.size()) + "," +
+             FormatDouble(r.end_time) + "\n";
+    }
+  }
+  return csv;
+}
+
+
+void WriteVerificationReport(const std::string& dir, const VerificationRunSettings& run,
+                             const DockingScenario& scenario, const std::vector<StressClassReport>& reports,
+                             const std::vector<StressClassSummary>& sums) {
+  for (const StressClassReport& r : reports) {
+    for (std::size_t k = 0; k < r.worst.size(); ++k) {
+      WriteVerificationEpisode(dir + "/worst/" + WorstName(r, k), r.worst[k], r.worst_results[k]);
+    }
+  }
+  WriteFileAtomically(dir + "/episodes.csv", VerificationEpisodesCsv(reports));
+  WriteFileAtomically(dir + "/summary.json", VerificationSummaryJson(run, scenario, reports, sums));
+  PlotVerification(dir, reports, sums);
+  WriteFileAtomically(dir + "/report.md", VerificationReportMarkdown(run, scenario, reports, sums));
+}
+
+bool ContractCoversStressClass(const SafetyContract& contract, StressClass stress) {
+  if (!contract.guarded || !contract.bounds_e1) return false;
+  if (stress == StressClass::kSaturation || stress == StressClass::kNoise) return false;
+  return stress != StressClass::kMismatch || contract.model_free;
+}
+
+}  // namespace safedock
