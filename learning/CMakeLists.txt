@@ -29,6 +29,7 @@ safedock_object_library(safedock_learning
   docking/docking_training_config.cc
   docking/docking_training.cc
   docking/experiment_aggregation.cc
+  docking/experiment_report.cc
   docking/seed_claims.cc
   docking/tube_claims.cc)
 
