@@ -203,7 +203,7 @@ std::string ClaimsSection(const std::vector<ClaimVerdict>& verdicts, const std::
                           const std::vector<ExperimentSeries>& per_seed) {
   std::ostringstream md;
   md << "## The paper's claims\n\n"
-     << (runs.size() > 1 ? "Judged on the mean over the seeds of each series (CheckSeedClaims).\n\n" : "")
+     << (runs.size() > 1 ? "Judged on the mean over the seeds of each series (rl::CheckSeedClaims).\n\n" : "")
      << "| claim | numbers | verdict |\n|---|---|---|\n";
   for (const auto& v : verdicts) md << VerdictRow(v);
   if (runs.size() > 1) {
