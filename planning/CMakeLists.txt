@@ -22,5 +22,6 @@ safedock_object_library(safedock_planning
   funnel_shaping.cc
   scene_clearance.cc
   reference_planner.cc
+  reference_figures.cc
   docking/docking_planning.cc)  # planning joined to the docking application
 target_link_libraries(safedock_planning PRIVATE safedock_planning_deps)
