@@ -12,6 +12,7 @@
 #include "safedock/common/input_file.h"
 #include "safedock/common/format.h"
 #include "safedock/common/thread_pool.h"
+#include "safedock/diagrams/docking/docking_episode_figures.h"
 #include "safedock/diagrams/docking/no_safety_layer.h"
 #include "safedock/diagrams/docking/safety_layer_registry.h"
 
@@ -68,9 +69,7 @@ std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& dock
   ThreadPool pool(std::min(threads, episodes));
   pool.ParallelFor(episodes, [&](int k) {
     DockingEpisodeResult r = RunDockingEpisode(docking, seed_of(k));
-    char name[64];
-    std::snprintf(name, sizeof name, "/episode_%03d.csv", k);
-    WriteFileAtomically(dir + name, DockingEpisodeCsv(r, docking.scenario));
+    WriteFileAtomically(DockingEpisodeCsvName(dir, k), DockingEpisodeCsv(r, docking.scenario));
     r.log = VectorLog();  // the CSV holds it; keep memory flat
     const std::lock_guard<std::mutex> lock(print);
     ++done;

@@ -14,4 +14,5 @@ target_sources(safedock_diagrams PRIVATE
   docking_verification.cc
   verification_summary.cc
   verification_episode_file.cc
-  verification_report.cc)
+  verification_report.cc
+  docking_episode_figures.cc)
