@@ -1,14 +1,12 @@
 #pragma once
 /// @file
 /// What `safedock simulate` and `safedock evaluate` share: guard options, episodes on
-/// threads, the episode CSVs and summary.json.
+/// threads, the episode CSVs.
 
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "safedock/diagrams/docking/docking_episode.h"
 
@@ -38,13 +36,5 @@ void CheckEpisodeOptions(int episodes, int threads);
 std::vector<DockingEpisodeResult> RunAndWriteEpisodes(const DockingDiagram& docking, int episodes,
                                                       const std::function<std::uint64_t(int)>& seed_of, int threads,
                                                       const std::string& dir);
-
-/// summary.json for `results` (nlohmann-json): the members of `header` (an object),
-/// then one object per episode ("episodes") and the aggregate ("aggregate").
-/// Non-finite numbers are written as null. Results that recorded a clearance
-/// (DockingEpisodeResult::has_clearance) also report min_target_distance,
-/// min_clearance [m], min_clearance_time [s] and collided per episode, and the
-/// aggregate the smallest distance to the target and the number of episodes that collided.
-std::string DockingSummaryJson(const nlohmann::ordered_json& header, const std::vector<DockingEpisodeResult>& results);
 
 }  // namespace safedock::apps

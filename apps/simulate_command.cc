@@ -13,6 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "cli.h"
 #include "docking_runs.h"
 #include "episode_clearance.h"
@@ -24,6 +26,7 @@
 #include "safedock/common/output_folder.h"
 #include "safedock/diagrams/docking/docking_episode.h"
 #include "safedock/diagrams/docking/docking_episode_figures.h"
+#include "safedock/diagrams/docking/docking_summary.h"
 #include "safedock/diagrams/docking/docking_verification.h"
 #include "safedock/learning/docking/learned_policy.h"
 #include "safedock/systems/control/uniform_random_policy.h"
@@ -137,7 +140,7 @@ int RunReplay(const SimulateOptions& options) {
   DockingEpisodeResult summary = logged;
   summary.log = VectorLog();
   WriteFileAtomically(dir + "/summary.json",
-                      DockingSummaryJson({{"replay", options.replay}}, {summary}));
+                      DockingSummaryJson(nlohmann::ordered_json{{"replay", options.replay}}.dump(), {summary}));
   if (options.figures) WriteDockingEpisodeFigures(dir, 1, episode.scenario.lambda);
   out.Commit();
   std::printf("the logged run (a sample every 0.1 s): max|e2| %s (exact run's %s); results in %s\n",
@@ -164,7 +167,7 @@ int RunSimulate(const SimulateOptions& options) {
               docking.filter_name().c_str(), PolicyLabel(options).c_str());
   const auto results = RunAndWriteEpisodes(docking, options.episodes, episodes.seed_of, options.threads, dir);
   WriteFileAtomically(dir + "/summary.json",
-                      DockingSummaryJson(SummaryHeader(options, scenario, docking.filter_name()), results));
+                      DockingSummaryJson(SummaryHeader(options, scenario, docking.filter_name()).dump(), results));
   if (options.figures) WriteDockingEpisodeFigures(dir, options.episodes, scenario.lambda);
   out.Commit();
   int violations = 0;

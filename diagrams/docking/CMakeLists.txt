@@ -15,4 +15,5 @@ target_sources(safedock_diagrams PRIVATE
   verification_summary.cc
   verification_episode_file.cc
   verification_report.cc
-  docking_episode_figures.cc)
+  docking_episode_figures.cc
+  docking_summary.cc)
