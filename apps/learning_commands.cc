@@ -16,7 +16,6 @@
 #include "episode_clearance.h"
 #include "simulate_command.h"
 #include "test_failure.h"
-#include "safedock/common/gnuplot_figure.h"
 #include "safedock/diagrams/docking/safety_layer_registry.h"
 #include "safedock/common/atomic_file.h"
 #include "safedock/common/csv.h"
@@ -236,14 +235,7 @@ int RunValidatePendulum(const std::string& out_folder, std::uint64_t seed, long 
   });
   const double mean = curve.back().eval_mean, sd = curve.back().eval_sd;
   WriteFileAtomically(out_dir + "/pendulum_curve.csv", csv);
-  RunGnuplot("set terminal pngcairo size 900,500\nset output " + GnuplotQuote(out_dir + "/pendulum_curve.png") +
-                 "\nset datafile separator ','\nset grid\nset key bottom right\nset xlabel 'environment steps'\n"
-                 "set ylabel 'episode return'\nset title 'PPO on Pendulum-v1 (published: -172 +- 104 at 100k steps)'\n"
-                 "plot " + GnuplotQuote(out_dir + "/pendulum_curve.csv") +
-                 " using 2:3 with lines lw 2 title 'training episodes', '' using 2:4:5 with yerrorbars pt 7 "
-                 "title 'greedy evaluation (100 episodes, mean +- sd)', -172 with lines dt 2 lw 2 title "
-                 "'rl-baselines3-zoo PPO'\n",
-             "the Pendulum curve");
+  rl::WritePendulumCurveFigure(out_dir);
   out.Commit();
   const bool within = std::abs(mean - (-172.0)) <= 104.0;
   const std::string result = "after " + std::to_string(curve.back().steps) + " steps: " + Fixed(mean, 1) +

@@ -94,24 +94,6 @@ nlohmann::ordered_json SummaryHeader(const SimulateOptions& options, const Docki
             {"config", options.config.empty() ? "built-in" : options.config}}}};
 }
 
-// The differences between what verify recorded and the replay, "" if none (bit for bit).
-std::string ReplayDifferences(const DockingEpisodeResult& x, const DockingEpisodeResult& r) {
-  std::string d;
-  auto check = [&d](const char* name, double expected, double got) {
-    if (!(expected == got) && !(std::isnan(expected) && std::isnan(got))) {
-      d += std::string("\n  ") + name + ": recorded " + FormatDouble(expected) + ", replayed " + FormatDouble(got);
-    }
-  };
-  check("violated", x.violated, r.violated);
-  check("end_time", x.end_time, r.end_time);
-  check("max_e1_norm", x.max_e1_norm, r.max_e1_norm);
-  check("max_e2_norm", x.max_e2_norm, r.max_e2_norm);
-  check("episode_return", x.episode_return, r.episode_return);
-  check("peak_correction", x.peak_correction, r.peak_correction);
-  check("steps", static_cast<double>(x.steps), static_cast<double>(r.steps));
-  return d;
-}
-
 // --replay: the verify episode exactly as verify ran it (checked bit for bit), then once
 // more with a trajectory log for the CSV and the figures.
 int RunReplay(const SimulateOptions& options) {

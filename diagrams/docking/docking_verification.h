@@ -159,5 +159,9 @@ VerificationEpisode LoadVerificationEpisode(const std::string& dir, DockingEpiso
 /// Writes the replay folder DIR (created) for `episode` and its `result`.
 void WriteVerificationEpisode(const std::string& dir, const VerificationEpisode& episode,
                               const DockingEpisodeResult& result);
+/// The differences between a replay folder's recorded outcome `x` and its replay `r`
+/// (violated, end_time, the largest errors, return, peak correction, steps), one
+/// "\n  name: recorded A, replayed B" each; "" if they agree bit for bit.
+std::string ReplayDifferences(const DockingEpisodeResult& x, const DockingEpisodeResult& r);
 
 }  // namespace safedock

@@ -1,4 +1,5 @@
 // A verification episode's replay folder: episode.yaml, scenario.yaml, actions.csv.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -124,6 +125,23 @@ VerificationEpisode LoadVerificationEpisode(const std::string& dir, DockingEpiso
   if (e.policy == VerificationPolicy::kSequence) e.actions = ReadActions(dir + "/actions.csv");
   if (expected != nullptr) *expected = x;
   return e;
+}
+
+std::string ReplayDifferences(const DockingEpisodeResult& x, const DockingEpisodeResult& r) {
+  std::string d;
+  auto check = [&d](const char* name, double expected, double got) {
+    if (!(expected == got) && !(std::isnan(expected) && std::isnan(got))) {
+      d += std::string("\n  ") + name + ": recorded " + FormatDouble(expected) + ", replayed " + FormatDouble(got);
+    }
+  };
+  check("violated", x.violated, r.violated);
+  check("end_time", x.end_time, r.end_time);
+  check("max_e1_norm", x.max_e1_norm, r.max_e1_norm);
+  check("max_e2_norm", x.max_e2_norm, r.max_e2_norm);
+  check("episode_return", x.episode_return, r.episode_return);
+  check("peak_correction", x.peak_correction, r.peak_correction);
+  check("steps", static_cast<double>(x.steps), static_cast<double>(r.steps));
+  return d;
 }
 
 }  // namespace safedock

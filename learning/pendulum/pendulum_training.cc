@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 
+#include "safedock/common/gnuplot_figure.h"
 #include "safedock/learning/environments/vector_environment.h"
 #include "safedock/learning/pendulum/pendulum_environment.h"
 #include "safedock/learning/rl/rollout_collector.h"
@@ -64,6 +65,17 @@ std::vector<PendulumCurvePoint> RunPendulumValidation(std::uint64_t seed, long s
     on_point(p);
   }
   return curve;
+}
+
+void WritePendulumCurveFigure(const std::string& dir) {
+  RunGnuplot("set terminal pngcairo size 900,500\nset output " + GnuplotQuote(dir + "/pendulum_curve.png") +
+                 "\nset datafile separator ','\nset grid\nset key bottom right\nset xlabel 'environment steps'\n"
+                 "set ylabel 'episode return'\nset title 'PPO on Pendulum-v1 (published: -172 +- 104 at 100k steps)'\n"
+                 "plot " + GnuplotQuote(dir + "/pendulum_curve.csv") +
+                 " using 2:3 with lines lw 2 title 'training episodes', '' using 2:4:5 with yerrorbars pt 7 "
+                 "title 'greedy evaluation (100 episodes, mean +- sd)', -172 with lines dt 2 lw 2 title "
+                 "'rl-baselines3-zoo PPO'\n",
+             "the Pendulum curve");
 }
 
 }  // namespace safedock::rl

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "safedock/learning/rl/ppo_trainer.h"
@@ -39,5 +40,11 @@ struct PendulumCurvePoint {
 /// The results do not depend on `threads`.
 std::vector<PendulumCurvePoint> RunPendulumValidation(std::uint64_t seed, long steps, int threads,
                                                       const std::function<void(const PendulumCurvePoint&)>& on_point);
+
+/// Writes DIR/pendulum_curve.png with gnuplot from DIR/pendulum_curve.csv (columns
+/// iteration, steps, train_return, eval_return_mean, eval_return_std), with the
+/// published result (rl-baselines3-zoo: -172 +- 104). Throws std::runtime_error if
+/// gnuplot fails.
+void WritePendulumCurveFigure(const std::string& dir);
 
 }  // namespace safedock::rl
