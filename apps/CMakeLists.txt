@@ -7,7 +7,6 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_executable(safedock_cli
   main.cc
   cli.cc
-  gnuplot.cc
   open_loop.cc
   demo_command.cc
   high_gain_command.cc
@@ -18,7 +17,6 @@ add_executable(safedock_cli
   learning_commands.cc
   experiment_command.cc
   verify_command.cc
-  verify_report.cc
   version.cc
   mpi_session.cc
   distributed_verification.cc

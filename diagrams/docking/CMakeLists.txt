@@ -13,4 +13,7 @@ target_sources(safedock_diagrams PRIVATE
   docking_episode.cc
   docking_verification.cc
   verification_summary.cc
-  verification_episode_file.cc)
+  verification_episode_file.cc
+  verification_report.cc
+  docking_episode_figures.cc
+  docking_summary.cc)
