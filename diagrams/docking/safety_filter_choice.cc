@@ -3,22 +3,26 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "safedock/common/format.h"
+#include "safedock/common/config_schema.h"
 #include "safedock/diagrams/docking/funnel_layers.h"
 #include "safedock/diagrams/docking/no_safety_layer.h"
 
 namespace safedock {
 
-bool SafetyFilterSetting::Contains(double v) const {
-  const bool above = lower_inclusive ? v >= lower : v > lower;
-  const bool below = upper_inclusive ? v <= upper : v < upper;
-  return above && below;
+config::FieldSpec SafetyFilterSetting::Spec() const {
+  config::FieldSpec spec;
+  spec.key = key;
+  spec.kind = config::FieldKind::kDouble;
+  spec.range.lower = config::RangeEnd{lower, !lower_inclusive};
+  spec.range.upper = config::RangeEnd{upper, !upper_inclusive};
+  spec.units = units;
+  spec.doc = doc;
+  return spec;
 }
 
-std::string SafetyFilterSetting::RangeText() const {
-  return FormatDouble(lower) + (lower_inclusive ? " <= " : " < ") + key + (upper_inclusive ? " <= " : " < ") +
-         FormatDouble(upper);
-}
+bool SafetyFilterSetting::Contains(double v) const { return !config::CheckFieldNumber(Spec(), v); }
+
+std::string SafetyFilterSetting::RangeText() const { return config::DescribeRange(Spec()); }
 
 SafetyFilterValues::SafetyFilterValues(const std::vector<SafetyFilterSetting>& schema,
                                        const std::map<std::string, double>& given) {

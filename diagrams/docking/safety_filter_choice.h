@@ -9,6 +9,10 @@
 
 namespace safedock {
 
+namespace config {
+struct FieldSpec;
+}
+
 /// One numeric setting of a safety filter: a key of the `safety_filter` map of a
 /// scenario, its default, its allowed range, its units and what it means.
 struct SafetyFilterSetting {
@@ -21,6 +25,9 @@ struct SafetyFilterSetting {
   std::string units;           ///< e.g. "1/s^2"; "" for dimensionless
   std::string doc;             ///< one line, for the scenario's comments and docs
 
+  /// The setting as a field of a run-time schema (common/config_schema.h), whose
+  /// checks and range text the two below are.
+  config::FieldSpec Spec() const;
   /// Whether `value` lies in the range (NaN never does).
   bool Contains(double value) const;
   /// The range as text, e.g. "0 < k0 < inf" or "0 <= margin < 1".
